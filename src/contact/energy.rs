@@ -1,0 +1,144 @@
+//! Per-contact energies of the ledger (MODEL §7, the paper's Fig. 2).
+//!
+//! The work of the normal force along the centre distance is `F_n·dδ̃ = 2F_n·dδ`, so
+//!
+//! * stored elastic energy of a pair: `E_el = (4/5)·C·(δ − δ_k)^{5/2}` for `δ > δ_k`, else 0
+//!   (`2∫C x^{3/2} dx` along eq. 4);
+//! * plastic dissipation after loading to `δ_m`: the virgin loading work
+//!   `(4/5)Cδ_pl^{5/2} + 2π r P_pl (δ_m² − δ_pl²)` minus what elastic unloading from `δ_m` returns,
+//!   `(4/5)C(δ_m − δ_k)^{5/2}`. With `x = δ_m/δ_pl ≥ 1` and eq. (5) this is
+//!   `D(δ_m) = C δ_pl^{5/2} · (x² − 1/5 − (4/5)·x^{5/3})`, a function of `δ_m` alone, 0 at `x = 1`
+//!   and increasing; it is 0 below `δ_pl`;
+//! * tangential spring energy `F_s²/(2C_s)`;
+//! * friction dissipation of one step: the tangential work not stored in the spring,
+//!   `ΔE_d = −½(F_s,old + F_s,new)·w_t·dt − (F_s,new² − F_s,old²)/(2C_s)`. It is exactly 0 while
+//!   sticking, and non-negative while the cap clips a force that keeps its sign over the step;
+//!   the spring energy released when `F_n` falls or the contact ends is booked here too;
+//! * wall (mirror) contact: `E_w = (2/5)·C·δ_w^{5/2}` (the element alone moves by `dδ_w`).
+
+use super::normal::NormalState;
+use super::ContactLaw;
+
+/// Elastic energy (J) stored in a pair at approach `δ`: `(4/5)C(δ − δ_k)^{5/2}`.
+pub fn stored_normal_energy(law: &ContactLaw, approach: f64, state: NormalState) -> f64 {
+    let elastic = approach - state.residual_approach;
+    if elastic > 0.0 {
+        0.8 * law.hertz * elastic * elastic * elastic.sqrt()
+    } else {
+        0.0
+    }
+}
+
+/// Plastic dissipation `D(δ_m)` (J) of a pair loaded to `δ_m`; 0 below `δ_pl` and when elastic.
+pub fn plastic_dissipation(law: &ContactLaw, max_approach: f64) -> f64 {
+    let yield_approach = law.yield_approach();
+    if max_approach.is_nan() || max_approach <= yield_approach {
+        return 0.0;
+    }
+    let x = max_approach / yield_approach;
+    law.hertz * yield_approach.powf(2.5) * (x * x - 0.2 - 0.8 * x.powf(5.0 / 3.0))
+}
+
+/// Energy (J) of a tangential spring carrying `F_s`: `F_s²/(2C_s)`.
+pub fn spring_energy(law: &ContactLaw, shear_force: f64) -> f64 {
+    if shear_force == 0.0 {
+        0.0
+    } else {
+        shear_force * shear_force / (2.0 * law.shear_stiffness)
+    }
+}
+
+/// Friction dissipation (J) of one step in which the spring went from `old` to `new` under slip
+/// velocity `w_t` over `dt`: the tangential work not stored in the spring.
+pub fn friction_dissipation(
+    law: &ContactLaw,
+    old: f64,
+    new: f64,
+    slip_velocity: f64,
+    dt: f64,
+) -> f64 {
+    -0.5 * (old + new) * slip_velocity * dt - (spring_energy(law, new) - spring_energy(law, old))
+}
+
+/// Elastic energy (J) of an element pressed `δ_w` into a wall: `(2/5)C δ_w^{5/2}`.
+pub fn wall_energy(law: &ContactLaw, wall_approach: f64) -> f64 {
+    if wall_approach > 0.0 {
+        0.4 * law.hertz * wall_approach * wall_approach * wall_approach.sqrt()
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::normal::{normal_force, residual_approach};
+    use crate::contact::tests::paper_law;
+
+    /// `2∫F_n dδ` along the virgin curve by the trapezoidal rule on a fine grid.
+    fn loading_work(law: &ContactLaw, max_approach: f64) -> f64 {
+        let n = 200_000;
+        let h = max_approach / n as f64;
+        let force = |a: f64| normal_force(law, a, NormalState::default()).force;
+        let inner: f64 = (1..n).map(|k| force(k as f64 * h)).sum();
+        2.0 * h * (inner + 0.5 * force(max_approach))
+    }
+
+    #[test]
+    fn plastic_dissipation_is_loading_work_minus_elastic_return() {
+        let law = paper_law(1e9);
+        for factor in [1.5, 3.0, 10.0] {
+            let max_approach = factor * law.yield_approach();
+            let state = NormalState {
+                max_approach,
+                residual_approach: residual_approach(&law, max_approach),
+            };
+            let returned = stored_normal_energy(&law, max_approach, state);
+            let expected = loading_work(&law, max_approach) - returned;
+            let d = plastic_dissipation(&law, max_approach);
+            assert!(
+                (d / expected - 1.0).abs() < 1e-6,
+                "x = {factor}: {d} vs {expected}"
+            );
+        }
+    }
+
+    #[test]
+    fn plastic_dissipation_starts_at_zero_and_grows() {
+        let law = paper_law(2e9);
+        let yield_approach = law.yield_approach();
+        assert_eq!(plastic_dissipation(&law, yield_approach), 0.0);
+        assert_eq!(plastic_dissipation(&law, 0.5 * yield_approach), 0.0);
+        let mut previous = 0.0;
+        for k in 1..100 {
+            let d = plastic_dissipation(&law, yield_approach * (1.0 + 0.1 * k as f64));
+            assert!(d > previous);
+            previous = d;
+        }
+        assert_eq!(plastic_dissipation(&paper_law(f64::INFINITY), 1.0), 0.0);
+    }
+
+    #[test]
+    fn stored_energy_is_work_of_the_unloading_force() {
+        // d E_el / dδ = 2 F_n on the unloading branch.
+        let law = paper_law(1e9);
+        let max_approach = 4.0 * law.yield_approach();
+        let state = normal_force(&law, max_approach, NormalState::default()).state;
+        let approach = 0.5 * (max_approach + state.residual_approach);
+        let h = 1e-6 * approach;
+        let slope = (stored_normal_energy(&law, approach + h, state)
+            - stored_normal_energy(&law, approach - h, state))
+            / (2.0 * h);
+        let force = normal_force(&law, approach, state).force;
+        assert!((slope / (2.0 * force) - 1.0).abs() < 1e-8);
+    }
+
+    #[test]
+    fn sticking_dissipates_nothing() {
+        let law = paper_law(1e9);
+        let (old, slip, dt) = (3.0, 0.7, 1e-6);
+        let new = old - law.shear_stiffness * slip * dt;
+        let loss = friction_dissipation(&law, old, new, slip, dt);
+        assert!(loss.abs() < 1e-15 * spring_energy(&law, old), "{loss}");
+    }
+}

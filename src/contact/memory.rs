@@ -1,0 +1,120 @@
+//! What a pair remembers across separation, and the rotation test of eq. (6).
+//!
+//! When a pair with a plastic flat (`δ_k > 0`) separates, it keeps `(δ_m, δ_k)` and its
+//! orientation at separation: both body angles and the angle of the line of centres. On the next
+//! contact the memory is reused only if neither element's flat has turned away from the line of
+//! centres by more than `φ = 2·arcsin(√(2δ_k/r))` (our reading: δ in φ is `δ_k`, the depth of
+//! the flat, whose half-chord seen from the centre subtends `φ/2`). The turn of element k is the
+//! change of its body angle minus the change of the line's angle since separation, wrapped to
+//! (−π, π]. A flat deeper than `r/2` covers a half of the element: `φ = π`, any turn passes.
+//! Otherwise the pair starts fresh; what it dissipated stays booked in the ledger.
+
+use super::normal::NormalState;
+use super::ContactLaw;
+
+/// Orientation of a pair when it separated (rad).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SeparationPose {
+    /// Body angle of element i.
+    pub angle_i: f64,
+    /// Body angle of element j.
+    pub angle_j: f64,
+    /// Angle of the line of centres `n = (x_i − x_j)/d`.
+    pub line_angle: f64,
+}
+
+/// Half the angle `φ = 2·arcsin(√(2δ_k/r))` within which a flat of depth `δ_k` is still met.
+pub fn flat_angle(law: &ContactLaw, residual_approach: f64) -> f64 {
+    let sine_squared = 2.0 * residual_approach / law.radius;
+    if sine_squared >= 1.0 {
+        std::f64::consts::PI
+    } else {
+        2.0 * sine_squared.sqrt().asin()
+    }
+}
+
+/// Wraps an angle to (−π, π].
+fn wrap(angle: f64) -> f64 {
+    let turns = (angle / std::f64::consts::TAU).round();
+    angle - turns * std::f64::consts::TAU
+}
+
+/// The normal state a pair brings into a new contact: its memory if the flats still face each
+/// other (eq. 6), else a fresh state.
+pub fn recall(
+    law: &ContactLaw,
+    remembered: NormalState,
+    at_separation: SeparationPose,
+    now: SeparationPose,
+) -> NormalState {
+    let limit = flat_angle(law, remembered.residual_approach);
+    let line_turn = now.line_angle - at_separation.line_angle;
+    let turn_i = wrap(now.angle_i - at_separation.angle_i - line_turn);
+    let turn_j = wrap(now.angle_j - at_separation.angle_j - line_turn);
+    if turn_i.abs() <= limit && turn_j.abs() <= limit {
+        remembered
+    } else {
+        NormalState::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::tests::paper_law;
+
+    const POSE: SeparationPose = SeparationPose {
+        angle_i: 0.3,
+        angle_j: -1.0,
+        line_angle: 2.0,
+    };
+
+    fn flat() -> NormalState {
+        NormalState {
+            max_approach: 2e-5,
+            residual_approach: 1e-5,
+        }
+    }
+
+    #[test]
+    fn flat_angle_of_a_shallow_flat() {
+        // For δ_k ≪ r, φ ≈ 2√(2δ_k/r).
+        let law = paper_law(1e9);
+        let phi = flat_angle(&law, 1e-7);
+        assert!((phi / (2.0 * (2e-7f64 / 0.01).sqrt()) - 1.0).abs() < 1e-5);
+        assert_eq!(flat_angle(&law, 0.006), std::f64::consts::PI);
+    }
+
+    #[test]
+    fn memory_survives_a_small_turn_and_is_lost_past_phi() {
+        let law = paper_law(1e9);
+        let phi = flat_angle(&law, flat().residual_approach);
+        let small = SeparationPose {
+            angle_i: POSE.angle_i + 0.9 * phi,
+            ..POSE
+        };
+        assert_eq!(recall(&law, flat(), POSE, small), flat());
+        let large = SeparationPose {
+            angle_j: POSE.angle_j - 1.1 * phi,
+            ..POSE
+        };
+        assert_eq!(recall(&law, flat(), POSE, large), NormalState::default());
+    }
+
+    #[test]
+    fn rolling_together_with_the_line_keeps_the_flats_facing() {
+        // The pair turns as a rigid body by a large angle: the flats still face each other.
+        let law = paper_law(1e9);
+        let turned = SeparationPose {
+            angle_i: POSE.angle_i + 2.5,
+            angle_j: POSE.angle_j + 2.5,
+            line_angle: POSE.line_angle + 2.5,
+        };
+        assert_eq!(recall(&law, flat(), POSE, turned), flat());
+        let full_turn = SeparationPose {
+            angle_i: POSE.angle_i + std::f64::consts::TAU,
+            ..POSE
+        };
+        assert_eq!(recall(&law, flat(), POSE, full_turn), flat());
+    }
+}

@@ -1,0 +1,178 @@
+//! Normal force: the elastic-plastic Hertz law, eqs. (2)–(6) of the paper.
+//!
+//! With the approach `δ` (half overlap, eq. 1), the pair's largest approach so far `δ_m` and its
+//! residual plastic approach `δ_k` (both 0 for a fresh pair), and `δ_pl = (2π r P_pl / C)²`:
+//!
+//! | case | force `F_n` | state |
+//! |---|---|---|
+//! | `δ ≤ δ_k` | 0 (apart) | unchanged |
+//! | `δ_k < δ ≤ δ_m` | `C (δ − δ_k)^{3/2}` (eq. 4, unloading and reloading) | unchanged |
+//! | `δ > δ_m`, `δ < δ_pl` | `C δ^{3/2}` (eq. 2, virgin elastic) | `δ_m = δ` |
+//! | `δ > δ_m`, `δ ≥ δ_pl` | `2π r P_pl δ` (eq. 3, virgin plastic) | `δ_m = δ`, `δ_k = δ − (2π r P_pl δ / C)^{2/3}` (eq. 5) |
+//!
+//! Our readings. Eq. (3) is printed as the constant `2π r P_pl δ_pl`; only the linear branch
+//! `2π r P_pl δ` agrees with eq. (5) and keeps `F_n` continuous at `δ_pl` and at `δ_m` (note A).
+//! Eq. (6) — the distance corrected by the previous plastic deformation — is the same shift by
+//! `δ_k` as eq. (4): it is applied once, here, never twice. A remembered pair reloads elastically
+//! along `C(δ − δ_k)^{3/2}` up to `δ_m`, then continues on the plastic branch.
+//!
+//! With `P_pl = ∞` the law is exactly eq. (2) and the state is left untouched.
+
+use super::ContactLaw;
+
+/// What a pair remembers of its normal history: `δ_m` and `δ_k` (m).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct NormalState {
+    /// Largest approach reached, `δ_m`.
+    pub max_approach: f64,
+    /// Residual plastic approach left when the force falls to zero, `δ_k` (eq. 5).
+    pub residual_approach: f64,
+}
+
+/// Which branch of the law produced the force.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Branch {
+    /// `δ ≤ δ_k`: no force.
+    Apart,
+    /// Below the largest approach: eq. (4).
+    Reloading,
+    /// Virgin loading below `δ_pl`: eq. (2).
+    Elastic,
+    /// Virgin loading at or beyond `δ_pl`: eq. (3).
+    Plastic,
+}
+
+/// The normal force on a pair and its updated memory.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NormalResponse {
+    /// `F_n` (N), never negative.
+    pub force: f64,
+    /// The pair's state after this approach.
+    pub state: NormalState,
+    /// The branch taken.
+    pub branch: Branch,
+}
+
+/// Residual approach `δ_k = δ_m − (2π r P_pl δ_m / C)^{2/3}` after plastic loading to `δ_m`
+/// (eq. 5). Only meaningful for `δ_m ≥ δ_pl`.
+pub fn residual_approach(law: &ContactLaw, max_approach: f64) -> f64 {
+    max_approach - (law.plastic_slope() * max_approach / law.hertz).powf(2.0 / 3.0)
+}
+
+/// Evaluates the normal law at approach `δ` for a pair with memory `state`.
+pub fn normal_force(law: &ContactLaw, approach: f64, state: NormalState) -> NormalResponse {
+    let hertz = |overlap: f64| law.hertz * overlap * overlap.sqrt();
+    if !law.is_plastic() {
+        let (force, branch) = if approach > 0.0 {
+            (hertz(approach), Branch::Elastic)
+        } else {
+            (0.0, Branch::Apart)
+        };
+        return NormalResponse {
+            force,
+            state,
+            branch,
+        };
+    }
+    if approach <= state.residual_approach {
+        return NormalResponse {
+            force: 0.0,
+            state,
+            branch: Branch::Apart,
+        };
+    }
+    if approach <= state.max_approach {
+        return NormalResponse {
+            force: hertz(approach - state.residual_approach),
+            state,
+            branch: Branch::Reloading,
+        };
+    }
+    if approach < law.yield_approach() {
+        return NormalResponse {
+            force: hertz(approach),
+            state: NormalState {
+                max_approach: approach,
+                residual_approach: 0.0,
+            },
+            branch: Branch::Elastic,
+        };
+    }
+    NormalResponse {
+        force: law.plastic_slope() * approach,
+        state: NormalState {
+            max_approach: approach,
+            residual_approach: residual_approach(law, approach),
+        },
+        branch: Branch::Plastic,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::tests::paper_law;
+
+    fn fresh() -> NormalState {
+        NormalState::default()
+    }
+
+    #[test]
+    fn continuous_at_yield_approach() {
+        let law = paper_law(1e9);
+        let yield_approach = law.yield_approach();
+        let below = normal_force(&law, yield_approach * (1.0 - 1e-12), fresh());
+        let at = normal_force(&law, yield_approach, fresh());
+        assert_eq!(below.branch, Branch::Elastic);
+        assert_eq!(at.branch, Branch::Plastic);
+        assert!((below.force / at.force - 1.0).abs() < 1e-11);
+        assert!((at.force / law.yield_force() - 1.0).abs() < 1e-12);
+        // At δ_pl the residual approach is zero: the flat only starts to form there.
+        assert!(at.state.residual_approach.abs() < 1e-12 * yield_approach);
+    }
+
+    #[test]
+    fn continuous_at_max_approach() {
+        let law = paper_law(1e9);
+        let max_approach = 3.0 * law.yield_approach();
+        let loaded = normal_force(&law, max_approach, fresh());
+        assert_eq!(loaded.branch, Branch::Plastic);
+        let unloading = normal_force(&law, max_approach * (1.0 - 1e-12), loaded.state);
+        assert_eq!(unloading.branch, Branch::Reloading);
+        assert!((unloading.force / loaded.force - 1.0).abs() < 1e-10);
+        let beyond = normal_force(&law, max_approach * (1.0 + 1e-12), loaded.state);
+        assert_eq!(beyond.branch, Branch::Plastic);
+        assert!((beyond.force / loaded.force - 1.0).abs() < 1e-10);
+    }
+
+    #[test]
+    fn unloading_reaches_zero_at_residual_approach() {
+        let law = paper_law(1e9);
+        let loaded = normal_force(&law, 5.0 * law.yield_approach(), fresh());
+        let residual = loaded.state.residual_approach;
+        assert!(residual > 0.0);
+        assert_eq!(normal_force(&law, residual, loaded.state).force, 0.0);
+        let just_above = normal_force(&law, residual * (1.0 + 1e-9), loaded.state);
+        assert!(just_above.force > 0.0 && just_above.force < 1e-6 * loaded.force);
+    }
+
+    #[test]
+    fn plastic_branch_is_softer_than_hertz() {
+        // MODEL §3: the plastic tangent 2π r P_pl is 2/3 of Hertz's tangent (3/2)Cδ^{1/2} at δ_pl.
+        let law = paper_law(2e9);
+        let hertz_tangent = 1.5 * law.hertz * law.yield_approach().sqrt();
+        assert!((law.plastic_slope() / hertz_tangent - 2.0 / 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn infinite_limit_is_plain_hertz_and_keeps_no_state() {
+        let law = paper_law(f64::INFINITY);
+        let approach = 1e-4;
+        let response = normal_force(&law, approach, fresh());
+        // x·√x and powf(1.5) may differ in the last bit.
+        assert!(
+            (response.force / (law.hertz * approach.powf(1.5)) - 1.0).abs() < 4.0 * f64::EPSILON
+        );
+        assert_eq!(response.state, fresh());
+    }
+}

@@ -1,0 +1,240 @@
+//! One pair of elements evaluated end to end: geometry (eq. 1), memory (eq. 6), normal law
+//! (eqs. 2–5), tangential law (eqs. 7–9), the force and torques on both elements and the step's
+//! dissipation. Both engines call [`evaluate`] on the same candidate pairs.
+//!
+//! Timing (MODEL §6): positions are those at the end of the step, velocities and spins the
+//! half-step ones of velocity Verlet. The normal force and the directions of the force use the
+//! end-of-step geometry; the tangential increment `−C_s·w_t·dt` uses the half-step velocities
+//! with the mid-step geometry (`x − v·dt/2`), which keeps the energy balance of a frictional
+//! scene second order in dt. At the initial evaluation (no step yet) the spring is not advanced.
+
+use nalgebra::Vector2;
+
+use super::energy::plastic_dissipation;
+use super::memory::{recall, SeparationPose};
+use super::normal::{normal_force, Branch, NormalState};
+use super::tangential::{slip_velocity, tangential_force};
+use super::ContactLaw;
+
+/// The state of one element as a pair evaluation sees it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Element {
+    /// Centre at the end of the step (m).
+    pub position: Vector2<f64>,
+    /// Half-step velocity (m/s).
+    pub velocity: Vector2<f64>,
+    /// Body angle at the end of the step (rad).
+    pub angle: f64,
+    /// Half-step angular velocity (rad/s).
+    pub spin: f64,
+}
+
+/// Everything a pair carries from step to step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairState {
+    /// `δ_m`, `δ_k` (eqs. 4–5); always fresh under the elastic law.
+    pub normal: NormalState,
+    /// Tangential spring `F_s` (N) along `t`; 0 when apart or frictionless.
+    pub shear_force: f64,
+    /// Whether the pair pressed on each other (`F_n > 0`) after the last evaluation.
+    pub touching: bool,
+    /// Orientation at the last separation of a pair that keeps a plastic flat.
+    pub separation: Option<SeparationPose>,
+}
+
+impl PairState {
+    /// True when nothing needs to be remembered: the pair can be forgotten.
+    pub fn is_blank(&self) -> bool {
+        !self.touching && self.shear_force == 0.0 && self.normal == NormalState::default()
+    }
+}
+
+/// What one evaluation produced.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairOutcome {
+    /// Force on i (N); j receives its opposite.
+    pub force_on_i: Vector2<f64>,
+    /// Torque on each of i and j (N·m): `−(r − δ)·F_s`.
+    pub torque: f64,
+    /// Approach δ from eq. (1) (m).
+    pub approach: f64,
+    /// `F_n` (N).
+    pub normal_force: f64,
+    /// Branch of the normal law.
+    pub branch: Branch,
+    /// Growth of the plastic dissipation `D(δ_m)` during this evaluation (J).
+    pub plastic_dissipation: f64,
+    /// Friction dissipation of this step (J).
+    pub friction_dissipation: f64,
+    /// Whether the tangential cap clipped.
+    pub sliding: bool,
+}
+
+/// A pair whose geometry has no direction: the centres coincide.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[error("centres coincide (distance {distance} m): the line of centres is undefined")]
+pub struct CentresCoincide {
+    /// The offending distance.
+    pub distance: f64,
+}
+
+/// Unit normal from j to i, distance and half-overlap approach δ = r − d/2 (eq. 1).
+fn line_of_centres(
+    law: &ContactLaw,
+    xi: Vector2<f64>,
+    xj: Vector2<f64>,
+) -> Result<(Vector2<f64>, f64), CentresCoincide> {
+    let offset = xi - xj;
+    let distance = offset.norm();
+    if distance.is_nan() || distance <= 0.0 || distance.is_infinite() {
+        return Err(CentresCoincide { distance });
+    }
+    Ok((offset / distance, law.radius - 0.5 * distance))
+}
+
+/// Evaluates the pair (i, j) over a step of length `dt` (`None` for the initial evaluation) and
+/// updates its state.
+pub fn evaluate(
+    law: &ContactLaw,
+    i: &Element,
+    j: &Element,
+    dt: Option<f64>,
+    state: &mut PairState,
+) -> Result<PairOutcome, CentresCoincide> {
+    let (normal, approach) = line_of_centres(law, i.position, j.position)?;
+    if !state.touching && approach > 0.0 {
+        if let Some(pose) = state.separation.take() {
+            let now = SeparationPose {
+                angle_i: i.angle,
+                angle_j: j.angle,
+                line_angle: normal.y.atan2(normal.x),
+            };
+            state.normal = recall(law, state.normal, pose, now);
+            if state.normal != NormalState::default() {
+                state.separation = Some(pose);
+            }
+        }
+    }
+
+    let response = normal_force(law, approach, state.normal);
+    let plastic = if response.branch == Branch::Plastic {
+        plastic_dissipation(law, response.state.max_approach)
+            - plastic_dissipation(law, state.normal.max_approach)
+    } else {
+        0.0
+    };
+    state.normal = response.state;
+
+    let mut friction_loss = 0.0;
+    let mut sliding = false;
+    if let Some(dt) = dt {
+        if law.has_friction() && (response.force > 0.0 || state.shear_force != 0.0) {
+            let (mid_normal, mid_approach) = line_of_centres(
+                law,
+                i.position - i.velocity * (0.5 * dt),
+                j.position - j.velocity * (0.5 * dt),
+            )?;
+            let mid_tangent = Vector2::new(-mid_normal.y, mid_normal.x);
+            let w = slip_velocity(
+                (i.velocity - j.velocity).dot(&mid_tangent),
+                law.radius - mid_approach,
+                i.spin + j.spin,
+            );
+            let tangential =
+                tangential_force(law, law.friction, state.shear_force, response.force, w, dt);
+            state.shear_force = tangential.force;
+            friction_loss = tangential.dissipation;
+            sliding = tangential.sliding;
+        }
+    }
+
+    let touching = response.force > 0.0;
+    if state.touching && !touching {
+        if law.memory && state.normal.residual_approach > 0.0 {
+            state.separation = Some(SeparationPose {
+                angle_i: i.angle,
+                angle_j: j.angle,
+                line_angle: normal.y.atan2(normal.x),
+            });
+        } else {
+            state.normal = NormalState::default();
+        }
+    }
+    state.touching = touching;
+
+    let tangent = Vector2::new(-normal.y, normal.x);
+    Ok(PairOutcome {
+        force_on_i: normal * response.force + tangent * state.shear_force,
+        torque: -(law.radius - approach) * state.shear_force,
+        approach,
+        normal_force: response.force,
+        branch: response.branch,
+        plastic_dissipation: plastic,
+        friction_dissipation: friction_loss,
+        sliding,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::tests::paper_law;
+
+    fn at(x: f64, vx: f64, spin: f64) -> Element {
+        Element {
+            position: Vector2::new(x, 0.0),
+            velocity: Vector2::new(vx, 0.0),
+            angle: 0.0,
+            spin,
+        }
+    }
+
+    #[test]
+    fn forces_are_equal_and_opposite_and_torques_equal() {
+        let law = paper_law(1e9);
+        let mut state = PairState::default();
+        let i = at(0.0099, -1.0, 3.0);
+        let j = at(-0.0099, 1.0, 5.0);
+        let out = evaluate(&law, &i, &j, Some(1e-7), &mut state).unwrap();
+        assert!(out.force_on_i.x > 0.0);
+        // Spins in the same sense slip the surfaces past each other: a tangential force appears.
+        assert!(out.force_on_i.y != 0.0);
+        assert_eq!(out.torque, -(law.radius - out.approach) * state.shear_force);
+        assert!(state.touching);
+    }
+
+    #[test]
+    fn coinciding_centres_are_refused() {
+        let law = paper_law(1e9);
+        let mut state = PairState::default();
+        let e = at(0.0, 0.0, 0.0);
+        assert!(evaluate(&law, &e, &e, None, &mut state).is_err());
+    }
+
+    #[test]
+    fn a_plastic_pair_remembers_its_flat_after_separation() {
+        let law = paper_law(1e9);
+        let mut state = PairState::default();
+        let deep = 2.0 * (law.radius - 3.0 * law.yield_approach());
+        evaluate(
+            &law,
+            &at(deep / 2.0, 0.0, 0.0),
+            &at(-deep / 2.0, 0.0, 0.0),
+            None,
+            &mut state,
+        )
+        .unwrap();
+        assert!(state.normal.residual_approach > 0.0);
+        let apart = 2.0 * law.radius;
+        evaluate(
+            &law,
+            &at(apart / 2.0, 0.0, 0.0),
+            &at(-apart / 2.0, 0.0, 0.0),
+            None,
+            &mut state,
+        )
+        .unwrap();
+        assert!(!state.touching && state.separation.is_some());
+        assert!(state.normal.residual_approach > 0.0);
+    }
+}

@@ -1,0 +1,108 @@
+//! Candidate pairs by a cell list: every pair of elements whose centres lie closer than
+//! `cutoff`, each listed once as (i, j) with i < j, sorted — the order in which forces are summed,
+//! so results do not depend on how the cells happened to be laid out.
+//!
+//! The grid covers the bounding box of the current positions with square cells of side at least
+//! `cutoff`, enlarged when needed so that there are at most about four cells per element: an
+//! element that flew far away costs a coarser grid, never unbounded memory.
+
+/// All pairs (i, j), i < j, with `|x_i − x_j| < cutoff`, sorted.
+pub fn close_pairs(x: &[f64], y: &[f64], cutoff: f64) -> Vec<(u32, u32)> {
+    let count = x.len();
+    let mut pairs = Vec::new();
+    if count < 2 {
+        return pairs;
+    }
+    let (min_x, max_x) = bounds(x);
+    let (min_y, max_y) = bounds(y);
+    let max_cells = 4.0 * count as f64 + 16.0;
+    let mut side = cutoff;
+    while ((max_x - min_x) / side + 1.0) * ((max_y - min_y) / side + 1.0) > max_cells {
+        side *= 2.0;
+    }
+    let columns = ((max_x - min_x) / side) as usize + 1;
+    let rows = ((max_y - min_y) / side) as usize + 1;
+    let cell_of = |k: usize| {
+        let column = ((x[k] - min_x) / side) as usize;
+        let row = ((y[k] - min_y) / side) as usize;
+        (column.min(columns - 1), row.min(rows - 1))
+    };
+
+    // Counting sort of the elements by cell: `members[start[c]..start[c + 1]]` lists cell c.
+    let mut start = vec![0usize; columns * rows + 1];
+    let cells: Vec<(usize, usize)> = (0..count).map(cell_of).collect();
+    for &(column, row) in &cells {
+        start[row * columns + column + 1] += 1;
+    }
+    for c in 0..columns * rows {
+        start[c + 1] += start[c];
+    }
+    let mut fill = start.clone();
+    let mut members = vec![0u32; count];
+    for (k, &(column, row)) in cells.iter().enumerate() {
+        let c = row * columns + column;
+        members[fill[c]] = k as u32;
+        fill[c] += 1;
+    }
+
+    let cutoff_squared = cutoff * cutoff;
+    for (i, &(column, row)) in cells.iter().enumerate() {
+        for near_row in row.saturating_sub(1)..(row + 2).min(rows) {
+            for near_column in column.saturating_sub(1)..(column + 2).min(columns) {
+                let c = near_row * columns + near_column;
+                for &j in &members[start[c]..start[c + 1]] {
+                    let j = j as usize;
+                    if j <= i {
+                        continue;
+                    }
+                    let (dx, dy) = (x[i] - x[j], y[i] - y[j]);
+                    if dx * dx + dy * dy < cutoff_squared {
+                        pairs.push((i as u32, j as u32));
+                    }
+                }
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs
+}
+
+fn bounds(values: &[f64]) -> (f64, f64) {
+    values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_exactly_the_brute_force_pairs() {
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let count = 700;
+        let x: Vec<f64> = (0..count).map(|_| next()).collect();
+        let mut y: Vec<f64> = (0..count).map(|_| 0.5 * next()).collect();
+        y[3] = 1e6; // one element far away
+        let cutoff = 0.03;
+        let mut brute = Vec::new();
+        for i in 0..count {
+            for j in i + 1..count {
+                let (dx, dy) = (x[i] - x[j], y[i] - y[j]);
+                if dx * dx + dy * dy < cutoff * cutoff {
+                    brute.push((i as u32, j as u32));
+                }
+            }
+        }
+        assert!(!brute.is_empty());
+        assert_eq!(close_pairs(&x, &y, cutoff), brute);
+    }
+}

@@ -1,0 +1,71 @@
+//! The engines that integrate a scene. Both call the same contact law on the same candidate
+//! pairs ([`crate::contact::pair::evaluate`]); they differ in how pairs are found, how walls are
+//! represented and how state is stored.
+//!
+//! * [`reference`]: hand-written, structure of arrays, cell list + Verlet list, velocity Verlet.
+
+pub mod cells;
+pub mod reference;
+
+use crate::harness::piston::Drive;
+
+/// Mass and moment of inertia shared by all elements.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertia {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Moment of inertia about z (kg·m²).
+    pub moment: f64,
+}
+
+/// The box: walls at `x = 0`, `x = width` and `y = 0`, and a piston on top.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Boundaries {
+    /// Box width `W` (m).
+    pub width: f64,
+    /// Initial height of the piston's lower face (m).
+    pub piston_y: f64,
+    /// Piston mass `M` (kg).
+    pub piston_mass: f64,
+    /// The piston's load, eq. (10).
+    pub drive: Drive,
+}
+
+/// The initial state of one element.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Placement {
+    /// Centre (m).
+    pub position: [f64; 2],
+    /// Velocity (m/s).
+    pub velocity: [f64; 2],
+    /// Angular velocity (rad/s).
+    pub spin: f64,
+}
+
+/// Why a run cannot continue.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum Fault {
+    /// A position or velocity became NaN or infinite.
+    #[error("element {element} has a non-finite state at t = {time:e} s")]
+    NotFinite {
+        /// Element index.
+        element: usize,
+        /// Simulated time (s).
+        time: f64,
+    },
+    /// Two elements (or an element and a wall) overlap past the safe limit.
+    #[error(
+        "{what} overlaps with approach δ/r = {approach_over_r:.4} at t = {time:e} s, past the safe \
+         limit {limit} (run.max_approach_over_r): the time step is too large or the medium too soft"
+    )]
+    Overlap {
+        /// What overlaps, e.g. "pair (3, 17)".
+        what: String,
+        /// δ/r reached.
+        approach_over_r: f64,
+        /// The limit.
+        limit: f64,
+        /// Simulated time (s).
+        time: f64,
+    },
+}

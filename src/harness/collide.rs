@@ -1,0 +1,345 @@
+//! `dem2d collide`: a binary collision of two identical elements through the contact law.
+//!
+//! Element i starts at `+r·n`, element j at `−r·n` (touching, `n = x̂`), with velocities
+//! `±(V/2)(−cos α, sin α)`: relative speed V at angle α to the line of centres, and both spinning
+//! at W. The pair is integrated by the reference engine until it separates (`F_n` back to 0).
+//! Each further collision (`--repeat`) sends the same pair in again along its line of centres at
+//! separation, touching at `d = 2(r − δ_k)`, with the same relative velocity in that frame and its
+//! memory (eq. 6) kept.
+//!
+//! Reported per collision: normal restitution `e = v_n,after / v_n,before` (relative normal
+//! velocity), tangential restitution `−w_t,after / w_t,before` of the contact-point slip velocity
+//! (eq. 9; absent when the impact has no slip), the largest approach δ, the residual approach
+//! δ_k, the contact time (the instant of separation interpolated linearly between steps), the
+//! largest `F_n`, the plastic and friction energy it dissipated and the relative energy error.
+
+use nalgebra::Vector2;
+use serde::Serialize;
+
+use crate::contact::normal::Branch;
+use crate::contact::tangential::slip_velocity;
+use crate::engine::reference::{Reference, Settings};
+use crate::engine::{Fault, Placement};
+use crate::scene::{InputError, Scene};
+
+/// `∫_0^1 dx/√(1 − x^{5/2}) = (2/5)·B(2/5, 1/2)`: the Hertz contact time is
+/// `t_c = 4·HERTZ_TIME_FACTOR·δ_m/V` for relative speed V.
+const HERTZ_TIME_FACTOR: f64 = 1.471_61;
+
+/// Steps per estimated contact time when `run.dt = "auto"`.
+const STEPS_PER_CONTACT: f64 = 2000.0;
+
+/// The impact to run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Impact {
+    /// Relative speed V (m/s).
+    pub speed: f64,
+    /// Angle of the relative velocity to the line of centres (degrees), in [0, 90).
+    pub angle_degrees: f64,
+    /// Initial angular velocity of both elements (rad/s).
+    pub spin: f64,
+}
+
+impl Impact {
+    /// Checks the ranges: speed > 0, angle in [0, 90), spin finite.
+    pub fn validate(&self) -> Result<(), InputError> {
+        if !(self.speed > 0.0 && self.speed.is_finite()) {
+            return Err(InputError::new(
+                "command line",
+                "--v0",
+                format!("must be a finite speed > 0 m/s, found {}", self.speed),
+            ));
+        }
+        if !(self.angle_degrees >= 0.0 && self.angle_degrees < 90.0) {
+            return Err(InputError::new(
+                "command line",
+                "--angle",
+                format!("must lie in [0, 90) degrees, found {}", self.angle_degrees),
+            ));
+        }
+        if !self.spin.is_finite() {
+            return Err(InputError::new(
+                "command line",
+                "--spin",
+                format!(
+                    "must be a finite angular velocity in rad/s, found {}",
+                    self.spin
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// What one collision did.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CollisionReport {
+    /// 1 for the first collision of the pair, 2 for the next, …
+    pub collision: usize,
+    /// Relative approach speed (m/s).
+    pub v0: f64,
+    /// Angle of approach (degrees).
+    pub angle: f64,
+    /// Normal restitution coefficient.
+    pub restitution: f64,
+    /// Tangential restitution of the contact-point slip; `null` without slip.
+    pub tangential_restitution: Option<f64>,
+    /// Largest approach δ (half overlap) in this collision (m).
+    pub max_approach: f64,
+    /// Residual approach δ_k after it (m).
+    pub residual_approach: f64,
+    /// Duration of contact (s).
+    pub contact_time: f64,
+    /// Largest normal force (N).
+    pub max_force: f64,
+    /// Whether the contact went past δ_pl.
+    pub yielded: bool,
+    /// Whether the collision began with a remembered flat (eq. 6).
+    pub memory_reused: bool,
+    /// Plastic dissipation (J).
+    pub plastic_energy: f64,
+    /// Friction dissipation (J).
+    pub friction_energy: f64,
+    /// (E_after − E_before)/E_before, E the ledger's total.
+    pub energy_error: f64,
+    /// Largest |E − E_before|/E_before during the collision.
+    pub max_energy_error: f64,
+    /// Angular velocities of both elements after separation (rad/s).
+    pub spin_after: [f64; 2],
+    /// Time step (s).
+    pub dt: f64,
+    /// Steps taken in contact.
+    pub steps: u64,
+}
+
+/// One sample of a collision's history, for tests and traces.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Time since the collision began (s).
+    pub time: f64,
+    /// Approach δ (m).
+    pub approach: f64,
+    /// `F_n` (N).
+    pub normal_force: f64,
+    /// `F_s` (N).
+    pub shear_force: f64,
+    /// Contact-point slip velocity at synchronised velocities (m/s).
+    pub slip_velocity: f64,
+    /// Relative velocity of the centres `(v_i − v_j)·n` (m/s).
+    pub normal_velocity: f64,
+    /// Relative velocity of the centres `(v_i − v_j)·t` (m/s).
+    pub tangential_velocity: f64,
+    /// `ω_i + ω_j` (rad/s).
+    pub spin_sum: f64,
+    /// `∫F_n dt` since the collision began (N·s), by the trapezoidal rule.
+    pub normal_impulse: f64,
+}
+
+/// Why a collision could not be completed.
+#[derive(Debug, thiserror::Error)]
+pub enum CollideError {
+    /// The engine stopped.
+    #[error(transparent)]
+    Fault(#[from] Fault),
+    /// The pair was still in contact after the step budget.
+    #[error("the pair did not separate within {steps} steps (dt = {dt:e} s)")]
+    NoSeparation {
+        /// The budget.
+        steps: u64,
+        /// The step.
+        dt: f64,
+    },
+}
+
+/// Elastic Hertz contact time (s) of two elements of mass `mass` meeting at normal speed
+/// `normal_speed` under `F_n = Cδ^{3/2}`: `m δ̈ = −Cδ^{3/2}`, `δ_m = (5 m V²/(16 C))^{2/5}`.
+pub fn elastic_contact_time(hertz: f64, mass: f64, normal_speed: f64) -> f64 {
+    let max_approach = (5.0 * mass * normal_speed * normal_speed / (16.0 * hertz)).powf(0.4);
+    4.0 * HERTZ_TIME_FACTOR * max_approach / normal_speed
+}
+
+/// A pair of elements colliding, again and again.
+pub struct Collider {
+    engine: Reference,
+    impact: Impact,
+    radius: f64,
+    dt: f64,
+    count: usize,
+}
+
+impl Collider {
+    /// Sets up the pair of `scene`'s elements for `impact`.
+    pub fn new(scene: &Scene, impact: Impact) -> Result<Self, CollideError> {
+        let law = scene.contact_law();
+        let inertia = scene.inertia();
+        let normal_speed = impact.speed * impact.angle_degrees.to_radians().cos();
+        let dt = scene
+            .run
+            .dt
+            .or(elastic_contact_time(law.hertz, inertia.mass, normal_speed) / STEPS_PER_CONTACT);
+        let settings = Settings {
+            dt,
+            skin: 0.2 * law.radius,
+            max_approach_over_r: scene.run.max_approach_over_r,
+        };
+        let placements = launch(law.radius, 0.0, Vector2::x(), &impact);
+        let engine = Reference::new(law, inertia, settings, &placements, None)?;
+        Ok(Collider {
+            engine,
+            impact,
+            radius: law.radius,
+            dt,
+            count: 0,
+        })
+    }
+
+    /// The time step in use (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Changes the impact of the next collisions (the time step stays).
+    pub fn set_impact(&mut self, impact: Impact) {
+        self.impact = impact;
+    }
+
+    /// Runs the next collision; with `trace`, records every step.
+    pub fn collide(
+        &mut self,
+        mut trace: Option<&mut Vec<Sample>>,
+    ) -> Result<CollisionReport, CollideError> {
+        let remembered = self
+            .engine
+            .pair_state(0, 1)
+            .map_or(0.0, |s| s.normal.residual_approach);
+        if self.count > 0 {
+            let placements = launch(self.radius, remembered, self.normal(), &self.impact);
+            self.engine.relaunch(&placements)?;
+        }
+        self.count += 1;
+        let start = self.engine.ledger();
+        let normal_before = self.normal();
+        let normal_speed_before = -self.relative_velocity().dot(&normal_before);
+        let slip_before = self.slip(remembered);
+        let (start_steps, start_time) = (self.engine.steps(), self.engine.time());
+        let budget = 1000 * STEPS_PER_CONTACT as u64;
+
+        let mut max_approach = 0.0f64;
+        let mut max_force = 0.0f64;
+        let mut yielded = false;
+        let mut impulse = 0.0;
+        let mut previous = (0.0, remembered);
+        let mut touched = false;
+        let mut max_energy_error = 0.0f64;
+        let contact_time = loop {
+            if self.engine.steps() - start_steps >= budget {
+                return Err(CollideError::NoSeparation {
+                    steps: budget,
+                    dt: self.dt,
+                });
+            }
+            self.engine.step()?;
+            let pair = *self.engine.pairs().first().expect("the pair stays listed");
+            max_approach = max_approach.max(pair.approach);
+            max_force = max_force.max(pair.normal_force);
+            yielded |= pair.branch == Branch::Plastic;
+            let energy = self.engine.ledger().total();
+            max_energy_error = max_energy_error.max((energy / start.total() - 1.0).abs());
+            impulse += 0.5 * (previous.0 + pair.normal_force) * self.dt;
+            let time = self.engine.time() - start_time;
+            if let Some(samples) = trace.as_deref_mut() {
+                let normal = self.normal();
+                let relative = self.relative_velocity();
+                samples.push(Sample {
+                    normal_velocity: relative.dot(&normal),
+                    tangential_velocity: relative.dot(&Vector2::new(-normal.y, normal.x)),
+                    spin_sum: self.engine.spin(0) + self.engine.spin(1),
+                    time,
+                    approach: pair.approach,
+                    normal_force: pair.normal_force,
+                    shear_force: pair.state.shear_force,
+                    slip_velocity: self.slip(pair.approach),
+                    normal_impulse: impulse,
+                });
+            }
+            touched |= pair.state.touching;
+            if touched && !pair.state.touching {
+                // Interpolate the instant at which δ crossed δ_k.
+                let residual = pair.state.normal.residual_approach;
+                let (before, after) = (previous.1 - residual, pair.approach - residual);
+                break time - self.dt * after / (after - before);
+            }
+            previous = (pair.normal_force, pair.approach);
+        };
+
+        let end = self.engine.ledger();
+        let residual = self
+            .engine
+            .pair_state(0, 1)
+            .map_or(0.0, |s| s.normal.residual_approach);
+        let slip_after = self.slip(residual);
+        Ok(CollisionReport {
+            collision: self.count,
+            v0: self.impact.speed,
+            angle: self.impact.angle_degrees,
+            restitution: self.relative_velocity().dot(&self.normal()) / normal_speed_before,
+            tangential_restitution: (slip_before != 0.0).then(|| -slip_after / slip_before),
+            max_approach,
+            residual_approach: residual,
+            contact_time,
+            max_force,
+            yielded,
+            memory_reused: remembered > 0.0,
+            plastic_energy: end.plastic - start.plastic,
+            friction_energy: end.friction - start.friction,
+            energy_error: (end.total() - start.total()) / start.total(),
+            max_energy_error,
+            spin_after: [self.engine.spin(0), self.engine.spin(1)],
+            dt: self.dt,
+            steps: self.engine.steps() - start_steps,
+        })
+    }
+
+    fn normal(&self) -> Vector2<f64> {
+        let [xi, yi] = self.engine.position(0);
+        let [xj, yj] = self.engine.position(1);
+        Vector2::new(xi - xj, yi - yj).normalize()
+    }
+
+    fn relative_velocity(&self) -> Vector2<f64> {
+        let [ui, vi] = self.engine.velocity(0);
+        let [uj, vj] = self.engine.velocity(1);
+        Vector2::new(ui - uj, vi - vj)
+    }
+
+    /// Slip velocity (eq. 9) at the current synchronised state, for approach `approach`.
+    fn slip(&self, approach: f64) -> f64 {
+        let normal = self.normal();
+        let tangent = Vector2::new(-normal.y, normal.x);
+        slip_velocity(
+            self.relative_velocity().dot(&tangent),
+            self.radius - approach,
+            self.engine.spin(0) + self.engine.spin(1),
+        )
+    }
+}
+
+/// Placements of the pair touching at `d = 2(r − δ_k)` along `normal`, approaching per `impact`.
+fn launch(radius: f64, residual: f64, normal: Vector2<f64>, impact: &Impact) -> [Placement; 2] {
+    let tangent = Vector2::new(-normal.y, normal.x);
+    let alpha = impact.angle_degrees.to_radians();
+    let velocity = (-normal * alpha.cos() + tangent * alpha.sin()) * (0.5 * impact.speed);
+    let offset = normal * (radius - residual);
+    [
+        Placement {
+            position: [offset.x, offset.y],
+            velocity: [velocity.x, velocity.y],
+            spin: impact.spin,
+        },
+        Placement {
+            position: [-offset.x, -offset.y],
+            velocity: [-velocity.x, -velocity.y],
+            spin: impact.spin,
+        },
+    ]
+}

@@ -1,0 +1,474 @@
+//! Scenes: the experiment files `experiments/NAME.toml` (DESIGN §5), their defaults, `--set`
+//! overrides and validation.
+//!
+//! Every default is the paper's value where the paper gives one; where it is silent the choice
+//! is documented on the field. A scene is read into a TOML table, the `--set KEY=VALUE` overrides
+//! are applied to that table, and the result is deserialized with unknown keys refused, then
+//! validated: an error names the file, the key and the allowed range.
+
+mod overrides;
+mod validate;
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+pub use overrides::apply_override;
+
+use crate::contact::{ContactLaw, HertzConstant};
+use crate::engine::Inertia;
+
+/// A bad input: which file (or command line), which key, what is allowed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{origin}: {message}")]
+pub struct InputError {
+    /// The file or the command-line flag the input came from.
+    pub origin: String,
+    /// The key (or line) and the allowed range, on one line.
+    pub message: String,
+}
+
+impl InputError {
+    /// An error of `source` about `key`.
+    pub fn new(source: impl Into<String>, key: &str, message: impl std::fmt::Display) -> Self {
+        InputError {
+            origin: source.into(),
+            message: format!("{key}: {message}"),
+        }
+    }
+}
+
+/// A scene: everything a run needs, all defaults resolved.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// File format version; must be 1.
+    pub version: u32,
+    /// One line saying what the scene is for.
+    #[serde(default)]
+    pub description: String,
+    /// The elements.
+    #[serde(default)]
+    pub material: Material,
+    /// The contact law.
+    #[serde(default)]
+    pub contact: Contact,
+    /// The box walls.
+    #[serde(default)]
+    pub walls: Walls,
+    /// The piston and its load.
+    #[serde(default)]
+    pub piston: Piston,
+    /// How the elements are placed.
+    #[serde(default)]
+    pub packing: Packing,
+    /// Integration and stopping.
+    #[serde(default)]
+    pub run: Run,
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        Scene {
+            version: 1,
+            description: String::new(),
+            material: Material::default(),
+            contact: Contact::default(),
+            walls: Walls::default(),
+            piston: Piston::default(),
+            packing: Packing::default(),
+            run: Run::default(),
+        }
+    }
+}
+
+/// Shape of an element (MODEL §1, note D).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Shape {
+    /// `m = 4/3·π r³ ρ`, `I = 2/5·m r²` (default: the Hertz law and ρ in kg/m³ are 3D).
+    Sphere,
+    /// `m = π r² ρ·thickness`, `I = m r²/2`.
+    Disc,
+}
+
+/// `[material]`: the elements (paper's constants).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Material {
+    /// Young's modulus E (Pa): 2.0e10 as printed; 2.0e11 is steel, which ρ and ν point to.
+    pub youngs_modulus: f64,
+    /// Poisson ratio ν, in (−1, 0.5).
+    pub poisson_ratio: f64,
+    /// Density ρ (kg/m³).
+    pub density: f64,
+    /// Radius r (m).
+    pub radius: f64,
+    /// Sphere (default) or disc.
+    pub shape: Shape,
+    /// Disc thickness (m), for `shape = "disc"` only; `"auto"` is one diameter.
+    pub thickness: Setting,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material {
+            youngs_modulus: 2.0e10,
+            poisson_ratio: 0.29,
+            density: 7.8e3,
+            radius: 0.01,
+            shape: Shape::Sphere,
+            thickness: Setting::Auto,
+        }
+    }
+}
+
+/// `[contact]`: the law between elements (paper's constants).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Contact {
+    /// Plasticity limit P_pl (Pa); `inf` (or `"inf"`) is the elastic law.
+    #[serde(deserialize_with = "plastic_limit")]
+    pub p_pl: f64,
+    /// `"paper"` (C as printed, on the half overlap) or `"textbook"` (2√2·C).
+    pub hertz_constant: HertzConstant,
+    /// Tangential stiffness C_s (N/m).
+    pub shear_stiffness: f64,
+    /// Friction coefficient C_k between elements; 0 is frictionless (no tangential springs).
+    pub friction: f64,
+    /// Whether pairs remember their plastic flat across separation (eq. 6).
+    pub memory: bool,
+}
+
+impl Default for Contact {
+    fn default() -> Self {
+        Contact {
+            p_pl: f64::INFINITY,
+            hertz_constant: HertzConstant::Paper,
+            shear_stiffness: 2.7e6,
+            friction: 0.1,
+            memory: true,
+        }
+    }
+}
+
+/// `[walls]`: the box.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Walls {
+    /// Friction coefficient of walls and piston; 0 (default): frictionless elastic walls.
+    pub friction: f64,
+}
+
+/// `[piston]`: the load of eq. (10).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Piston {
+    /// Amplitude f_0 (N).
+    pub f0: f64,
+    /// Load duration t_max (s).
+    pub t_max: f64,
+    /// Piston mass M (kg); the paper does not give it. `"auto"`: one row of elements across
+    /// the box, `floor(W/2r)·m`.
+    pub mass: Setting,
+}
+
+impl Default for Piston {
+    fn default() -> Self {
+        Piston {
+            f0: 2.0e5,
+            t_max: 2.2e-3,
+            mass: Setting::Auto,
+        }
+    }
+}
+
+/// How the initial positions are made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PackingKind {
+    /// Random dense packing by rolling deposition (Visscher–Bolsterli), fraction near 0.8.
+    Deposition,
+    /// Random loose packing at `packing.fraction`.
+    Loose,
+    /// Hexagonal lattice with random jitter `packing.jitter`·r.
+    Lattice,
+    /// Centres read from the CSV `packing.file` (header with at least `x` and `y`).
+    File,
+}
+
+/// `[packing]`: the initial positions.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Packing {
+    /// Generator.
+    pub kind: PackingKind,
+    /// Number of elements (the paper: 10 500).
+    pub count: usize,
+    /// Box width W (m); the paper does not give it. 2 m holds 10 500 elements of r = 0.01 m at a
+    /// packing fraction near 0.8 in a square-ish box about 2 m tall.
+    pub width: f64,
+    /// Seed of the generator's PRNG (PCG64).
+    pub seed: u64,
+    /// Area fraction of the loose packing, in (0, 0.7].
+    pub fraction: f64,
+    /// Jitter of the lattice, as a fraction of r, in [0, 0.5).
+    pub jitter: f64,
+    /// Packing file, relative to the scene file, for `kind = "file"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub file: Option<PathBuf>,
+}
+
+impl Default for Packing {
+    fn default() -> Self {
+        Packing {
+            kind: PackingKind::Deposition,
+            count: 10_500,
+            width: 2.0,
+            seed: 1,
+            fraction: 0.6,
+            jitter: 0.1,
+            file: None,
+        }
+    }
+}
+
+/// Which engine integrates the scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum EngineKind {
+    /// The hand-written reference engine (cell list + velocity Verlet).
+    Reference,
+}
+
+/// `[run]`: integration and stopping.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Run {
+    /// The engine.
+    pub engine: EngineKind,
+    /// Time step (s); `"auto"`: a fraction of the shortest contact time of the scene.
+    pub dt: Setting,
+    /// End time (s); the paper's load lasts 2.2 ms, 3 ms shows the unloading.
+    pub t_end: f64,
+    /// Stop when some δ/r exceeds this (centres nearly crossing beyond it), in (0, 1).
+    pub max_approach_over_r: f64,
+}
+
+impl Default for Run {
+    fn default() -> Self {
+        Run {
+            engine: EngineKind::Reference,
+            dt: Setting::Auto,
+            t_end: 3.0e-3,
+            max_approach_over_r: 0.5,
+        }
+    }
+}
+
+/// A number or `"auto"`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Setting {
+    /// Chosen by the program; the resolved value is written into the run's `scene.toml`.
+    Auto,
+    /// Given.
+    Value(f64),
+}
+
+impl Setting {
+    /// The given value, or `auto` when not given.
+    pub fn or(self, auto: f64) -> f64 {
+        match self {
+            Setting::Auto => auto,
+            Setting::Value(v) => v,
+        }
+    }
+}
+
+impl Serialize for Setting {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Setting::Auto => serializer.serialize_str("auto"),
+            Setting::Value(v) => serializer.serialize_f64(*v),
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum SettingText {
+    Number(f64),
+    Word(String),
+}
+
+impl<'de> Deserialize<'de> for Setting {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        match SettingText::deserialize(deserializer)? {
+            SettingText::Number(v) => Ok(Setting::Value(v)),
+            SettingText::Word(w) if w == "auto" => Ok(Setting::Auto),
+            SettingText::Word(w) => Err(serde::de::Error::custom(format!(
+                "expected a number or \"auto\", found \"{w}\""
+            ))),
+        }
+    }
+}
+
+/// `p_pl`: a number, TOML's `inf`, or the string `"inf"`.
+fn plastic_limit<'de, D: Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
+    match SettingText::deserialize(deserializer)? {
+        SettingText::Number(v) => Ok(v),
+        SettingText::Word(w) if w == "inf" || w == "infinity" => Ok(f64::INFINITY),
+        SettingText::Word(w) => Err(serde::de::Error::custom(format!(
+            "expected a pressure in Pa or \"inf\", found \"{w}\""
+        ))),
+    }
+}
+
+impl Scene {
+    /// Reads a scene from TOML text, applies the overrides and validates it. `source` names the
+    /// text in errors.
+    pub fn from_toml(text: &str, source: &str, overrides: &[String]) -> Result<Self, InputError> {
+        let mut table: toml::Table = toml::from_str(text)
+            .map_err(|e| InputError::new(source, "syntax", one_line(&e.to_string())))?;
+        Self::from_table(&mut table, source, overrides)
+    }
+
+    /// The default scene (the paper's printed constants) with the overrides applied.
+    pub fn with_overrides(overrides: &[String]) -> Result<Self, InputError> {
+        let mut table = toml::Table::try_from(Scene::default())
+            .expect("the default scene serializes to a table");
+        Self::from_table(&mut table, "--set", overrides)
+    }
+
+    fn from_table(
+        table: &mut toml::Table,
+        source: &str,
+        overrides: &[String],
+    ) -> Result<Self, InputError> {
+        for setting in overrides {
+            apply_override(table, setting)?;
+        }
+        let scene: Scene = table
+            .clone()
+            .try_into()
+            .map_err(|e: toml::de::Error| InputError {
+                origin: source.to_string(),
+                message: one_line(&e.to_string()),
+            })?;
+        validate::check(&scene).map_err(|(key, range)| InputError::new(source, key, range))?;
+        Ok(scene)
+    }
+
+    /// Loads a named experiment (`experiments/NAME.toml`) or a path to a TOML file.
+    pub fn load(name_or_path: &str, overrides: &[String]) -> Result<(Self, PathBuf), InputError> {
+        let path = resolve(name_or_path);
+        let text = std::fs::read_to_string(&path).map_err(|e| InputError {
+            origin: path.display().to_string(),
+            message: format!("cannot read the scene: {e}"),
+        })?;
+        let scene = Self::from_toml(&text, &path.display().to_string(), overrides)?;
+        Ok((scene, path))
+    }
+
+    /// The contact law this scene's constants define.
+    pub fn contact_law(&self) -> ContactLaw {
+        let m = &self.material;
+        ContactLaw {
+            radius: m.radius,
+            hertz: self
+                .contact
+                .hertz_constant
+                .value(m.youngs_modulus, m.poisson_ratio, m.radius),
+            plastic_limit: self.contact.p_pl,
+            shear_stiffness: self.contact.shear_stiffness,
+            friction: self.contact.friction,
+            wall_friction: self.walls.friction,
+            memory: self.contact.memory,
+        }
+    }
+
+    /// Mass and moment of inertia of one element (MODEL §1).
+    pub fn inertia(&self) -> Inertia {
+        let m = &self.material;
+        let r = m.radius;
+        match m.shape {
+            Shape::Sphere => {
+                let mass = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * m.density;
+                Inertia {
+                    mass,
+                    moment: 0.4 * mass * r * r,
+                }
+            }
+            Shape::Disc => {
+                let mass = std::f64::consts::PI * r * r * m.density * m.thickness.or(2.0 * r);
+                Inertia {
+                    mass,
+                    moment: 0.5 * mass * r * r,
+                }
+            }
+        }
+    }
+
+    /// The scene as TOML.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a scene serializes to TOML")
+    }
+}
+
+/// `NAME` → `experiments/NAME.toml` unless it is a path to a file.
+fn resolve(name_or_path: &str) -> PathBuf {
+    let path = Path::new(name_or_path);
+    if path.extension().is_some_and(|e| e == "toml") || path.components().count() > 1 {
+        path.to_path_buf()
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("experiments")
+            .join(format!("{name_or_path}.toml"))
+    }
+}
+
+/// A multi-line parser message folded onto one line.
+fn one_line(message: &str) -> String {
+    message
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('|') && !l.chars().all(|c| c == '^'))
+        .collect::<Vec<_>>()
+        .join(" ")
+        .replace("unknown field", "unknown key")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_round_trip_through_toml() {
+        let scene = Scene::default();
+        let again = Scene::from_toml(&scene.to_toml(), "test", &[]).unwrap();
+        assert_eq!(scene, again);
+        assert!(scene.to_toml().contains("p_pl = inf"));
+    }
+
+    #[test]
+    fn paper_mass_matches_model_scale() {
+        // MODEL §8: m ≈ 0.0327 kg.
+        let m = Scene::default().inertia().mass;
+        assert!((m / 0.0327 - 1.0).abs() < 1e-3, "{m}");
+    }
+
+    #[test]
+    fn unknown_key_is_named() {
+        let err = Scene::with_overrides(&["contact.frction=0.2".into()]).unwrap_err();
+        assert!(err.message.contains("frction"), "{err}");
+        assert!(err.message.contains("contact"), "{err}");
+    }
+
+    #[test]
+    fn inf_is_accepted_as_word_and_number() {
+        for text in ["inf", "\"inf\""] {
+            let scene = Scene::with_overrides(&[format!("contact.p_pl={text}")]).unwrap();
+            assert_eq!(scene.contact.p_pl, f64::INFINITY);
+        }
+    }
+}

@@ -1,0 +1,152 @@
+//! Ranges of every scene key. A violation is reported as (key, allowed range and value found).
+
+use super::{PackingKind, Scene, Setting};
+
+type Check = Result<(), (&'static str, String)>;
+
+fn positive(key: &'static str, value: f64) -> Check {
+    if value > 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err((key, format!("must be a finite number > 0, found {value}")))
+    }
+}
+
+fn non_negative(key: &'static str, value: f64) -> Check {
+    if value >= 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err((key, format!("must be a finite number ≥ 0, found {value}")))
+    }
+}
+
+fn positive_or_auto(key: &'static str, value: Setting) -> Check {
+    match value {
+        Setting::Auto => Ok(()),
+        Setting::Value(v) => positive(key, v).map_err(|_| {
+            (
+                key,
+                format!("must be \"auto\" or a finite number > 0, found {v}"),
+            )
+        }),
+    }
+}
+
+fn open_interval(key: &'static str, value: f64, low: f64, high: f64) -> Check {
+    if value > low && value < high {
+        Ok(())
+    } else {
+        Err((key, format!("must lie in ({low}, {high}), found {value}")))
+    }
+}
+
+/// Checks every key of the scene against its allowed range.
+pub fn check(scene: &Scene) -> Check {
+    if scene.version != 1 {
+        return Err(("version", format!("must be 1, found {}", scene.version)));
+    }
+    let m = &scene.material;
+    positive("material.youngs_modulus", m.youngs_modulus)?;
+    open_interval("material.poisson_ratio", m.poisson_ratio, -1.0, 0.5)?;
+    positive("material.density", m.density)?;
+    positive("material.radius", m.radius)?;
+    positive_or_auto("material.thickness", m.thickness)?;
+
+    let c = &scene.contact;
+    if c.p_pl.is_nan() || c.p_pl <= 0.0 {
+        return Err((
+            "contact.p_pl",
+            format!("must be > 0 Pa or inf (elastic), found {}", c.p_pl),
+        ));
+    }
+    positive("contact.shear_stiffness", c.shear_stiffness)?;
+    non_negative("contact.friction", c.friction)?;
+    non_negative("walls.friction", scene.walls.friction)?;
+
+    let p = &scene.piston;
+    non_negative("piston.f0", p.f0)?;
+    positive("piston.t_max", p.t_max)?;
+    positive_or_auto("piston.mass", p.mass)?;
+
+    let k = &scene.packing;
+    if k.count == 0 {
+        return Err(("packing.count", "must be at least 1, found 0".into()));
+    }
+    positive("packing.width", k.width)?;
+    if k.width < 2.0 * m.radius {
+        return Err((
+            "packing.width",
+            format!(
+                "must be at least one diameter 2r = {} m, found {}",
+                2.0 * m.radius,
+                k.width
+            ),
+        ));
+    }
+    if !(k.fraction > 0.0 && k.fraction <= 0.7) {
+        return Err((
+            "packing.fraction",
+            format!("must lie in (0, 0.7], found {}", k.fraction),
+        ));
+    }
+    if !(k.jitter >= 0.0 && k.jitter < 0.5) {
+        return Err((
+            "packing.jitter",
+            format!("must lie in [0, 0.5), found {}", k.jitter),
+        ));
+    }
+    match (k.kind, &k.file) {
+        (PackingKind::File, None) => {
+            return Err(("packing.file", "is required with kind = \"file\"".into()))
+        }
+        (kind, Some(_)) if kind != PackingKind::File => {
+            return Err((
+                "packing.file",
+                "is only allowed with kind = \"file\"".into(),
+            ))
+        }
+        _ => {}
+    }
+
+    let r = &scene.run;
+    positive_or_auto("run.dt", r.dt)?;
+    positive("run.t_end", r.t_end)?;
+    open_interval("run.max_approach_over_r", r.max_approach_over_r, 0.0, 1.0)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scene::Scene;
+
+    fn error_of(setting: &str) -> String {
+        Scene::with_overrides(&[setting.to_string()])
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn each_range_names_its_key() {
+        for (setting, key) in [
+            ("material.youngs_modulus=0", "material.youngs_modulus"),
+            ("material.poisson_ratio=0.5", "material.poisson_ratio"),
+            ("material.density=-1", "material.density"),
+            ("material.radius=nan", "material.radius"),
+            ("contact.p_pl=0", "contact.p_pl"),
+            ("contact.p_pl=nan", "contact.p_pl"),
+            ("contact.friction=-0.1", "contact.friction"),
+            ("run.dt=0", "run.dt"),
+            ("run.max_approach_over_r=1", "run.max_approach_over_r"),
+            ("packing.kind=file", "packing.file"),
+        ] {
+            let message = error_of(setting);
+            assert!(message.contains(key), "{setting}: {message}");
+        }
+    }
+
+    #[test]
+    fn wrong_type_names_the_key() {
+        let message = error_of("material.radius=abc");
+        assert!(message.contains("material.radius"), "{message}");
+    }
+}

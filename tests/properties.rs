@@ -1,0 +1,133 @@
+//! Property tests of the contact law over its whole input range (proptest).
+
+use dem2d::contact::energy::plastic_dissipation;
+use dem2d::contact::normal::{normal_force, residual_approach, NormalState};
+use dem2d::contact::pair::{evaluate, Element, PairState};
+use dem2d::contact::tangential::tangential_force;
+use dem2d::contact::{ContactLaw, HertzConstant};
+use nalgebra::Vector2;
+use proptest::prelude::*;
+
+/// Laws from soft to stiff, tiny to huge P_pl, and the elastic limit.
+fn law() -> impl Strategy<Value = ContactLaw> {
+    (
+        1e6f64..1e13,
+        -0.99f64..0.49,
+        1e-4f64..1.0,
+        prop_oneof![
+            Just(f64::INFINITY),
+            (6.0f64..12.0).prop_map(|e| 10f64.powf(e))
+        ],
+        1e3f64..1e9,
+        0.0f64..1.0,
+        any::<bool>(),
+        any::<bool>(),
+    )
+        .prop_map(
+            |(e, nu, radius, p_pl, shear, friction, textbook, memory)| ContactLaw {
+                radius,
+                hertz: if textbook {
+                    HertzConstant::Textbook
+                } else {
+                    HertzConstant::Paper
+                }
+                .value(e, nu, radius),
+                plastic_limit: p_pl,
+                shear_stiffness: shear,
+                friction,
+                wall_friction: 0.0,
+                memory,
+            },
+        )
+}
+
+/// A state the law can reach: loaded once to δ_m (a fraction of r).
+fn reached_state(law: &ContactLaw, max_fraction: f64) -> NormalState {
+    let max_approach = max_fraction * law.radius;
+    normal_force(law, max_approach, NormalState::default()).state
+}
+
+proptest! {
+    #[test]
+    fn normal_force_is_finite_and_never_negative(
+        law in law(),
+        max_fraction in 0.0f64..0.5,
+        fraction in -1.0f64..0.6,
+    ) {
+        let state = reached_state(&law, max_fraction);
+        let response = normal_force(&law, fraction * law.radius, state);
+        prop_assert!(response.force >= 0.0 && response.force.is_finite());
+        prop_assert!(response.state.residual_approach >= 0.0);
+        prop_assert!(response.state.residual_approach <= response.state.max_approach.max(0.0));
+    }
+
+    #[test]
+    fn plastic_dissipation_is_non_negative_and_grows_with_max_approach(
+        law in law(),
+        a in 0.0f64..0.5,
+        b in 0.0f64..0.5,
+    ) {
+        let (low, high) = (a.min(b) * law.radius, a.max(b) * law.radius);
+        let (d_low, d_high) = (plastic_dissipation(&law, low), plastic_dissipation(&law, high));
+        prop_assert!(d_low >= 0.0 && d_low.is_finite());
+        prop_assert!(d_high >= d_low);
+        if law.is_plastic() && high > law.yield_approach() {
+            prop_assert!(residual_approach(&law, high) >= 0.0);
+        }
+    }
+
+    #[test]
+    fn friction_dissipates_unless_the_force_reverses_within_a_step(
+        law in law(),
+        previous_fraction in -1.0f64..1.0,
+        normal in 0.0f64..1e6,
+        slip in -100.0f64..100.0,
+        dt in 1e-9f64..1e-4,
+    ) {
+        // A spring at most at its previous cap (here the current one) under any slip.
+        let previous = previous_fraction * law.friction * normal;
+        let response = tangential_force(&law, law.friction, previous, normal, slip, dt);
+        prop_assert!(response.force.abs() <= law.friction * normal);
+        prop_assert!(response.dissipation.is_finite());
+        if response.force * previous >= 0.0 {
+            let scale = (previous * previous + response.force * response.force)
+                / law.shear_stiffness;
+            prop_assert!(response.dissipation >= -1e-12 * scale, "{response:?}");
+        }
+    }
+
+    #[test]
+    fn pair_evaluation_never_produces_nan(
+        law in law(),
+        separation in 0.01f64..2.5,
+        direction in 0.0f64..std::f64::consts::TAU,
+        velocity in prop::array::uniform4(-100.0f64..100.0),
+        spins in prop::array::uniform2(-1e3f64..1e3),
+        dt in prop_oneof![Just(None), (1e-9f64..1e-5).prop_map(Some)],
+        previously_loaded in 0.0f64..0.4,
+    ) {
+        let offset = Vector2::new(direction.cos(), direction.sin()) * separation * law.radius;
+        let i = Element {
+            position: offset,
+            velocity: Vector2::new(velocity[0], velocity[1]),
+            angle: 0.3,
+            spin: spins[0],
+        };
+        let j = Element {
+            position: Vector2::zeros(),
+            velocity: Vector2::new(velocity[2], velocity[3]),
+            angle: -0.2,
+            spin: spins[1],
+        };
+        let mut state = PairState {
+            normal: reached_state(&law, previously_loaded),
+            ..PairState::default()
+        };
+        if let Ok(out) = evaluate(&law, &i, &j, dt, &mut state) {
+            prop_assert!(out.force_on_i.x.is_finite() && out.force_on_i.y.is_finite());
+            prop_assert!(out.torque.is_finite() && out.normal_force >= 0.0);
+            prop_assert!(out.plastic_dissipation >= 0.0 && out.friction_dissipation.is_finite());
+            prop_assert!(state.shear_force.is_finite());
+        }
+    }
+}
