@@ -2,10 +2,14 @@
 
 use std::process::ExitCode;
 
+use std::path::PathBuf;
+
 use clap::{Parser, Subcommand};
 
+use dem2d::engine::EngineKind;
 use dem2d::harness::collide::{CollideError, Collider, Impact};
-use dem2d::scene::{InputError, Scene};
+use dem2d::harness::run::{prepare, run, RunError};
+use dem2d::scene::{experiments, InputError, Scene};
 
 /// Exit code of bad input.
 const BAD_INPUT: u8 = 2;
@@ -25,6 +29,25 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The named experiments (experiments/NAME.toml), one line each.
+    List,
+    /// The piston experiment on a scene: writes scene.toml, timeseries.csv and summary.json.
+    Run {
+        /// A named experiment (see `dem2d list`) or a path to a scene file.
+        scene: String,
+        /// The engine (same as --set run.engine=...).
+        #[arg(long, value_enum)]
+        engine: Option<EngineKind>,
+        /// Override a scene key, e.g. contact.p_pl=1e9 (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Output folder (default: runs/NAME).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// A binary collision of two identical elements; one JSON object per collision on stdout.
     Collide {
         /// Relative approach speed V (m/s); each element moves at V/2.
@@ -49,11 +72,21 @@ enum Command {
 enum Failure {
     Input(InputError),
     Unstable(String),
+    Output(String),
 }
 
 impl From<InputError> for Failure {
     fn from(e: InputError) -> Self {
         Failure::Input(e)
+    }
+}
+
+impl From<RunError> for Failure {
+    fn from(e: RunError) -> Self {
+        match e {
+            RunError::Input(e) => Failure::Input(e),
+            RunError::Output { .. } => Failure::Output(e.to_string()),
+        }
     }
 }
 
@@ -89,11 +122,61 @@ fn main() -> ExitCode {
             eprintln!("stopped: {message}");
             ExitCode::from(UNSTABLE)
         }
+        Err(Failure::Output(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
     }
 }
 
 fn execute(command: Command) -> Result<(), Failure> {
     match command {
+        Command::List => {
+            for (name, description) in experiments() {
+                match description {
+                    Ok(description) => println!("{name:<16} {description}"),
+                    Err(e) => println!("{name:<16} (does not load: {e})"),
+                }
+            }
+            Ok(())
+        }
+        Command::Run {
+            scene,
+            engine,
+            mut set,
+            out,
+            quiet,
+        } => {
+            if let Some(engine) = engine {
+                let name = serde_json::to_value(engine).expect("an engine name serializes");
+                set.push(format!(
+                    "run.engine=\"{}\"",
+                    name.as_str().unwrap_or_default()
+                ));
+            }
+            let (loaded, path) = Scene::load(&scene, &set)?;
+            let name = path
+                .file_stem()
+                .map_or("run".into(), |s| s.to_string_lossy());
+            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(name.as_ref()));
+            let scene_dir = path.parent().map(PathBuf::from).unwrap_or_default();
+            let prepared = prepare(&loaded, &scene_dir)?;
+            let summary = run(&prepared, &out, !quiet)?;
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&summary).expect("a summary serializes")
+            );
+            if summary.completed() {
+                eprintln!("wrote {}", out.display());
+                Ok(())
+            } else {
+                Err(Failure::Unstable(format!(
+                    "{} (outputs so far in {})",
+                    summary.stop_reason,
+                    out.display()
+                )))
+            }
+        }
         Command::Collide {
             v0,
             angle,

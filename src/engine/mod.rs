@@ -7,7 +7,17 @@
 pub mod cells;
 pub mod reference;
 
+use serde::{Deserialize, Serialize};
+
 use crate::harness::piston::Drive;
+
+/// Which engine integrates a scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum EngineKind {
+    /// The hand-written reference engine (cell list + velocity Verlet).
+    Reference,
+}
 
 /// Mass and moment of inertia shared by all elements.
 #[derive(Clone, Copy, Debug, PartialEq)]

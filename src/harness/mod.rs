@@ -2,5 +2,9 @@
 //! ledger, and the experiments that use them.
 
 pub mod collide;
+pub mod figures;
 pub mod ledger;
 pub mod piston;
+pub mod record;
+pub mod run;
+pub mod timestep;

@@ -7,6 +7,7 @@
 //! validated: an error names the file, the key and the allowed range.
 
 mod overrides;
+pub mod packing;
 mod validate;
 
 use std::path::{Path, PathBuf};
@@ -16,7 +17,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 pub use overrides::apply_override;
 
 use crate::contact::{ContactLaw, HertzConstant};
-use crate::engine::Inertia;
+use crate::engine::{EngineKind, Inertia};
 
 /// A bad input: which file (or command line), which key, what is allowed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -210,10 +211,14 @@ pub struct Packing {
     pub width: f64,
     /// Seed of the generator's PRNG (PCG64).
     pub seed: u64,
-    /// Area fraction of the loose packing, in (0, 0.7].
+    /// Area fraction of the loose packing, in (0, 0.5] (random sequential addition jams
+    /// near 0.547).
     pub fraction: f64,
     /// Jitter of the lattice, as a fraction of r, in [0, 0.5).
     pub jitter: f64,
+    /// Height of the box (m): the packing must fit under it. `"auto"`: open at the top; the
+    /// piston starts resting on the highest element either way.
+    pub height: Setting,
     /// Packing file, relative to the scene file, for `kind = "file"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub file: Option<PathBuf>,
@@ -226,19 +231,12 @@ impl Default for Packing {
             count: 10_500,
             width: 2.0,
             seed: 1,
-            fraction: 0.6,
+            fraction: 0.45,
             jitter: 0.1,
+            height: Setting::Auto,
             file: None,
         }
     }
-}
-
-/// Which engine integrates the scene.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum EngineKind {
-    /// The hand-written reference engine (cell list + velocity Verlet).
-    Reference,
 }
 
 /// `[run]`: integration and stopping.
@@ -253,6 +251,10 @@ pub struct Run {
     pub t_end: f64,
     /// Stop when some δ/r exceeds this (centres nearly crossing beyond it), in (0, 1).
     pub max_approach_over_r: f64,
+    /// Stop when |W_ext − E_total|/max W_ext exceeds this, in (0, 1].
+    pub max_energy_error: f64,
+    /// Time between rows of `timeseries.csv` (s); `"auto"`: t_end/1000.
+    pub record_interval: Setting,
 }
 
 impl Default for Run {
@@ -262,6 +264,8 @@ impl Default for Run {
             dt: Setting::Auto,
             t_end: 3.0e-3,
             max_approach_over_r: 0.5,
+            max_energy_error: 0.05,
+            record_interval: Setting::Auto,
         }
     }
 }
@@ -415,16 +419,51 @@ impl Scene {
     }
 }
 
-/// `NAME` → `experiments/NAME.toml` unless it is a path to a file.
+/// `NAME` → `experiments/NAME.toml` (in the working directory, else in the source tree the
+/// binary was built from) unless it is a path to a TOML file.
 fn resolve(name_or_path: &str) -> PathBuf {
     let path = Path::new(name_or_path);
     if path.extension().is_some_and(|e| e == "toml") || path.components().count() > 1 {
-        path.to_path_buf()
-    } else {
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("experiments")
-            .join(format!("{name_or_path}.toml"))
+        return path.to_path_buf();
     }
+    let file = format!("{name_or_path}.toml");
+    let local = Path::new("experiments").join(&file);
+    if local.exists() {
+        local
+    } else {
+        experiments_dir().join(file)
+    }
+}
+
+/// The folder of the named experiments.
+pub fn experiments_dir() -> PathBuf {
+    let local = Path::new("experiments");
+    if local.is_dir() {
+        local.to_path_buf()
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments")
+    }
+}
+
+/// The named experiments, sorted, with their descriptions (or the error that stops one loading).
+pub fn experiments() -> Vec<(String, Result<String, InputError>)> {
+    let mut names: Vec<String> = std::fs::read_dir(experiments_dir())
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|entry| {
+            let path = entry.path();
+            (path.extension()? == "toml").then(|| path.file_stem()?.to_str().map(String::from))?
+        })
+        .collect();
+    names.sort();
+    names
+        .into_iter()
+        .map(|name| {
+            let description = Scene::load(&name, &[]).map(|(scene, _)| scene.description);
+            (name, description)
+        })
+        .collect()
 }
 
 /// A multi-line parser message folded onto one line.

@@ -83,12 +83,13 @@ pub fn check(scene: &Scene) -> Check {
             ),
         ));
     }
-    if !(k.fraction > 0.0 && k.fraction <= 0.7) {
+    if !(k.fraction > 0.0 && k.fraction <= 0.5) {
         return Err((
             "packing.fraction",
-            format!("must lie in (0, 0.7], found {}", k.fraction),
+            format!("must lie in (0, 0.5], found {}", k.fraction),
         ));
     }
+    positive_or_auto("packing.height", k.height)?;
     if !(k.jitter >= 0.0 && k.jitter < 0.5) {
         return Err((
             "packing.jitter",
@@ -112,6 +113,13 @@ pub fn check(scene: &Scene) -> Check {
     positive_or_auto("run.dt", r.dt)?;
     positive("run.t_end", r.t_end)?;
     open_interval("run.max_approach_over_r", r.max_approach_over_r, 0.0, 1.0)?;
+    if !(r.max_energy_error > 0.0 && r.max_energy_error <= 1.0) {
+        return Err((
+            "run.max_energy_error",
+            format!("must lie in (0, 1], found {}", r.max_energy_error),
+        ));
+    }
+    positive_or_auto("run.record_interval", r.record_interval)?;
     Ok(())
 }
 

@@ -1,0 +1,42 @@
+//! `kind = "file"`: centres from a CSV whose header names at least `x` and `y` (metres, in the
+//! box frame: 0 ≤ x ≤ W, bottom wall at y = 0); other columns (`id`, `radius`, …) are ignored.
+
+use std::path::Path;
+
+/// Reads the centres; `Err` names the line and what is wrong with it.
+pub fn read(path: &Path) -> Result<Vec<[f64; 2]>, String> {
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let headers = reader
+        .headers()
+        .map_err(|e| format!("line 1: {e}"))?
+        .clone();
+    let column = |name: &str| {
+        headers.iter().position(|h| h == name).ok_or_else(|| {
+            format!(
+                "line 1: the header has no `{name}` column (found: {})",
+                headers.iter().collect::<Vec<_>>().join(", ")
+            )
+        })
+    };
+    let (x, y) = (column("x")?, column("y")?);
+    let mut centres = Vec::new();
+    for (k, record) in reader.records().enumerate() {
+        let line = k + 2;
+        let record = record.map_err(|e| format!("line {line}: {e}"))?;
+        let value = |index: usize, name: &str| {
+            let text = record.get(index).unwrap_or("");
+            text.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("line {line}: `{name}` = \"{text}\" is not a finite number"))
+        };
+        centres.push([value(x, "x")?, value(y, "y")?]);
+    }
+    if centres.is_empty() {
+        return Err("the file lists no elements".into());
+    }
+    Ok(centres)
+}

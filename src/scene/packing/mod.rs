@@ -1,0 +1,289 @@
+//! Initial positions: the generators of `packing.kind`, all seeded (PCG64, uniform deviates
+//! taken from the raw 64-bit output so that they do not depend on a distribution library's
+//! version), and the checks every packing must pass: inside the box and no overlaps.
+
+mod deposition;
+mod file;
+mod lattice;
+mod loose;
+
+use std::path::Path;
+
+use rand_core::{Rng, SeedableRng};
+use rand_pcg::Pcg64;
+
+use super::{InputError, PackingKind, Scene, Setting};
+use crate::engine::cells::close_pairs;
+
+/// Relative tolerance of the overlap and box checks: touching discs made by the generators sit
+/// at d = 2r up to round-off.
+const TOLERANCE: f64 = 1e-9;
+
+/// A source of uniform deviates in [0, 1).
+pub trait Rng01 {
+    /// The next deviate.
+    fn uniform(&mut self) -> f64;
+}
+
+impl Rng01 for Pcg64 {
+    fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+/// Makes the packing the scene asks for; `scene_dir` resolves a relative `packing.file`.
+pub fn generate(scene: &Scene, scene_dir: &Path) -> Result<Vec<[f64; 2]>, InputError> {
+    let p = &scene.packing;
+    let radius = scene.material.radius;
+    let origin = "packing";
+    if let Setting::Value(height) = p.height {
+        // No packing of equal discs is denser than the hexagonal one, π/(2√3).
+        let densest = std::f64::consts::PI / (2.0 * 3f64.sqrt());
+        let capacity = densest * p.width * height / (std::f64::consts::PI * radius * radius);
+        if p.kind != PackingKind::File && p.count as f64 > capacity {
+            return Err(InputError::new(
+                origin,
+                "packing.count",
+                format!(
+                    "{} elements of radius {radius} m cannot fit a box {} m × {height} m (at most \
+                     {} even hexagonally packed)",
+                    p.count, p.width, capacity as usize
+                ),
+            ));
+        }
+    }
+    let mut rng = Pcg64::seed_from_u64(p.seed);
+    let generated = match p.kind {
+        PackingKind::Deposition => deposition::deposit(p.count, p.width, radius, &mut rng),
+        PackingKind::Loose => loose::loose(p.count, p.width, radius, p.fraction, &mut rng),
+        PackingKind::Lattice => lattice::lattice(p.count, p.width, radius, p.jitter, &mut rng),
+        PackingKind::File => {
+            let path = scene_dir.join(p.file.as_ref().expect("validated: file is set"));
+            let centres = file::read(&path)
+                .map_err(|e| InputError::new(path.display().to_string(), "packing.file", e))?;
+            if centres.len() != p.count {
+                return Err(InputError::new(
+                    path.display().to_string(),
+                    "packing.count",
+                    format!(
+                        "is {} but the file lists {} elements: set packing.count = {}",
+                        p.count,
+                        centres.len(),
+                        centres.len()
+                    ),
+                ));
+            }
+            check(&centres, p.width, radius, |k| format!("line {}", k + 2))
+                .map_err(|e| InputError::new(path.display().to_string(), "packing.file", e))?;
+            return fits(centres, scene);
+        }
+    }
+    .map_err(|e| InputError::new(origin, "packing.kind", e))?;
+    check(&generated, p.width, radius, |k| format!("element {k}"))
+        .map_err(|e| InputError::new(origin, "packing.kind", format!("generator defect: {e}")))?;
+    fits(generated, scene)
+}
+
+/// The packing must fit under `packing.height` when one is given.
+fn fits(centres: Vec<[f64; 2]>, scene: &Scene) -> Result<Vec<[f64; 2]>, InputError> {
+    if let Setting::Value(height) = scene.packing.height {
+        let top = top_of(&centres) + scene.material.radius;
+        if top > height {
+            return Err(InputError::new(
+                "packing",
+                "packing.count",
+                format!(
+                    "{} elements need a box {top:.4} m tall with this packing, but packing.height \
+                     is {height} m",
+                    centres.len()
+                ),
+            ));
+        }
+    }
+    Ok(centres)
+}
+
+/// Height of the highest centre.
+pub fn top_of(centres: &[[f64; 2]]) -> f64 {
+    centres
+        .iter()
+        .map(|c| c[1])
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Every centre inside the box (r ≤ x ≤ W − r, y ≥ r) and no two closer than 2r.
+pub fn check(
+    centres: &[[f64; 2]],
+    width: f64,
+    radius: f64,
+    name: impl Fn(usize) -> String,
+) -> Result<(), String> {
+    let slack = TOLERANCE * radius;
+    for (k, &[x, y]) in centres.iter().enumerate() {
+        if x < radius - slack || x > width - radius + slack || y < radius - slack {
+            return Err(format!(
+                "{}: centre ({x}, {y}) is outside the box: need {radius} ≤ x ≤ {} and y ≥ \
+                 {radius} (r = {radius} m, W = {width} m)",
+                name(k),
+                width - radius
+            ));
+        }
+    }
+    let xs: Vec<f64> = centres.iter().map(|c| c[0]).collect();
+    let ys: Vec<f64> = centres.iter().map(|c| c[1]).collect();
+    if let Some(&(i, j)) = close_pairs(&xs, &ys, 2.0 * radius * (1.0 - TOLERANCE)).first() {
+        let (i, j) = (i as usize, j as usize);
+        let distance = (xs[i] - xs[j]).hypot(ys[i] - ys[j]);
+        return Err(format!(
+            "{} and {} overlap: centres {distance} m apart, less than 2r = {} m",
+            name(i),
+            name(j),
+            2.0 * radius
+        ));
+    }
+    Ok(())
+}
+
+/// Square cells of side `cell` over [0, W] × [0, ∞) for the generators' neighbour queries.
+struct Grid {
+    cell: f64,
+    columns: usize,
+    rows: Vec<Vec<Vec<usize>>>,
+}
+
+impl Grid {
+    fn new(width: f64, cell: f64) -> Self {
+        Grid {
+            cell,
+            columns: (width / cell) as usize + 1,
+            rows: Vec::new(),
+        }
+    }
+
+    fn column(&self, x: f64) -> usize {
+        ((x.max(0.0) / self.cell) as usize).min(self.columns - 1)
+    }
+
+    fn insert(&mut self, k: usize, c: [f64; 2]) {
+        let row = (c[1].max(0.0) / self.cell) as usize;
+        if self.rows.len() <= row {
+            self.rows
+                .resize_with(row + 1, || vec![Vec::new(); self.columns]);
+        }
+        let column = self.column(c[0]);
+        self.rows[row][column].push(k);
+    }
+
+    /// Elements in the cells covering [x − reach, x + reach] × [y − reach, y + reach].
+    fn near(&self, x: f64, y: f64, reach: f64) -> impl Iterator<Item = usize> + '_ {
+        let end = (((y + reach).max(0.0) / self.cell) as usize + 1).min(self.rows.len());
+        let start = (((y - reach).max(0.0) / self.cell) as usize).min(end);
+        self.cells(x, reach, start..end)
+    }
+
+    /// Elements in the columns covering [x − reach, x + reach], at any height.
+    fn near_column(&self, x: f64, reach: f64) -> impl Iterator<Item = usize> + '_ {
+        self.cells(x, reach, 0..self.rows.len())
+    }
+
+    fn cells(
+        &self,
+        x: f64,
+        reach: f64,
+        rows: std::ops::Range<usize>,
+    ) -> impl Iterator<Item = usize> + '_ {
+        let columns = self.column(x - reach)..self.column(x + reach) + 1;
+        self.rows[rows]
+            .iter()
+            .flat_map(move |row| row[columns.clone()].iter().flatten().copied())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn packed(settings: &[&str]) -> Vec<[f64; 2]> {
+        let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
+        let scene = Scene::with_overrides(&settings).unwrap();
+        generate(&scene, Path::new(".")).unwrap()
+    }
+
+    /// Area fraction of the elements whose centres lie in the middle 60 % of the height, away
+    /// from the floor and the free top.
+    fn bulk_fraction(centres: &[[f64; 2]], width: f64, radius: f64) -> f64 {
+        let top = top_of(centres);
+        let (low, high) = (0.2 * top, 0.8 * top);
+        let inside = centres
+            .iter()
+            .filter(|c| c[1] >= low && c[1] < high)
+            .count();
+        inside as f64 * std::f64::consts::PI * radius * radius / (width * (high - low))
+    }
+
+    #[test]
+    fn deposition_is_dense_and_seeded() {
+        let settings = ["packing.count=600", "packing.width=0.4"];
+        let centres = packed(&settings);
+        assert_eq!(centres.len(), 600);
+        let fraction = bulk_fraction(&centres, 0.4, 0.01);
+        // Visscher–Bolsterli: near 0.82 (measured 0.79 in this narrow box, 0.82 at W = 2 m).
+        assert!(fraction > 0.76 && fraction < 0.86, "{fraction}");
+        assert_eq!(centres, packed(&settings));
+        assert_ne!(
+            centres,
+            packed(&["packing.count=600", "packing.width=0.4", "packing.seed=2"])
+        );
+    }
+
+    #[test]
+    fn loose_and_lattice_packings_fill_as_asked() {
+        let loose = packed(&[
+            "packing.kind=loose",
+            "packing.count=400",
+            "packing.width=0.5",
+            "packing.fraction=0.4",
+        ]);
+        assert_eq!(loose.len(), 400);
+        let lattice = packed(&[
+            "packing.kind=lattice",
+            "packing.count=400",
+            "packing.width=0.5",
+            "packing.jitter=0.2",
+        ]);
+        assert_eq!(lattice.len(), 400);
+        let fraction = bulk_fraction(&lattice, 0.5, 0.01);
+        // Hexagonal at spacing 2r·1.2: π/(2√3)/1.2² ≈ 0.63.
+        assert!((fraction - 0.63).abs() < 0.04, "{fraction}");
+        let fraction = bulk_fraction(&loose, 0.5, 0.01);
+        assert!((fraction - 0.4).abs() < 0.04, "{fraction}");
+    }
+
+    #[test]
+    fn overlaps_and_escapes_are_named() {
+        let overlap = check(&[[0.02, 0.02], [0.035, 0.02]], 1.0, 0.01, |k| {
+            format!("line {}", k + 2)
+        });
+        assert!(overlap.unwrap_err().contains("line 2 and line 3"));
+        let outside = check(&[[0.005, 0.02]], 1.0, 0.01, |k| format!("line {}", k + 2));
+        assert!(outside.unwrap_err().contains("line 2"));
+    }
+
+    #[test]
+    fn too_many_elements_for_the_box_are_refused() {
+        let settings: Vec<String> = [
+            "packing.count=5000",
+            "packing.width=0.4",
+            "packing.height=0.4",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        let scene = Scene::with_overrides(&settings).unwrap();
+        let message = generate(&scene, Path::new(".")).unwrap_err().to_string();
+        assert!(
+            message.contains("packing.count") && message.contains("cannot fit"),
+            "{message}"
+        );
+    }
+}
