@@ -34,6 +34,7 @@ enum Command {
     /// The piston experiment on a scene: writes scene.toml, timeseries.csv and summary.json.
     Run {
         /// A named experiment (see `dem2d list`) or a path to a scene file.
+        #[arg(default_value = "paper-steel")]
         scene: String,
         /// The engine (same as --set run.engine=...).
         #[arg(long, value_enum)]
@@ -159,8 +160,7 @@ fn execute(command: Command) -> Result<(), Failure> {
                 .file_stem()
                 .map_or("run".into(), |s| s.to_string_lossy());
             let out = out.unwrap_or_else(|| PathBuf::from("runs").join(name.as_ref()));
-            let scene_dir = path.parent().map(PathBuf::from).unwrap_or_default();
-            let prepared = prepare(&loaded, &scene_dir)?;
+            let prepared = prepare(&loaded, &path)?;
             let summary = run(&prepared, &out, !quiet)?;
             println!(
                 "{}",

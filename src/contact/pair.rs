@@ -7,6 +7,13 @@
 //! end-of-step geometry; the tangential increment `−C_s·w_t·dt` uses the half-step velocities
 //! with the mid-step geometry (`x − v·dt/2`), which keeps the energy balance of a frictional
 //! scene second order in dt. At the initial evaluation (no step yet) the spring is not advanced.
+//!
+//! Separation and memory. A plastic pair stops pressing (`F_n = 0`) at `δ = δ_k`, while its
+//! elements still overlap geometrically; it then keeps `(δ_m, δ_k)` and its orientation. The
+//! rotation test of eq. (6) is made when the elements overlap again after having been apart
+//! (δ rising through 0), so that a forgotten flat changes the force only from `δ ≈ 0` and never
+//! creates stored energy out of nothing. Without memory (`contact.memory = false`) the flat is
+//! forgotten once the elements are apart (δ ≤ 0), for the same reason.
 
 use nalgebra::Vector2;
 
@@ -38,6 +45,8 @@ pub struct PairState {
     pub shear_force: f64,
     /// Whether the pair pressed on each other (`F_n > 0`) after the last evaluation.
     pub touching: bool,
+    /// Whether the elements overlapped geometrically (δ > 0) at the last evaluation.
+    pub overlapping: bool,
     /// Orientation at the last separation of a pair that keeps a plastic flat.
     pub separation: Option<SeparationPose>,
 }
@@ -45,7 +54,10 @@ pub struct PairState {
 impl PairState {
     /// True when nothing needs to be remembered: the pair can be forgotten.
     pub fn is_blank(&self) -> bool {
-        !self.touching && self.shear_force == 0.0 && self.normal == NormalState::default()
+        !self.touching
+            && !self.overlapping
+            && self.shear_force == 0.0
+            && self.normal == NormalState::default()
     }
 }
 
@@ -102,16 +114,18 @@ pub fn evaluate(
     state: &mut PairState,
 ) -> Result<PairOutcome, CentresCoincide> {
     let (normal, approach) = line_of_centres(law, i.position, j.position)?;
-    if !state.touching && approach > 0.0 {
-        if let Some(pose) = state.separation.take() {
+    let overlapping = approach > 0.0;
+    if overlapping && !state.overlapping {
+        // The elements meet again: do the flats still face each other (eq. 6)?
+        if let Some(pose) = state.separation {
             let now = SeparationPose {
                 angle_i: i.angle,
                 angle_j: j.angle,
                 line_angle: normal.y.atan2(normal.x),
             };
             state.normal = recall(law, state.normal, pose, now);
-            if state.normal != NormalState::default() {
-                state.separation = Some(pose);
+            if state.normal == NormalState::default() {
+                state.separation = None;
             }
         }
     }
@@ -149,18 +163,21 @@ pub fn evaluate(
     }
 
     let touching = response.force > 0.0;
-    if state.touching && !touching {
-        if law.memory && state.normal.residual_approach > 0.0 {
-            state.separation = Some(SeparationPose {
-                angle_i: i.angle,
-                angle_j: j.angle,
-                line_angle: normal.y.atan2(normal.x),
-            });
-        } else {
-            state.normal = NormalState::default();
-        }
+    if touching {
+        state.separation = None;
+    } else if state.touching && law.memory && state.normal.residual_approach > 0.0 {
+        state.separation = Some(SeparationPose {
+            angle_i: i.angle,
+            angle_j: j.angle,
+            line_angle: normal.y.atan2(normal.x),
+        });
+    }
+    if !overlapping && !law.memory {
+        // Without eq. (6) a pair forgets its flat once the elements are really apart.
+        state.normal = NormalState::default();
     }
     state.touching = touching;
+    state.overlapping = overlapping;
 
     let tangent = Vector2::new(-normal.y, normal.x);
     Ok(PairOutcome {

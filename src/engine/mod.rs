@@ -65,11 +65,11 @@ pub enum Fault {
     },
     /// Two elements (or an element and a wall) overlap past the safe limit.
     #[error(
-        "{what} overlaps with approach δ/r = {approach_over_r:.4} at t = {time:e} s, past the safe \
+        "{what} overlap with approach δ/r = {approach_over_r:.4} at t = {time:e} s, past the safe \
          limit {limit} (run.max_approach_over_r): the time step is too large or the medium too soft"
     )]
     Overlap {
-        /// What overlaps, e.g. "pair (3, 17)".
+        /// What overlap, e.g. "elements 3 and 17".
         what: String,
         /// δ/r reached.
         approach_over_r: f64,

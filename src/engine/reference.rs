@@ -425,7 +425,7 @@ impl Reference {
             let out = match result {
                 Ok(out) => out,
                 Err(_) => {
-                    outcome = Err(self.overlap(format!("pair ({i}, {j})"), self.law.radius));
+                    outcome = Err(self.overlap(format!("elements {i} and {j}"), self.law.radius));
                     break;
                 }
             };
@@ -437,7 +437,7 @@ impl Reference {
                 continue;
             }
             if out.approach > safe_approach {
-                outcome = Err(self.overlap(format!("pair ({i}, {j})"), out.approach));
+                outcome = Err(self.overlap(format!("elements {i} and {j}"), out.approach));
                 break;
             }
             self.max_approach = self.max_approach.max(out.approach);

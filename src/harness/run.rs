@@ -32,11 +32,15 @@ pub struct Prepared {
     pub scene: Scene,
     /// Initial centres (m).
     pub centres: Vec<[f64; 2]>,
+    /// The scene's file, for messages.
+    pub origin: String,
 }
 
 /// Generates the packing and resolves the automatic values; checks the time step.
-pub fn prepare(scene: &Scene, scene_dir: &Path) -> Result<Prepared, InputError> {
-    let centres = generate(scene, scene_dir)?;
+/// `scene_file` names the scene in errors and resolves a relative packing file.
+pub fn prepare(scene: &Scene, scene_file: &Path) -> Result<Prepared, InputError> {
+    let centres = generate(scene, scene_file)?;
+    let origin = scene_file.display().to_string();
     let mut scene = scene.clone();
     let (law, inertia) = (scene.contact_law(), scene.inertia());
     if scene.piston.mass == Setting::Auto {
@@ -52,7 +56,7 @@ pub fn prepare(scene: &Scene, scene_dir: &Path) -> Result<Prepared, InputError> 
         }
         Setting::Value(dt) if dt > limit => {
             return Err(InputError::new(
-                "scene",
+                origin,
                 "run.dt",
                 format!(
                     "{dt:e} s is above the stability estimate {limit:e} s of velocity Verlet for \
@@ -66,7 +70,11 @@ pub fn prepare(scene: &Scene, scene_dir: &Path) -> Result<Prepared, InputError> 
     if scene.run.record_interval == Setting::Auto {
         scene.run.record_interval = Setting::Value(scene.run.t_end / 1000.0);
     }
-    Ok(Prepared { scene, centres })
+    Ok(Prepared {
+        scene,
+        centres,
+        origin,
+    })
 }
 
 /// What a run reports in `summary.json`.

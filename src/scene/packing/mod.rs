@@ -31,11 +31,14 @@ impl Rng01 for Pcg64 {
     }
 }
 
-/// Makes the packing the scene asks for; `scene_dir` resolves a relative `packing.file`.
-pub fn generate(scene: &Scene, scene_dir: &Path) -> Result<Vec<[f64; 2]>, InputError> {
+/// Makes the packing the scene asks for. `scene_file` names the scene in errors and resolves a
+/// relative `packing.file`.
+pub fn generate(scene: &Scene, scene_file: &Path) -> Result<Vec<[f64; 2]>, InputError> {
     let p = &scene.packing;
     let radius = scene.material.radius;
-    let origin = "packing";
+    let origin = scene_file.display().to_string();
+    let origin = origin.as_str();
+    let scene_dir = scene_file.parent().unwrap_or(Path::new("."));
     if let Setting::Value(height) = p.height {
         // No packing of equal discs is denser than the hexagonal one, π/(2√3).
         let densest = std::f64::consts::PI / (2.0 * 3f64.sqrt());
@@ -75,22 +78,22 @@ pub fn generate(scene: &Scene, scene_dir: &Path) -> Result<Vec<[f64; 2]>, InputE
             }
             check(&centres, p.width, radius, |k| format!("line {}", k + 2))
                 .map_err(|e| InputError::new(path.display().to_string(), "packing.file", e))?;
-            return fits(centres, scene);
+            return fits(centres, scene, origin);
         }
     }
     .map_err(|e| InputError::new(origin, "packing.kind", e))?;
     check(&generated, p.width, radius, |k| format!("element {k}"))
         .map_err(|e| InputError::new(origin, "packing.kind", format!("generator defect: {e}")))?;
-    fits(generated, scene)
+    fits(generated, scene, origin)
 }
 
 /// The packing must fit under `packing.height` when one is given.
-fn fits(centres: Vec<[f64; 2]>, scene: &Scene) -> Result<Vec<[f64; 2]>, InputError> {
+fn fits(centres: Vec<[f64; 2]>, scene: &Scene, origin: &str) -> Result<Vec<[f64; 2]>, InputError> {
     if let Setting::Value(height) = scene.packing.height {
         let top = top_of(&centres) + scene.material.radius;
         if top > height {
             return Err(InputError::new(
-                "packing",
+                origin,
                 "packing.count",
                 format!(
                     "{} elements need a box {top:.4} m tall with this packing, but packing.height \
@@ -206,7 +209,7 @@ mod tests {
     fn packed(settings: &[&str]) -> Vec<[f64; 2]> {
         let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
         let scene = Scene::with_overrides(&settings).unwrap();
-        generate(&scene, Path::new(".")).unwrap()
+        generate(&scene, Path::new("test.toml")).unwrap()
     }
 
     /// Area fraction of the elements whose centres lie in the middle 60 % of the height, away
@@ -280,7 +283,9 @@ mod tests {
         .map(|s| s.to_string())
         .collect();
         let scene = Scene::with_overrides(&settings).unwrap();
-        let message = generate(&scene, Path::new(".")).unwrap_err().to_string();
+        let message = generate(&scene, Path::new("test.toml"))
+            .unwrap_err()
+            .to_string();
         assert!(
             message.contains("packing.count") && message.contains("cannot fit"),
             "{message}"

@@ -1,0 +1,249 @@
+//! The piston experiment on the reference engine: energy balance, packings, pair history,
+//! the paper's scenes, determinism.
+
+use std::path::Path;
+
+use dem2d::engine::reference::{Reference, Settings};
+use dem2d::engine::Placement;
+use dem2d::harness::run::{prepare, run, Summary};
+use dem2d::scene::packing::{check, generate};
+use dem2d::scene::Scene;
+
+fn load(name: &str, settings: &[&str]) -> Scene {
+    let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
+    Scene::load(name, &settings).unwrap().0
+}
+
+fn run_in(scene: &Scene, out: &Path) -> Summary {
+    let prepared = prepare(scene, Path::new("experiments/scene.toml")).unwrap();
+    run(&prepared, out, false).unwrap()
+}
+
+#[test]
+fn energy_balance_of_the_small_scene_converges_as_dt_squared() {
+    let auto_dt = prepare(&load("small", &[]), Path::new("small.toml"))
+        .unwrap()
+        .scene
+        .run
+        .dt
+        .or(f64::NAN);
+    let dir = tempfile::tempdir().unwrap();
+    let errors: Vec<f64> = [4.0, 2.0, 1.0]
+        .iter()
+        .map(|factor| {
+            let dt = format!("run.dt={}", auto_dt * factor);
+            let summary = run_in(&load("small", &[&dt]), dir.path());
+            assert!(
+                summary.completed() && summary.plastic_pairs > 0 && summary.ledger.friction > 0.0
+            );
+            summary.max_energy_error
+        })
+        .collect();
+    for pair in errors.windows(2) {
+        let order = (pair[0] / pair[1]).log2();
+        assert!(order >= 1.8, "order {order}, errors {errors:?}");
+    }
+}
+
+#[test]
+fn every_packing_kind_stays_inside_the_box_without_overlaps() {
+    for kind in ["deposition", "loose", "lattice"] {
+        for seed in [1, 7] {
+            let scene = load(
+                "small",
+                &[
+                    &format!("packing.kind={kind}"),
+                    &format!("packing.seed={seed}"),
+                ],
+            );
+            let centres = generate(&scene, Path::new("small.toml")).unwrap();
+            assert_eq!(centres.len(), scene.packing.count);
+            check(&centres, scene.packing.width, scene.material.radius, |k| {
+                k.to_string()
+            })
+            .unwrap();
+        }
+    }
+}
+
+#[test]
+fn a_packing_file_is_read_and_its_faults_are_named_by_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        std::fs::write(dir.path().join(name), text).unwrap();
+    };
+    write(
+        "good.csv",
+        "id,x,y\n0,0.01,0.01\n1,0.03,0.01\n2,0.02,0.0274\n",
+    );
+    write("overlap.csv", "x,y\n0.01,0.01\n0.025,0.01\n");
+    write("outside.csv", "x,y\n0.01,0.01\n0.5,0.01\n");
+    write("noheader.csv", "a,b\n0.01,0.01\n");
+    let scene = |file: &str, count: usize| {
+        let settings = [
+            "packing.kind=file".to_string(),
+            format!("packing.file=\"{file}\""),
+            format!("packing.count={count}"),
+            "packing.width=0.1".to_string(),
+        ];
+        Scene::with_overrides(&settings).unwrap()
+    };
+    let centres = generate(&scene("good.csv", 3), &dir.path().join("scene.toml")).unwrap();
+    assert_eq!(centres[2], [0.02, 0.0274]);
+    for (file, count, expected) in [
+        ("overlap.csv", 2, "line 2 and line 3 overlap"),
+        ("outside.csv", 2, "line 3"),
+        ("noheader.csv", 1, "no `x` column"),
+        ("good.csv", 4, "packing.count"),
+        ("missing.csv", 1, "cannot read"),
+    ] {
+        let message = generate(&scene(file, count), &dir.path().join("scene.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(message.contains(expected), "{file}: {message}");
+        assert!(message.contains(file), "{file}: {message}");
+    }
+}
+
+/// Two elements pressed into a plastic, frictional contact and left to evolve; a third, far
+/// away, moves at `spectator_speed` and forces neighbour-list rebuilds when it is fast.
+fn pressed_pair(spectator_speed: f64) -> Reference {
+    let scene = load("small", &["contact.p_pl=1e9"]);
+    let (law, inertia) = (scene.contact_law(), scene.inertia());
+    let settings = Settings {
+        dt: 2e-8,
+        skin: 0.2 * law.radius,
+        max_approach_over_r: 0.5,
+    };
+    let placements = [
+        Placement {
+            position: [0.0, 0.0],
+            velocity: [4.0, 1.0],
+            spin: 30.0,
+        },
+        Placement {
+            position: [0.02, 0.0],
+            velocity: [-4.0, -1.0],
+            spin: 0.0,
+        },
+        Placement {
+            position: [5.0, 5.0],
+            velocity: [spectator_speed, 0.0],
+            spin: 0.0,
+        },
+    ];
+    let mut engine = Reference::new(law, inertia, settings, &placements, None).unwrap();
+    for _ in 0..2000 {
+        engine.step().unwrap();
+    }
+    engine
+}
+
+#[test]
+fn pair_history_survives_neighbour_list_rebuilds() {
+    let calm = pressed_pair(0.0);
+    let busy = pressed_pair(5e3);
+    assert_eq!(calm.rebuilds(), 1);
+    assert!(busy.rebuilds() > 100, "{}", busy.rebuilds());
+    let (a, b) = (
+        calm.pair_state(0, 1).unwrap(),
+        busy.pair_state(0, 1).unwrap(),
+    );
+    assert!(
+        a.normal.residual_approach > 0.0 && a.shear_force != 0.0,
+        "{a:?}"
+    );
+    assert_eq!(a, b);
+    assert_eq!(calm.position(0), busy.position(0));
+}
+
+#[test]
+fn a_remembered_flat_outlives_the_neighbour_list() {
+    let mut engine = pressed_pair(0.0);
+    while engine.pair_state(0, 1).is_some_and(|s| s.touching) {
+        engine.step().unwrap();
+    }
+    let flat = engine.pair_state(0, 1).unwrap().normal;
+    assert!(flat.residual_approach > 0.0);
+    // Far apart: the pair leaves the list but keeps its memory.
+    let [x0, y0] = engine.position(0);
+    let [x1, y1] = engine.position(1);
+    let apart = [
+        Placement {
+            position: [x0 - 1.0, y0],
+            velocity: [0.0; 2],
+            spin: 0.0,
+        },
+        Placement {
+            position: [x1 + 1.0, y1],
+            velocity: [0.0; 2],
+            spin: 0.0,
+        },
+        Placement {
+            position: engine.position(2),
+            velocity: [0.0; 2],
+            spin: 0.0,
+        },
+    ];
+    engine.relaunch(&apart).unwrap();
+    assert!(engine.pairs().iter().all(|p| (p.i, p.j) != (0, 1)));
+    assert_eq!(engine.pair_state(0, 1).unwrap().normal, flat);
+}
+
+#[test]
+fn printed_constants_cannot_yield_while_steel_at_one_gigapascal_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let literal = run_in(&load("paper-literal", &[]), &dir.path().join("literal"));
+    assert!(literal.completed() && literal.touched_pairs > 10_000);
+    assert_eq!(literal.plastic_pair_fraction, 0.0);
+    // MODEL §8: the yield force exceeds f0 itself.
+    assert!(literal.yield_force > 2e5);
+    let steel = run_in(
+        &load("paper-steel", &["contact.p_pl=1e9"]),
+        &dir.path().join("steel"),
+    );
+    assert!(steel.completed());
+    assert!(
+        steel.plastic_pair_fraction > 0.01,
+        "{}",
+        steel.plastic_pair_fraction
+    );
+    assert!(steel.ledger.plastic > 0.0);
+}
+
+/// The summary without the two figures that measure the machine rather than the run.
+fn deterministic_summary(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let object = value.as_object_mut().unwrap();
+    object.remove("wall_seconds").unwrap();
+    object.remove("particle_steps_per_second").unwrap();
+    value
+}
+
+#[test]
+fn same_scene_and_seed_give_identical_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = load("small", &["run.t_end=1e-3"]);
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    run_in(&scene, &a);
+    run_in(&scene, &b);
+    for file in ["scene.toml", "timeseries.csv"] {
+        assert_eq!(
+            std::fs::read(a.join(file)).unwrap(),
+            std::fs::read(b.join(file)).unwrap(),
+            "{file}"
+        );
+    }
+    assert_eq!(deterministic_summary(&a), deterministic_summary(&b));
+    // The resolved scene.toml reruns the same run.
+    let rerun = Scene::load(a.join("scene.toml").to_str().unwrap(), &[])
+        .unwrap()
+        .0;
+    let c = dir.path().join("c");
+    run_in(&rerun, &c);
+    assert_eq!(
+        std::fs::read(a.join("timeseries.csv")).unwrap(),
+        std::fs::read(c.join("timeseries.csv")).unwrap()
+    );
+}

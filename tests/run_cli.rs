@@ -1,0 +1,186 @@
+//! `dem2d run` and `dem2d list` as a user meets them: files, exit codes, one-line errors.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn dem2d(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dem2d"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+fn out_dir(dir: &tempfile::TempDir) -> String {
+    dir.path().join("run").to_str().unwrap().to_string()
+}
+
+fn assert_bad_input(args: &[&str], names: &[&str]) {
+    let out = dem2d(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
+    for name in names {
+        assert!(
+            stderr.contains(name),
+            "{args:?} should name {name}: {stderr}"
+        );
+    }
+}
+
+#[test]
+fn list_names_every_experiment_with_a_description() {
+    let out = dem2d(&["list"]);
+    assert!(out.status.success());
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    for name in ["paper-literal", "paper-steel", "small"] {
+        let line = stdout.lines().find(|l| l.starts_with(name)).unwrap();
+        assert!(line.len() > name.len() + 10, "{line}");
+    }
+}
+
+#[test]
+fn run_writes_scene_timeseries_and_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = out_dir(&dir);
+    let result = dem2d(&[
+        "run",
+        "small",
+        "--quiet",
+        "--set",
+        "run.t_end=5e-4",
+        "--out",
+        &out,
+    ]);
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    let out = Path::new(&out);
+    let scene = std::fs::read_to_string(out.join("scene.toml")).unwrap();
+    assert!(scene.contains("t_end = 0.0005") && !scene.contains("\"auto\"\ndt"));
+    let mut rows = csv::Reader::from_path(out.join("timeseries.csv")).unwrap();
+    let header: Vec<String> = rows.headers().unwrap().iter().map(String::from).collect();
+    for column in [
+        "t",
+        "strain",
+        "pressure",
+        "applied_pressure",
+        "piston_y",
+        "E_k",
+        "E_r",
+        "E_p",
+        "E_pl",
+        "E_d",
+        "E_pis",
+        "E_total",
+        "W_ext",
+        "energy_error",
+        "contacts",
+        "plastic_contacts",
+    ] {
+        assert!(header.contains(&column.to_string()), "missing {column}");
+    }
+    assert!(rows.records().count() > 100);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "engine",
+        "steps",
+        "dt",
+        "wall_seconds",
+        "particle_steps_per_second",
+        "peak_pressure",
+        "strain_at_peak",
+        "max_strain",
+        "residual_strain",
+        "energies",
+        "max_energy_error",
+        "plastic_pair_fraction",
+        "max_approach_over_r",
+        "stop_reason",
+    ] {
+        assert!(summary.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(summary["stop_reason"], "completed");
+}
+
+#[test]
+fn bad_scenes_exit_2_naming_file_key_and_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = out_dir(&dir);
+    let run = |extra: &[&str]| {
+        let mut args = vec!["run", "small", "--quiet", "--out", &out];
+        args.extend_from_slice(extra);
+        args.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    };
+    let cases: &[(&[&str], &[&str])] = &[
+        (&["--set", "packing.colour=1"], &["unknown key", "colour"]),
+        (&["--set", "packing.count=many"], &["packing.count"]),
+        (&["--set", "packing.width=0"], &["packing.width", "> 0"]),
+        (&["--set", "material.radius=-0.01"], &["material.radius"]),
+        (&["--set", "piston.t_max=0"], &["piston.t_max"]),
+        (&["--set", "packing.height=0.2"], &["packing.count", "0.2"]),
+        (&["--set", "run.dt=1e-4"], &["run.dt", "stability"]),
+    ];
+    for (extra, names) in cases {
+        let args = run(extra);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        assert_bad_input(&args, names);
+    }
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "version = 1\n[material]\nradius = \"small\"\n").unwrap();
+    let bad = bad.to_str().unwrap().to_string();
+    assert_bad_input(
+        &["run", &bad, "--quiet", "--out", &out],
+        &["bad.toml", "material.radius"],
+    );
+    assert_bad_input(
+        &["run", "no-such-scene", "--quiet"],
+        &["no-such-scene", "cannot read"],
+    );
+    let overlapping = dir.path().join("overlap.csv");
+    std::fs::write(&overlapping, "x,y\n0.05,0.01\n0.06,0.01\n").unwrap();
+    let file = format!("packing.file=\"{}\"", overlapping.display());
+    let args = run(&[
+        "--set",
+        "packing.kind=file",
+        "--set",
+        &file,
+        "--set",
+        "packing.count=2",
+    ]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    assert_bad_input(&args, &["overlap.csv", "line 2 and line 3"]);
+}
+
+#[test]
+fn an_unstable_run_exits_3_and_leaves_its_rows_readable() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = out_dir(&dir);
+    let result = dem2d(&[
+        "run",
+        "small",
+        "--quiet",
+        "--out",
+        &out,
+        "--set",
+        "run.max_approach_over_r=0.005",
+    ]);
+    assert_eq!(result.status.code(), Some(3));
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(stderr.contains("max_approach_over_r"), "{stderr}");
+    let out = Path::new(&out);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["stop_reason"]
+        .as_str()
+        .unwrap()
+        .starts_with("unstable"));
+    let mut reader = csv::Reader::from_path(out.join("timeseries.csv")).unwrap();
+    let width = reader.headers().unwrap().len();
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert!(rows.len() > 10);
+    assert!(rows.iter().all(|r| r.len() == width));
+}
