@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use dem2d::engine::reference::{Reference, Settings};
-use dem2d::engine::Placement;
+use dem2d::engine::reference::Reference;
+use dem2d::engine::{Engine, Placement, Settings};
 use dem2d::harness::run::{prepare, run, Summary};
 use dem2d::scene::packing::{check, generate};
 use dem2d::scene::Scene;
@@ -112,7 +112,7 @@ fn pressed_pair(spectator_speed: f64) -> Reference {
     let (law, inertia) = (scene.contact_law(), scene.inertia());
     let settings = Settings {
         dt: 2e-8,
-        skin: 0.2 * law.radius,
+        margin: 0.2 * law.radius,
         max_approach_over_r: 0.5,
     };
     let placements = [
@@ -143,8 +143,9 @@ fn pressed_pair(spectator_speed: f64) -> Reference {
 fn pair_history_survives_neighbour_list_rebuilds() {
     let calm = pressed_pair(0.0);
     let busy = pressed_pair(5e3);
-    assert_eq!(calm.rebuilds(), 1);
-    assert!(busy.rebuilds() > 100, "{}", busy.rebuilds());
+    assert_eq!(calm.neighbour_rebuilds(), 1);
+    assert!(busy.neighbour_rebuilds() > 100, "{}", busy.neighbour_rebuilds());
+    let (calm, busy) = (calm.core(), busy.core());
     let (a, b) = (
         calm.pair_state(0, 1).unwrap(),
         busy.pair_state(0, 1).unwrap(),
@@ -160,14 +161,14 @@ fn pair_history_survives_neighbour_list_rebuilds() {
 #[test]
 fn a_remembered_flat_outlives_the_neighbour_list() {
     let mut engine = pressed_pair(0.0);
-    while engine.pair_state(0, 1).is_some_and(|s| s.touching) {
+    while engine.core().pair_state(0, 1).is_some_and(|s| s.touching) {
         engine.step().unwrap();
     }
-    let flat = engine.pair_state(0, 1).unwrap().normal;
+    let flat = engine.core().pair_state(0, 1).unwrap().normal;
     assert!(flat.residual_approach > 0.0);
     // Far apart: the pair leaves the list but keeps its memory.
-    let [x0, y0] = engine.position(0);
-    let [x1, y1] = engine.position(1);
+    let [x0, y0] = engine.core().position(0);
+    let [x1, y1] = engine.core().position(1);
     let apart = [
         Placement {
             position: [x0 - 1.0, y0],
@@ -180,14 +181,14 @@ fn a_remembered_flat_outlives_the_neighbour_list() {
             spin: 0.0,
         },
         Placement {
-            position: engine.position(2),
+            position: engine.core().position(2),
             velocity: [0.0; 2],
             spin: 0.0,
         },
     ];
     engine.relaunch(&apart).unwrap();
-    assert!(engine.pairs().iter().all(|p| (p.i, p.j) != (0, 1)));
-    assert_eq!(engine.pair_state(0, 1).unwrap().normal, flat);
+    assert!(engine.core().pair(0, 1).is_none());
+    assert_eq!(engine.core().pair_state(0, 1).unwrap().normal, flat);
 }
 
 #[test]

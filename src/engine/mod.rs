@@ -5,11 +5,46 @@
 //! * [`reference`]: hand-written, structure of arrays, cell list + Verlet list, velocity Verlet.
 
 pub mod cells;
+pub mod core;
 pub mod reference;
 
 use serde::{Deserialize, Serialize};
 
+use crate::contact::ContactLaw;
 use crate::harness::piston::Drive;
+
+pub use self::core::{Core, Pair, Settings};
+
+/// An engine: moves the elements of a [`Core`] one step at a time.
+pub trait Engine {
+    /// Which engine this is.
+    fn kind(&self) -> EngineKind;
+    /// The shared state, for every observation.
+    fn core(&self) -> &Core;
+    /// Advances one step of velocity Verlet.
+    fn step(&mut self) -> Result<(), Fault>;
+    /// Puts every element at a new position with a new velocity and spin, keeping body angles
+    /// and all pair memory (a binary collision sent in again, say), and re-evaluates the forces.
+    fn relaunch(&mut self, placements: &[Placement]) -> Result<(), Fault>;
+    /// How many times the candidate pairs were found anew.
+    fn neighbour_rebuilds(&self) -> u64;
+}
+
+/// Builds the engine of `kind` on the given elements and box.
+pub fn build(
+    kind: EngineKind,
+    law: ContactLaw,
+    inertia: Inertia,
+    settings: Settings,
+    placements: &[Placement],
+    boundaries: Option<Boundaries>,
+) -> Result<Box<dyn Engine>, Fault> {
+    Ok(match kind {
+        EngineKind::Reference => Box::new(reference::Reference::new(
+            law, inertia, settings, placements, boundaries,
+        )?),
+    })
+}
 
 /// Which engine integrates a scene.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]

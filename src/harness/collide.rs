@@ -2,10 +2,10 @@
 //!
 //! Element i starts at `+r·n`, element j at `−r·n` (touching, `n = x̂`), with velocities
 //! `±(V/2)(−cos α, sin α)`: relative speed V at angle α to the line of centres, and both spinning
-//! at W. The pair is integrated by the reference engine until it separates (`F_n` back to 0).
+//! at W. The pair is integrated until it separates (`F_n` back to 0).
 //! Each further collision (`--repeat`) sends the same pair in again along its line of centres at
 //! separation, touching at `d = 2(r − δ_k)`, with the same relative velocity in that frame and its
-//! memory (eq. 6) kept.
+//! memory (eq. 6) kept. The engine is the scene's `run.engine`.
 //!
 //! Reported per collision: normal restitution `e = v_n,after / v_n,before` (relative normal
 //! velocity), tangential restitution `−w_t,after / w_t,before` of the contact-point slip velocity
@@ -18,8 +18,7 @@ use serde::Serialize;
 
 use crate::contact::normal::Branch;
 use crate::contact::tangential::slip_velocity;
-use crate::engine::reference::{Reference, Settings};
-use crate::engine::{Fault, Placement};
+use crate::engine::{build, Engine, Fault, Placement, Settings};
 use crate::scene::{InputError, Scene};
 
 /// `∫_0^1 dx/√(1 − x^{5/2}) = (2/5)·B(2/5, 1/2)`: the Hertz contact time is
@@ -160,7 +159,7 @@ pub fn elastic_contact_time(hertz: f64, mass: f64, normal_speed: f64) -> f64 {
 
 /// A pair of elements colliding, again and again.
 pub struct Collider {
-    engine: Reference,
+    engine: Box<dyn Engine>,
     impact: Impact,
     radius: f64,
     dt: f64,
@@ -179,11 +178,11 @@ impl Collider {
             .or(elastic_contact_time(law.hertz, inertia.mass, normal_speed) / STEPS_PER_CONTACT);
         let settings = Settings {
             dt,
-            skin: 0.2 * law.radius,
+            margin: 0.2 * law.radius,
             max_approach_over_r: scene.run.max_approach_over_r,
         };
         let placements = launch(law.radius, 0.0, Vector2::x(), &impact);
-        let engine = Reference::new(law, inertia, settings, &placements, None)?;
+        let engine = build(scene.run.engine, law, inertia, settings, &placements, None)?;
         Ok(Collider {
             engine,
             impact,
@@ -210,6 +209,7 @@ impl Collider {
     ) -> Result<CollisionReport, CollideError> {
         let remembered = self
             .engine
+            .core()
             .pair_state(0, 1)
             .map_or(0.0, |s| s.normal.residual_approach);
         if self.count > 0 {
@@ -217,11 +217,11 @@ impl Collider {
             self.engine.relaunch(&placements)?;
         }
         self.count += 1;
-        let start = self.engine.ledger();
+        let start = self.engine.core().ledger();
         let normal_before = self.normal();
         let normal_speed_before = -self.relative_velocity().dot(&normal_before);
         let slip_before = self.slip(remembered);
-        let (start_steps, start_time) = (self.engine.steps(), self.engine.time());
+        let (start_steps, start_time) = (self.engine.core().steps(), self.engine.core().time());
         let budget = 1000 * STEPS_PER_CONTACT as u64;
 
         let mut max_approach = 0.0f64;
@@ -232,28 +232,32 @@ impl Collider {
         let mut touched = false;
         let mut max_energy_error = 0.0f64;
         let contact_time = loop {
-            if self.engine.steps() - start_steps >= budget {
+            if self.engine.core().steps() - start_steps >= budget {
                 return Err(CollideError::NoSeparation {
                     steps: budget,
                     dt: self.dt,
                 });
             }
             self.engine.step()?;
-            let pair = *self.engine.pairs().first().expect("the pair stays listed");
+            let pair = *self
+                .engine
+                .core()
+                .pair(0, 1)
+                .expect("the pair stays listed");
             max_approach = max_approach.max(pair.approach);
             max_force = max_force.max(pair.normal_force);
             yielded |= pair.branch == Branch::Plastic;
-            let energy = self.engine.ledger().total();
+            let energy = self.engine.core().ledger().total();
             max_energy_error = max_energy_error.max((energy / start.total() - 1.0).abs());
             impulse += 0.5 * (previous.0 + pair.normal_force) * self.dt;
-            let time = self.engine.time() - start_time;
+            let time = self.engine.core().time() - start_time;
             if let Some(samples) = trace.as_deref_mut() {
                 let normal = self.normal();
                 let relative = self.relative_velocity();
                 samples.push(Sample {
                     normal_velocity: relative.dot(&normal),
                     tangential_velocity: relative.dot(&Vector2::new(-normal.y, normal.x)),
-                    spin_sum: self.engine.spin(0) + self.engine.spin(1),
+                    spin_sum: self.engine.core().spin(0) + self.engine.core().spin(1),
                     time,
                     approach: pair.approach,
                     normal_force: pair.normal_force,
@@ -272,9 +276,10 @@ impl Collider {
             previous = (pair.normal_force, pair.approach);
         };
 
-        let end = self.engine.ledger();
+        let end = self.engine.core().ledger();
         let residual = self
             .engine
+            .core()
             .pair_state(0, 1)
             .map_or(0.0, |s| s.normal.residual_approach);
         let slip_after = self.slip(residual);
@@ -294,21 +299,21 @@ impl Collider {
             friction_energy: end.friction - start.friction,
             energy_error: (end.total() - start.total()) / start.total(),
             max_energy_error,
-            spin_after: [self.engine.spin(0), self.engine.spin(1)],
+            spin_after: [self.engine.core().spin(0), self.engine.core().spin(1)],
             dt: self.dt,
-            steps: self.engine.steps() - start_steps,
+            steps: self.engine.core().steps() - start_steps,
         })
     }
 
     fn normal(&self) -> Vector2<f64> {
-        let [xi, yi] = self.engine.position(0);
-        let [xj, yj] = self.engine.position(1);
+        let [xi, yi] = self.engine.core().position(0);
+        let [xj, yj] = self.engine.core().position(1);
         Vector2::new(xi - xj, yi - yj).normalize()
     }
 
     fn relative_velocity(&self) -> Vector2<f64> {
-        let [ui, vi] = self.engine.velocity(0);
-        let [uj, vj] = self.engine.velocity(1);
+        let [ui, vi] = self.engine.core().velocity(0);
+        let [uj, vj] = self.engine.core().velocity(1);
         Vector2::new(ui - uj, vi - vj)
     }
 
@@ -319,7 +324,7 @@ impl Collider {
         slip_velocity(
             self.relative_velocity().dot(&tangent),
             self.radius - approach,
-            self.engine.spin(0) + self.engine.spin(1),
+            self.engine.core().spin(0) + self.engine.core().spin(1),
         )
     }
 }

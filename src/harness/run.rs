@@ -20,9 +20,7 @@ use super::ledger::Ledger;
 use super::piston::{pressure, strain, Drive};
 use super::record::{Recorder, Row};
 use super::timestep;
-use crate::contact::normal::Branch;
-use crate::engine::reference::{Reference, Settings};
-use crate::engine::{Boundaries, EngineKind, Placement};
+use crate::engine::{build, Boundaries, Engine, EngineKind, Placement, Settings};
 use crate::scene::packing::{generate, top_of};
 use crate::scene::{InputError, Scene, Setting};
 
@@ -180,7 +178,7 @@ pub fn run(prepared: &Prepared, out: &Path, show_progress: bool) -> Result<Summa
         .collect();
     let settings = Settings {
         dt,
-        skin: 0.2 * law.radius,
+        margin: 0.2 * law.radius,
         max_approach_over_r: scene.run.max_approach_over_r,
     };
     let boundaries = Boundaries {
@@ -210,7 +208,14 @@ pub fn run(prepared: &Prepared, out: &Path, show_progress: bool) -> Result<Summa
     let mut max_imbalance = 0.0f64;
     let mut max_work = 0.0f64;
     let mut stop_reason = String::from("completed");
-    let engine = Reference::new(law, inertia, settings, &placements, Some(boundaries));
+    let engine = build(
+        scene.run.engine,
+        law,
+        inertia,
+        settings,
+        &placements,
+        Some(boundaries),
+    );
     let mut engine = match engine {
         Ok(engine) => engine,
         Err(fault) => {
@@ -222,13 +227,14 @@ pub fn run(prepared: &Prepared, out: &Path, show_progress: bool) -> Result<Summa
             .into())
         }
     };
-    let initial_energy = engine.ledger().total();
-    let row = |engine: &Reference, max_work: f64| -> Row {
+    let initial_energy = engine.core().ledger().total();
+    let row = |engine: &dyn Engine, max_work: f64| -> Row {
+        let (contacts, plastic_contacts) = engine.core().contacts();
+        let engine = engine.core();
         let ledger = engine.ledger();
         let (piston_y, piston_velocity) = engine.piston();
         let time = engine.time();
         let total = ledger.total();
-        let pairs = engine.pairs();
         Row {
             t: time,
             strain: strain(initial_piston_y, piston_y),
@@ -249,29 +255,31 @@ pub fn run(prepared: &Prepared, out: &Path, show_progress: bool) -> Result<Summa
             } else {
                 0.0
             },
-            contacts: pairs.iter().filter(|p| p.state.touching).count(),
-            plastic_contacts: pairs.iter().filter(|p| p.branch == Branch::Plastic).count(),
+            contacts,
+            plastic_contacts,
             max_approach_over_r: engine.max_approach() / law.radius,
         }
     };
     recorder
-        .write(&row(&engine, max_work))
+        .write(&row(engine.as_ref(), max_work))
         .map_err(output(&timeseries))?;
-    while engine.steps() < total_steps {
+    while engine.core().steps() < total_steps {
         if let Err(fault) = engine.step() {
             stop_reason = format!("unstable: {fault}");
             break;
         }
-        let (piston_y, _) = engine.piston();
-        let time = engine.time();
+        let core = engine.core();
+        let (piston_y, _) = core.piston();
+        let time = core.time();
+        let steps = core.steps();
         figures.observe(
             time,
             strain(initial_piston_y, piston_y),
-            pressure(engine.piston_reaction(), width, law.radius),
+            pressure(core.piston_reaction(), width, law.radius),
         );
-        if engine.steps() % record_every == 0 || engine.steps() == total_steps {
-            max_work = max_work.max(engine.ledger().external_work);
-            let row = row(&engine, max_work);
+        if steps % record_every == 0 || steps == total_steps {
+            max_work = max_work.max(core.external_work);
+            let row = row(engine.as_ref(), max_work);
             recorder.write(&row).map_err(output(&timeseries))?;
             max_imbalance =
                 max_imbalance.max((row.external_work - row.total + initial_energy).abs());
@@ -286,13 +294,15 @@ pub fn run(prepared: &Prepared, out: &Path, show_progress: bool) -> Result<Summa
                 break;
             }
         }
-        if engine.steps() % 64 == 0 {
-            progress.set_position(engine.steps());
+        if steps % 64 == 0 {
+            progress.set_position(steps);
         }
     }
     progress.finish_and_clear();
     let wall_seconds = started.elapsed().as_secs_f64();
 
+    let rebuilds = engine.neighbour_rebuilds();
+    let engine = engine.core();
     let ledger = engine.ledger();
     let (touched, yielded) = engine.pair_counts();
     let summary = Summary {
@@ -321,7 +331,7 @@ pub fn run(prepared: &Prepared, out: &Path, show_progress: bool) -> Result<Summa
         },
         max_approach_over_r: engine.max_approach() / law.radius,
         yield_force: law.yield_force(),
-        neighbour_rebuilds: engine.rebuilds(),
+        neighbour_rebuilds: rebuilds,
         stop_reason,
     };
     let summary_path = out.join("summary.json");
