@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 use dem2d::engine::EngineKind;
 use dem2d::harness::collide::{CollideError, Collider, Impact};
+use dem2d::harness::compare::compare;
 use dem2d::harness::run::{prepare, run, RunError};
 use dem2d::scene::{experiments, InputError, Scene};
 
@@ -49,6 +50,21 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Both engines on the same scene and seed: writes and prints an agreement report.
+    Compare {
+        /// A named experiment (see `dem2d list`) or a path to a scene file.
+        #[arg(default_value = "small")]
+        scene: String,
+        /// Override a scene key, e.g. run.t_end=1e-3 (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Output folder (default: runs/NAME-compare).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// A binary collision of two identical elements; one JSON object per collision on stdout.
     Collide {
         /// Relative approach speed V (m/s); each element moves at V/2.
@@ -63,10 +79,24 @@ enum Command {
         /// Number of collisions: the pair is sent in again at the same speed, with its memory.
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
         repeat: u32,
+        /// The engine (same as --set run.engine=...).
+        #[arg(long, value_enum)]
+        engine: Option<EngineKind>,
         /// Override a scene key, e.g. contact.p_pl=1e9 (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },
+}
+
+/// `--engine NAME` as the `--set` it stands for.
+fn engine_setting(engine: Option<EngineKind>, set: &mut Vec<String>) {
+    if let Some(engine) = engine {
+        let name = serde_json::to_value(engine).expect("an engine name serializes");
+        set.push(format!(
+            "run.engine=\"{}\"",
+            name.as_str().unwrap_or_default()
+        ));
+    }
 }
 
 /// What stopped a command.
@@ -177,13 +207,42 @@ fn execute(command: Command) -> Result<(), Failure> {
                 )))
             }
         }
+        Command::Compare {
+            scene,
+            set,
+            out,
+            quiet,
+        } => {
+            let (loaded, path) = Scene::load(&scene, &set)?;
+            let name = path
+                .file_stem()
+                .map_or("run".into(), |s| s.to_string_lossy());
+            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{name}-compare")));
+            let prepared = prepare(&loaded, &path)?;
+            let comparison = compare(&prepared, &out, !quiet)?;
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&comparison).expect("a report serializes")
+            );
+            if comparison.completed() {
+                eprintln!("wrote {}", out.display());
+                Ok(())
+            } else {
+                Err(Failure::Unstable(format!(
+                    "a run stopped early (outputs so far in {})",
+                    out.display()
+                )))
+            }
+        }
         Command::Collide {
             v0,
             angle,
             spin,
             repeat,
-            set,
+            engine,
+            mut set,
         } => {
+            engine_setting(engine, &mut set);
             let impact = Impact {
                 speed: v0,
                 angle_degrees: angle,

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use dem2d::engine::reference::Reference;
-use dem2d::engine::{Engine, Placement, Settings};
+use dem2d::engine::{Engine, Placement};
 use dem2d::harness::run::{prepare, run, Summary};
 use dem2d::scene::packing::{check, generate};
 use dem2d::scene::Scene;
@@ -110,11 +110,7 @@ fn a_packing_file_is_read_and_its_faults_are_named_by_line() {
 fn pressed_pair(spectator_speed: f64) -> Reference {
     let scene = load("small", &["contact.p_pl=1e9"]);
     let (law, inertia) = (scene.contact_law(), scene.inertia());
-    let settings = Settings {
-        dt: 2e-8,
-        margin: 0.2 * law.radius,
-        max_approach_over_r: 0.5,
-    };
+    let settings = scene.engine_settings(2e-8);
     let placements = [
         Placement {
             position: [0.0, 0.0],
@@ -144,7 +140,11 @@ fn pair_history_survives_neighbour_list_rebuilds() {
     let calm = pressed_pair(0.0);
     let busy = pressed_pair(5e3);
     assert_eq!(calm.neighbour_rebuilds(), 1);
-    assert!(busy.neighbour_rebuilds() > 100, "{}", busy.neighbour_rebuilds());
+    assert!(
+        busy.neighbour_rebuilds() > 100,
+        "{}",
+        busy.neighbour_rebuilds()
+    );
     let (calm, busy) = (calm.core(), busy.core());
     let (a, b) = (
         calm.pair_state(0, 1).unwrap(),
@@ -194,13 +194,17 @@ fn a_remembered_flat_outlives_the_neighbour_list() {
 #[test]
 fn printed_constants_cannot_yield_while_steel_at_one_gigapascal_does() {
     let dir = tempfile::tempdir().unwrap();
-    let literal = run_in(&load("paper-literal", &[]), &dir.path().join("literal"));
+    // On the reference engine, which is faster; the engines agree (tests/rapier.rs).
+    let literal = run_in(
+        &load("paper-literal", &["run.engine=reference"]),
+        &dir.path().join("literal"),
+    );
     assert!(literal.completed() && literal.touched_pairs > 10_000);
     assert_eq!(literal.plastic_pair_fraction, 0.0);
     // MODEL §8: the yield force exceeds f0 itself.
     assert!(literal.yield_force > 2e5);
     let steel = run_in(
-        &load("paper-steel", &["contact.p_pl=1e9"]),
+        &load("paper-steel", &["contact.p_pl=1e9", "run.engine=reference"]),
         &dir.path().join("steel"),
     );
     assert!(steel.completed());
@@ -212,13 +216,14 @@ fn printed_constants_cannot_yield_while_steel_at_one_gigapascal_does() {
     assert!(steel.ledger.plastic > 0.0);
 }
 
-/// The summary without the two figures that measure the machine rather than the run.
+/// The summary without the figures that measure the machine rather than the run.
 fn deterministic_summary(dir: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
     let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
     let object = value.as_object_mut().unwrap();
     object.remove("wall_seconds").unwrap();
     object.remove("particle_steps_per_second").unwrap();
+    object.remove("rapier_step_seconds").unwrap();
     value
 }
 

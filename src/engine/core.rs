@@ -31,6 +31,8 @@ pub struct Settings {
     pub margin: f64,
     /// Largest approach δ/r tolerated before the run stops.
     pub max_approach_over_r: f64,
+    /// How the Rapier engine switches Rapier's response off (ignored by the reference).
+    pub response: super::Response,
 }
 
 /// A candidate pair with its state and what its last evaluation found.
@@ -260,10 +262,10 @@ impl Core {
 
     /// Largest speed of any element (m/s), the piston included.
     pub fn max_speed(&self) -> f64 {
-        let elements = (0..self.len())
-            .map(|k| self.vx[k].hypot(self.vy[k]))
+        let squared = (0..self.len())
+            .map(|k| self.vx[k] * self.vx[k] + self.vy[k] * self.vy[k])
             .fold(0.0, f64::max);
-        elements.max(self.piston.velocity.abs())
+        squared.sqrt().max(self.piston.velocity.abs())
     }
 
     /// Every energy of the ledger at the current, synchronised state.

@@ -6,6 +6,7 @@
 
 pub mod cells;
 pub mod core;
+pub mod rapier;
 pub mod reference;
 
 use serde::{Deserialize, Serialize};
@@ -28,6 +29,10 @@ pub trait Engine {
     fn relaunch(&mut self, placements: &[Placement]) -> Result<(), Fault>;
     /// How many times the candidate pairs were found anew.
     fn neighbour_rebuilds(&self) -> u64;
+    /// Wall-clock seconds spent inside a physics library's own step, if one is used.
+    fn backend_seconds(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// Builds the engine of `kind` on the given elements and box.
@@ -43,6 +48,9 @@ pub fn build(
         EngineKind::Reference => Box::new(reference::Reference::new(
             law, inertia, settings, placements, boundaries,
         )?),
+        EngineKind::Rapier => Box::new(rapier::Rapier::new(
+            law, inertia, settings, placements, boundaries,
+        )?),
     })
 }
 
@@ -50,8 +58,22 @@ pub fn build(
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum EngineKind {
+    /// Rapier holds the bodies, finds the pairs and carries walls and piston; our law supplies
+    /// the forces.
+    Rapier,
     /// The hand-written reference engine (cell list + velocity Verlet).
     Reference,
+}
+
+/// How the Rapier engine switches Rapier's own contact response off.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Response {
+    /// A contact hook (`filter_contact_pair` returning no solver flags), as the design asks.
+    Hook,
+    /// Colliders in no solver group (`InteractionGroups::none()`).
+    #[default]
+    SolverGroups,
 }
 
 /// Mass and moment of inertia shared by all elements.
@@ -95,6 +117,20 @@ pub enum Fault {
     NotFinite {
         /// Element index.
         element: usize,
+        /// Simulated time (s).
+        time: f64,
+    },
+    /// An element moved too far in one step for the candidate pairs to be complete.
+    #[error(
+        "an element moved {largest_move:e} m in one step at t = {time:e} s: Rapier's candidate \
+         pairs are complete only while 2 × 1.25 × that stays within the prediction distance \
+         {prediction:e} m; lower run.dt"
+    )]
+    Margin {
+        /// Largest displacement of the step (m).
+        largest_move: f64,
+        /// Prediction distance (m).
+        prediction: f64,
         /// Simulated time (s).
         time: f64,
     },

@@ -18,7 +18,7 @@ use serde::Serialize;
 
 use crate::contact::normal::Branch;
 use crate::contact::tangential::slip_velocity;
-use crate::engine::{build, Engine, Fault, Placement, Settings};
+use crate::engine::{build, Engine, Fault, Placement};
 use crate::scene::{InputError, Scene};
 
 /// `∫_0^1 dx/√(1 − x^{5/2}) = (2/5)·B(2/5, 1/2)`: the Hertz contact time is
@@ -176,11 +176,7 @@ impl Collider {
             .run
             .dt
             .or(elastic_contact_time(law.hertz, inertia.mass, normal_speed) / STEPS_PER_CONTACT);
-        let settings = Settings {
-            dt,
-            margin: 0.2 * law.radius,
-            max_approach_over_r: scene.run.max_approach_over_r,
-        };
+        let settings = scene.engine_settings(dt);
         let placements = launch(law.radius, 0.0, Vector2::x(), &impact);
         let engine = build(scene.run.engine, law, inertia, settings, &placements, None)?;
         Ok(Collider {

@@ -2,6 +2,7 @@
 //! ledger, and the experiments that use them.
 
 pub mod collide;
+pub mod compare;
 pub mod figures;
 pub mod ledger;
 pub mod piston;

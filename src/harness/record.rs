@@ -11,10 +11,10 @@
 use std::fs::File;
 use std::path::Path;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One row of the time series.
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct Row {
     /// Time (s).
     pub t: f64,
@@ -60,6 +60,11 @@ pub struct Row {
     pub plastic_contacts: usize,
     /// Largest δ/r so far.
     pub max_approach_over_r: f64,
+}
+
+/// Reads the rows of a `timeseries.csv`.
+pub fn read_rows(path: &Path) -> Result<Vec<Row>, csv::Error> {
+    csv::Reader::from_path(path)?.deserialize().collect()
 }
 
 /// Writes rows to `timeseries.csv`.

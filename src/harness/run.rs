@@ -20,7 +20,7 @@ use super::ledger::Ledger;
 use super::piston::{pressure, strain, Drive};
 use super::record::{Recorder, Row};
 use super::timestep;
-use crate::engine::{build, Boundaries, Engine, EngineKind, Placement, Settings};
+use crate::engine::{build, Boundaries, Engine, EngineKind, Placement};
 use crate::scene::packing::{generate, top_of};
 use crate::scene::{InputError, Scene, Setting};
 
@@ -116,8 +116,10 @@ pub struct Summary {
     pub max_approach_over_r: f64,
     /// Yield force F_pl = (2π r P_pl)³/C² (N), for comparison with f0 (MODEL §8).
     pub yield_force: f64,
-    /// Neighbour-list builds.
+    /// How many times the list of candidate pairs changed.
     pub neighbour_rebuilds: u64,
+    /// Wall-clock seconds inside Rapier's own `step()` (Rapier engine only).
+    pub rapier_step_seconds: Option<f64>,
     /// "completed", or why the run stopped.
     pub stop_reason: String,
 }
@@ -154,6 +156,20 @@ fn output(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
 
 /// Runs the prepared scene into `out`; the summary says whether it completed.
 pub fn run(prepared: &Prepared, out: &Path, show_progress: bool) -> Result<Summary, RunError> {
+    run_with_snapshots(prepared, out, show_progress, &[]).map(|(summary, _)| summary)
+}
+
+/// Every element's centre (m) at one moment.
+pub type Snapshot = Vec<[f64; 2]>;
+
+/// [`run`], also returning every element's position after each step count in `snapshot_steps`
+/// (ascending; those the run does not reach are left out).
+pub fn run_with_snapshots(
+    prepared: &Prepared,
+    out: &Path,
+    show_progress: bool,
+    snapshot_steps: &[u64],
+) -> Result<(Summary, Vec<Snapshot>), RunError> {
     let scene = &prepared.scene;
     std::fs::create_dir_all(out).map_err(output(out))?;
     let scene_path = out.join("scene.toml");
@@ -176,11 +192,7 @@ pub fn run(prepared: &Prepared, out: &Path, show_progress: bool) -> Result<Summa
             spin: 0.0,
         })
         .collect();
-    let settings = Settings {
-        dt,
-        margin: 0.2 * law.radius,
-        max_approach_over_r: scene.run.max_approach_over_r,
-    };
+    let settings = scene.engine_settings(dt);
     let boundaries = Boundaries {
         width,
         piston_y: initial_piston_y,
@@ -208,6 +220,7 @@ pub fn run(prepared: &Prepared, out: &Path, show_progress: bool) -> Result<Summa
     let mut max_imbalance = 0.0f64;
     let mut max_work = 0.0f64;
     let mut stop_reason = String::from("completed");
+    let mut snapshots = Vec::new();
     let engine = build(
         scene.run.engine,
         law,
@@ -272,6 +285,9 @@ pub fn run(prepared: &Prepared, out: &Path, show_progress: bool) -> Result<Summa
         let (piston_y, _) = core.piston();
         let time = core.time();
         let steps = core.steps();
+        if snapshot_steps.contains(&steps) {
+            snapshots.push((0..core.len()).map(|k| core.position(k)).collect());
+        }
         figures.observe(
             time,
             strain(initial_piston_y, piston_y),
@@ -302,6 +318,7 @@ pub fn run(prepared: &Prepared, out: &Path, show_progress: bool) -> Result<Summa
     let wall_seconds = started.elapsed().as_secs_f64();
 
     let rebuilds = engine.neighbour_rebuilds();
+    let rapier_step_seconds = engine.backend_seconds();
     let engine = engine.core();
     let ledger = engine.ledger();
     let (touched, yielded) = engine.pair_counts();
@@ -332,10 +349,11 @@ pub fn run(prepared: &Prepared, out: &Path, show_progress: bool) -> Result<Summa
         max_approach_over_r: engine.max_approach() / law.radius,
         yield_force: law.yield_force(),
         neighbour_rebuilds: rebuilds,
+        rapier_step_seconds,
         stop_reason,
     };
     let summary_path = out.join("summary.json");
     let text = serde_json::to_string_pretty(&summary).expect("a summary serializes");
     std::fs::write(&summary_path, text + "\n").map_err(output(&summary_path))?;
-    Ok(summary)
+    Ok((summary, snapshots))
 }

@@ -17,7 +17,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 pub use overrides::apply_override;
 
 use crate::contact::{ContactLaw, HertzConstant};
-use crate::engine::{EngineKind, Inertia};
+use crate::engine::{EngineKind, Inertia, Response, Settings};
 
 /// A bad input: which file (or command line), which key, what is allowed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -243,8 +243,11 @@ impl Default for Packing {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Run {
-    /// The engine.
+    /// The engine: `"rapier"` (default) or `"reference"`.
     pub engine: EngineKind,
+    /// How the Rapier engine switches Rapier's contact response off: `"solver_groups"`
+    /// (default, measured faster) or `"hook"` (a contact hook); the results are identical.
+    pub rapier_response: Response,
     /// Time step (s); `"auto"`: a fraction of the shortest contact time of the scene.
     pub dt: Setting,
     /// End time (s); the paper's load lasts 2.2 ms, 3 ms shows the unloading.
@@ -260,7 +263,8 @@ pub struct Run {
 impl Default for Run {
     fn default() -> Self {
         Run {
-            engine: EngineKind::Reference,
+            engine: EngineKind::Rapier,
+            rapier_response: Response::default(),
             dt: Setting::Auto,
             t_end: 3.0e-3,
             max_approach_over_r: 0.5,
@@ -388,6 +392,17 @@ impl Scene {
             friction: self.contact.friction,
             wall_friction: self.walls.friction,
             memory: self.contact.memory,
+        }
+    }
+
+    /// The engine settings for time step `dt`. The candidate margin (Verlet skin of the
+    /// reference engine, prediction distance of Rapier's) is 0.2·r.
+    pub fn engine_settings(&self, dt: f64) -> Settings {
+        Settings {
+            dt,
+            margin: 0.2 * self.material.radius,
+            max_approach_over_r: self.run.max_approach_over_r,
+            response: self.run.rapier_response,
         }
     }
 

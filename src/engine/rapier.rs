@@ -1,0 +1,369 @@
+//! The Rapier engine: Rapier (rapier2d-f64 0.36) holds the rigid bodies, finds the candidate
+//! pairs in its broad and narrow phase and carries the walls and the piston as bodies with
+//! colliders; Rapier's own contact response is switched off and the contact law of
+//! [`crate::contact`] supplies every force, applied as external forces before each step.
+//!
+//! Exact velocity Verlet through Rapier's symplectic Euler. With one solver iteration a Rapier
+//! step is `v ← v + F/m·dt; x ← x + v·dt`, so the velocities Rapier stores are the half-step
+//! velocities of velocity Verlet: they start at `v_{−1/2} = v_0 − a_0·dt/2`, a step takes them
+//! from `v_{n−1/2}` to `v_{n+1/2}` with `F(x_n)` and moves `x_n` to `x_{n+1}`. The force pass at
+//! `x_{n+1}` then sees the half-step velocities it needs, and the engine reports the
+//! synchronised `v_{n+1} = v_{n+1/2} + a_{n+1}·dt/2`. Body angles are integrated alongside
+//! (`θ ← θ + ω·dt`) for the eq. (6) rotation test.
+//!
+//! Candidate pairs: the narrow phase lists every pair whose AABBs, loosened by half the
+//! prediction distance each, overlap at the start-of-step positions; that includes every pair
+//! closer than the prediction distance. A pair touching after the step was closer than twice
+//! the largest displacement of the step before it, so the list is complete when
+//! `2·v_max·dt ≤ prediction`: checked every step with a safety factor of 1.25, a violation stops
+//! the run ([`Fault::Margin`]). Overlaps are computed from body positions, never from Rapier's
+//! manifolds (whose distances are stale under contact recycling); pair memory lives in the
+//! shared [`Core`], keyed by the element pair.
+//!
+//! Rapier's settings and why: `num_solver_iterations = 1` (symplectic Euler; more iterations
+//! hold the force across substeps and break symplecticity); `length_unit = r` with
+//! `normalized_max_linear_velocity = MAX` (the default silently caps speeds at
+//! 400·length_unit m/s); `max_ccd_substeps = 0` (no CCD); zero gravity, no damping, no
+//! sleeping; exact masses through `additional_mass_properties` on density-0 colliders. A NaN
+//! makes Rapier quarantine the body silently: the quarantine is checked after every step.
+
+use rapier2d_f64::prelude::*;
+
+use super::core::{Core, WallCandidates, PISTON};
+use super::{Boundaries, Engine, EngineKind, Fault, Inertia, Placement, Response, Settings};
+use crate::contact::ContactLaw;
+
+/// The margin check's safety factor on `2·v_max·dt ≤ prediction`.
+const MARGIN_SAFETY: f64 = 1.25;
+/// `user_data` of a wall collider: this tag plus the plane's index; elements carry their index.
+const WALL_TAG: u128 = 1 << 64;
+
+/// The contact hook: Rapier lists the pair but computes no response for it.
+struct NoResponse;
+
+impl PhysicsHooks for NoResponse {
+    fn filter_contact_pair(&self, _context: &PairFilterContext) -> Option<SolverFlags> {
+        Some(SolverFlags::empty())
+    }
+}
+
+/// The Rapier engine.
+pub struct Rapier {
+    core: Core,
+    world: PhysicsWorld,
+    bodies: Vec<RigidBodyHandle>,
+    piston: Option<RigidBodyHandle>,
+    /// Thickness of the piston plate (m): its body sits at `face + thickness/2`.
+    piston_thickness: f64,
+    response: Response,
+    candidates: Vec<(u32, u32)>,
+    wall_candidates: Vec<(u32, u8)>,
+    relists: u64,
+    rapier_seconds: f64,
+}
+
+impl Rapier {
+    /// Builds the bodies, colliders, walls and piston, finds the first candidates and evaluates
+    /// the initial forces.
+    pub fn new(
+        law: ContactLaw,
+        inertia: Inertia,
+        settings: Settings,
+        placements: &[Placement],
+        boundaries: Option<Boundaries>,
+    ) -> Result<Self, Fault> {
+        let core = Core::new(law, inertia, settings, placements, boundaries);
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::ZERO;
+        let params = &mut world.integration_parameters;
+        params.dt = settings.dt;
+        params.num_solver_iterations = 1;
+        params.length_unit = law.radius;
+        params.normalized_prediction_distance = settings.margin / law.radius;
+        params.normalized_max_linear_velocity = Real::MAX;
+        params.max_ccd_substeps = 0;
+        let response = settings.response;
+        let collider = |shape: ColliderBuilder, tag: u128| {
+            let builder = shape.density(0.0).user_data(tag);
+            match response {
+                Response::Hook => builder.active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS),
+                Response::SolverGroups => builder.solver_groups(InteractionGroups::none()),
+            }
+        };
+        let mut bodies = Vec::with_capacity(placements.len());
+        for (k, p) in placements.iter().enumerate() {
+            let body = RigidBodyBuilder::dynamic()
+                .translation(Vector::new(p.position[0], p.position[1]))
+                .can_sleep(false)
+                .additional_mass_properties(MassProperties::new(
+                    Vector::ZERO,
+                    inertia.mass,
+                    inertia.moment,
+                ))
+                .user_data(k as u128)
+                .build();
+            let handle = world.bodies.insert(body);
+            world.colliders.insert_with_parent(
+                collider(ColliderBuilder::ball(law.radius), k as u128),
+                handle,
+                &mut world.bodies,
+            );
+            bodies.push(handle);
+        }
+        let mut piston = None;
+        let mut piston_thickness = 0.0;
+        if let Some(b) = boundaries {
+            // Plates far thicker than any step; side walls far taller than the packing.
+            let thickness = b.width.max(10.0 * law.radius);
+            let height = 2.0 * b.piston_y + thickness;
+            let walls = [
+                (
+                    Vector::new(-0.5 * thickness, 0.5 * height),
+                    0.5 * thickness,
+                    0.5 * height,
+                ),
+                (
+                    Vector::new(b.width + 0.5 * thickness, 0.5 * height),
+                    0.5 * thickness,
+                    0.5 * height,
+                ),
+                (
+                    Vector::new(0.5 * b.width, -0.5 * thickness),
+                    0.5 * b.width + thickness,
+                    0.5 * thickness,
+                ),
+            ];
+            for (wall, (centre, hx, hy)) in walls.into_iter().enumerate() {
+                let handle = world
+                    .bodies
+                    .insert(RigidBodyBuilder::fixed().translation(centre).build());
+                world.colliders.insert_with_parent(
+                    collider(ColliderBuilder::cuboid(hx, hy), WALL_TAG + wall as u128),
+                    handle,
+                    &mut world.bodies,
+                );
+            }
+            let body = RigidBodyBuilder::dynamic()
+                .translation(Vector::new(0.5 * b.width, b.piston_y + 0.5 * thickness))
+                .lock_rotations()
+                .enabled_translations(false, true)
+                .can_sleep(false)
+                .additional_mass_properties(MassProperties::new(
+                    Vector::ZERO,
+                    b.piston_mass,
+                    b.piston_mass * b.width * b.width / 12.0,
+                ))
+                .build();
+            let handle = world.bodies.insert(body);
+            world.colliders.insert_with_parent(
+                collider(
+                    ColliderBuilder::cuboid(0.5 * b.width, 0.5 * thickness),
+                    WALL_TAG + PISTON as u128,
+                ),
+                handle,
+                &mut world.bodies,
+            );
+            piston = Some(handle);
+            piston_thickness = thickness;
+        }
+        let mut engine = Rapier {
+            core,
+            world,
+            bodies,
+            piston,
+            piston_thickness,
+            response,
+            candidates: Vec::new(),
+            wall_candidates: Vec::new(),
+            relists: 0,
+            rapier_seconds: 0.0,
+        };
+        engine.restart()?;
+        Ok(engine)
+    }
+
+    /// The element–plane candidates of the last step, sorted.
+    pub fn wall_candidates(&self) -> &[(u32, u8)] {
+        &self.wall_candidates
+    }
+
+    fn hooks(&self) -> &'static dyn PhysicsHooks {
+        match self.response {
+            Response::Hook => &NoResponse,
+            Response::SolverGroups => &(),
+        }
+    }
+
+    /// Candidates at the current positions, initial forces, and Rapier's velocities set back
+    /// half a step (`v_{−1/2} = v_0 − a_0·dt/2`).
+    fn restart(&mut self) -> Result<(), Fault> {
+        let hooks = self.hooks();
+        self.world.detect_collisions(hooks, &());
+        self.collect_candidates();
+        self.relist();
+        self.core
+            .compute_forces(None, WallCandidates::Listed(&self.wall_candidates))?;
+        let dt = self.core.settings.dt;
+        let time = self.core.time();
+        self.core.kick(-0.5 * dt, time);
+        self.push_velocities();
+        self.core.kick(0.5 * dt, time);
+        self.push_forces();
+        Ok(())
+    }
+
+    /// Element–element and element–plane pairs of the narrow phase, each list sorted.
+    fn collect_candidates(&mut self) {
+        self.candidates.clear();
+        self.wall_candidates.clear();
+        let colliders = &self.world.colliders;
+        for pair in self.world.narrow_phase.contact_pairs() {
+            let a = colliders[pair.collider1].user_data;
+            let b = colliders[pair.collider2].user_data;
+            match (a >= WALL_TAG, b >= WALL_TAG) {
+                (false, false) => self.candidates.push((a.min(b) as u32, a.max(b) as u32)),
+                (false, true) => self.wall_candidates.push((a as u32, (b - WALL_TAG) as u8)),
+                (true, false) => self.wall_candidates.push((b as u32, (a - WALL_TAG) as u8)),
+                (true, true) => {}
+            }
+        }
+        // Sorting (i, j) as one u64 key is the same order, and cheaper.
+        self.candidates
+            .sort_unstable_by_key(|&(i, j)| (u64::from(i) << 32) | u64::from(j));
+        self.wall_candidates.sort_unstable();
+    }
+
+    /// Hands the candidates to the core unless they are the pairs it already lists.
+    fn relist(&mut self) {
+        let listed = self.core.pairs();
+        let unchanged = listed.len() == self.candidates.len()
+            && listed
+                .iter()
+                .zip(&self.candidates)
+                .all(|(p, &(i, j))| p.i == i && p.j == j);
+        if !unchanged {
+            self.core.relist(&self.candidates);
+            self.relists += 1;
+        }
+    }
+
+    /// Copies the core's velocities into Rapier's bodies.
+    fn push_velocities(&mut self) {
+        for (k, &handle) in self.bodies.iter().enumerate() {
+            let body = &mut self.world.bodies[handle];
+            body.set_linvel(Vector::new(self.core.vx[k], self.core.vy[k]), false);
+            body.set_angvel(self.core.spin[k], false);
+        }
+        if let Some(handle) = self.piston {
+            let velocity = self.core.piston.velocity;
+            self.world.bodies[handle].set_linvel(Vector::new(0.0, velocity), false);
+        }
+    }
+
+    /// Replaces every body's external force by the core's.
+    fn push_forces(&mut self) {
+        for (k, &handle) in self.bodies.iter().enumerate() {
+            let body = &mut self.world.bodies[handle];
+            body.reset_forces(false);
+            body.reset_torques(false);
+            body.add_force(Vector::new(self.core.fx[k], self.core.fy[k]), false);
+            body.add_torque(self.core.torque[k], false);
+        }
+        if let Some(handle) = self.piston {
+            let force = self.core.piston_force(self.core.time());
+            let body = &mut self.world.bodies[handle];
+            body.reset_forces(false);
+            body.add_force(Vector::new(0.0, force), false);
+        }
+    }
+
+    /// Reads positions and half-step velocities back from Rapier.
+    fn pull_state(&mut self) {
+        let dt = self.core.settings.dt;
+        for (k, &handle) in self.bodies.iter().enumerate() {
+            let body = &self.world.bodies[handle];
+            let (position, velocity) = (body.translation(), body.linvel());
+            self.core.x[k] = position.x;
+            self.core.y[k] = position.y;
+            self.core.vx[k] = velocity.x;
+            self.core.vy[k] = velocity.y;
+            self.core.spin[k] = body.angvel();
+            self.core.angle[k] += self.core.spin[k] * dt;
+        }
+        if let Some(handle) = self.piston {
+            let body = &self.world.bodies[handle];
+            self.core.piston.y = body.translation().y - 0.5 * self.piston_thickness;
+            self.core.piston.velocity = body.linvel().y;
+        }
+    }
+
+    fn check_quarantine(&self) -> Result<(), Fault> {
+        match self.world.quarantine().bodies().first() {
+            None => Ok(()),
+            Some(&handle) => Err(Fault::NotFinite {
+                element: self.world.bodies[handle].user_data as usize,
+                time: self.core.time(),
+            }),
+        }
+    }
+}
+
+impl Engine for Rapier {
+    fn kind(&self) -> EngineKind {
+        EngineKind::Rapier
+    }
+
+    fn core(&self) -> &Core {
+        &self.core
+    }
+
+    fn step(&mut self) -> Result<(), Fault> {
+        let dt = self.core.settings.dt;
+        let before = self.core.time();
+        let piston_before = self.core.piston.y;
+        let started = std::time::Instant::now();
+        let hooks = self.hooks();
+        self.world.step_with_events(hooks, &());
+        self.rapier_seconds += started.elapsed().as_secs_f64();
+        self.core.steps += 1;
+        self.check_quarantine()?;
+        self.pull_state();
+        self.core.check_finite()?;
+        let largest_move = self.core.max_speed() * dt;
+        let prediction = self.core.settings.margin;
+        if 2.0 * largest_move * MARGIN_SAFETY > prediction {
+            return Err(Fault::Margin {
+                largest_move,
+                prediction,
+                time: self.core.time(),
+            });
+        }
+        self.collect_candidates();
+        self.relist();
+        self.core
+            .compute_forces(Some(dt), WallCandidates::Listed(&self.wall_candidates))?;
+        self.push_forces();
+        let after = self.core.time();
+        self.core.kick(0.5 * dt, after);
+        self.core
+            .book_drive_work(before, after, piston_before - self.core.piston.y);
+        Ok(())
+    }
+
+    fn relaunch(&mut self, placements: &[Placement]) -> Result<(), Fault> {
+        self.core.place(placements);
+        for (k, &handle) in self.bodies.iter().enumerate() {
+            let position = self.core.position(k);
+            self.world.bodies[handle].set_translation(Vector::new(position[0], position[1]), false);
+        }
+        self.restart()
+    }
+
+    fn neighbour_rebuilds(&self) -> u64 {
+        self.relists
+    }
+
+    fn backend_seconds(&self) -> Option<f64> {
+        Some(self.rapier_seconds)
+    }
+}
