@@ -4,4 +4,5 @@
 pub mod contact;
 pub mod engine;
 pub mod harness;
+pub mod report;
 pub mod scene;

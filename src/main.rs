@@ -2,14 +2,14 @@
 
 use std::process::ExitCode;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Parser, Subcommand};
 
 use dem2d::engine::EngineKind;
 use dem2d::harness::collide::{CollideError, Collider, Impact};
 use dem2d::harness::compare::compare;
-use dem2d::harness::run::{prepare, run, RunError};
+use dem2d::harness::run::{prepare, run, Prepared, RunError};
 use dem2d::scene::{experiments, InputError, Scene};
 
 /// Exit code of bad input.
@@ -160,6 +160,44 @@ fn main() -> ExitCode {
     }
 }
 
+/// Loads a scene with its overrides and prepares it; the output folder defaults to
+/// `runs/NAME{suffix}`.
+fn load_and_prepare(
+    scene: &str,
+    set: &[String],
+    out: Option<PathBuf>,
+    suffix: &str,
+) -> Result<(Prepared, PathBuf), Failure> {
+    let (loaded, path) = Scene::load(scene, set)?;
+    let name = path
+        .file_stem()
+        .map_or("run".into(), |s| s.to_string_lossy());
+    let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{name}{suffix}")));
+    Ok((prepare(&loaded, &path)?, out))
+}
+
+/// Prints a report as JSON; a run that stopped early is a failure naming its reason.
+fn print_outcome(
+    report: &impl serde::Serialize,
+    completed: bool,
+    reason: &str,
+    out: &Path,
+) -> Result<(), Failure> {
+    println!(
+        "{}",
+        serde_json::to_string_pretty(report).expect("a report serializes")
+    );
+    if completed {
+        eprintln!("wrote {}", out.display());
+        Ok(())
+    } else {
+        Err(Failure::Unstable(format!(
+            "{reason} (outputs so far in {})",
+            out.display()
+        )))
+    }
+}
+
 fn execute(command: Command) -> Result<(), Failure> {
     match command {
         Command::List => {
@@ -185,27 +223,9 @@ fn execute(command: Command) -> Result<(), Failure> {
                     name.as_str().unwrap_or_default()
                 ));
             }
-            let (loaded, path) = Scene::load(&scene, &set)?;
-            let name = path
-                .file_stem()
-                .map_or("run".into(), |s| s.to_string_lossy());
-            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(name.as_ref()));
-            let prepared = prepare(&loaded, &path)?;
+            let (prepared, out) = load_and_prepare(&scene, &set, out, "")?;
             let summary = run(&prepared, &out, !quiet)?;
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&summary).expect("a summary serializes")
-            );
-            if summary.completed() {
-                eprintln!("wrote {}", out.display());
-                Ok(())
-            } else {
-                Err(Failure::Unstable(format!(
-                    "{} (outputs so far in {})",
-                    summary.stop_reason,
-                    out.display()
-                )))
-            }
+            print_outcome(&summary, summary.completed(), &summary.stop_reason, &out)
         }
         Command::Compare {
             scene,
@@ -213,26 +233,10 @@ fn execute(command: Command) -> Result<(), Failure> {
             out,
             quiet,
         } => {
-            let (loaded, path) = Scene::load(&scene, &set)?;
-            let name = path
-                .file_stem()
-                .map_or("run".into(), |s| s.to_string_lossy());
-            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{name}-compare")));
-            let prepared = prepare(&loaded, &path)?;
+            let (prepared, out) = load_and_prepare(&scene, &set, out, "-compare")?;
             let comparison = compare(&prepared, &out, !quiet)?;
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&comparison).expect("a report serializes")
-            );
-            if comparison.completed() {
-                eprintln!("wrote {}", out.display());
-                Ok(())
-            } else {
-                Err(Failure::Unstable(format!(
-                    "a run stopped early (outputs so far in {})",
-                    out.display()
-                )))
-            }
+            let stopped = "a run stopped early";
+            print_outcome(&comparison, comparison.completed(), stopped, &out)
         }
         Command::Collide {
             v0,

@@ -104,6 +104,13 @@ fn run_writes_scene_timeseries_and_summary() {
         assert!(summary.get(key).is_some(), "missing {key}");
     }
     assert_eq!(summary["stop_reason"], "completed");
+    for figure in ["deformation.svg", "energies.svg"] {
+        let svg = std::fs::read_to_string(out.join(figure)).unwrap();
+        assert!(
+            svg.contains("<svg") && svg.contains("<polyline"),
+            "{figure}"
+        );
+    }
 }
 
 #[test]
@@ -183,4 +190,5 @@ fn an_unstable_run_exits_3_and_leaves_its_rows_readable() {
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
     assert!(rows.len() > 10);
     assert!(rows.iter().all(|r| r.len() == width));
+    assert!(out.join("deformation.svg").exists());
 }

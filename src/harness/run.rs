@@ -7,6 +7,8 @@
 //! early, with its reason in `summary.json` and every row so far intact, when the engine faults
 //! (a non-finite state, an overlap past `run.max_approach_over_r`) or the energy error exceeds
 //! `run.max_energy_error` (checked from 5 % of t_max on, once the drive has done work).
+//! At the end, stopped or not, it draws `deformation.svg` and `energies.svg` from the rows and
+//! writes `summary.json`.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -21,8 +23,11 @@ use super::piston::{pressure, strain, Drive};
 use super::record::{Recorder, Row};
 use super::timestep;
 use crate::engine::{build, Boundaries, Engine, EngineKind, Placement};
+use crate::report::plots;
 use crate::scene::packing::{generate, top_of};
 use crate::scene::{InputError, Scene, Setting};
+
+type PlotFn = fn(&[Row], &Path, &str) -> Result<(), plots::PlotError>;
 
 /// A scene made ready to run: its packing and all values resolved.
 pub struct Prepared {
@@ -221,6 +226,7 @@ pub fn run_with_snapshots(
     let mut max_work = 0.0f64;
     let mut stop_reason = String::from("completed");
     let mut snapshots = Vec::new();
+    let mut rows = Vec::new();
     let engine = build(
         scene.run.engine,
         law,
@@ -273,9 +279,9 @@ pub fn run_with_snapshots(
             max_approach_over_r: engine.max_approach() / law.radius,
         }
     };
-    recorder
-        .write(&row(engine.as_ref(), max_work))
-        .map_err(output(&timeseries))?;
+    let first = row(engine.as_ref(), max_work);
+    recorder.write(&first).map_err(output(&timeseries))?;
+    rows.push(first);
     while engine.core().steps() < total_steps {
         if let Err(fault) = engine.step() {
             stop_reason = format!("unstable: {fault}");
@@ -297,6 +303,7 @@ pub fn run_with_snapshots(
             max_work = max_work.max(core.external_work);
             let row = row(engine.as_ref(), max_work);
             recorder.write(&row).map_err(output(&timeseries))?;
+            rows.push(row);
             max_imbalance =
                 max_imbalance.max((row.external_work - row.total + initial_energy).abs());
             if time >= 0.05 * drive.duration
@@ -352,6 +359,26 @@ pub fn run_with_snapshots(
         rapier_step_seconds,
         stop_reason,
     };
+    let title = format!(
+        "{} elements, E = {:e} Pa, P_pl = {:e} Pa, {} engine",
+        engine.len(),
+        scene.material.youngs_modulus,
+        scene.contact.p_pl,
+        serde_json::to_value(scene.run.engine)
+            .ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default()
+    );
+    for (file, draw) in [
+        ("deformation.svg", plots::deformation_diagram as PlotFn),
+        ("energies.svg", plots::energies),
+    ] {
+        let path = out.join(file);
+        draw(&rows, &path, &title).map_err(|e| RunError::Output {
+            path: path.clone(),
+            source: std::io::Error::other(e.message),
+        })?;
+    }
     let summary_path = out.join("summary.json");
     let text = serde_json::to_string_pretty(&summary).expect("a summary serializes");
     std::fs::write(&summary_path, text + "\n").map_err(output(&summary_path))?;

@@ -1,0 +1,3 @@
+//! Figures written beside a run's data.
+
+pub mod plots;
