@@ -123,7 +123,10 @@ impl From<RunError> for Failure {
 
 impl From<CollideError> for Failure {
     fn from(e: CollideError) -> Self {
-        Failure::Unstable(e.to_string())
+        match e {
+            CollideError::Input(e) => Failure::Input(e),
+            e => Failure::Unstable(e.to_string()),
+        }
     }
 }
 

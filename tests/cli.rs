@@ -80,6 +80,7 @@ fn bad_collide_input_exits_2_naming_the_key_and_range() {
         ("contact.p_pl=soft", "p_pl"),
         ("material.radius=big", "material.radius"),
         ("run.dt=-1", "run.dt"),
+        ("run.dt=1e-3", "stability"),
         ("nokey", "KEY=VALUE"),
     ] {
         assert_bad_input(&["collide", "--v0", "1", "--set", setting], key);

@@ -71,27 +71,35 @@ fn collide_gives_the_same_results_through_both_engines() {
             let second = collider.collide(None).unwrap();
             reports.push(serde_json::to_value([first, second]).unwrap());
         }
-        for (a, b) in reports[0]
-            .as_array()
-            .unwrap()
-            .iter()
-            .zip(reports[1].as_array().unwrap())
-        {
-            for (key, x) in a.as_object().unwrap() {
+        assert_same_reports(&reports[0], &reports[1]);
+    }
+}
+
+/// Every field equal: numbers to 1e-9 relative (measured: 1e-15), the energy errors (already
+/// relative, small differences of large energies) to 1e-12 absolute, everything else exactly.
+fn assert_same_reports(a: &serde_json::Value, b: &serde_json::Value) {
+    match (a, b) {
+        (serde_json::Value::Array(a), serde_json::Value::Array(b)) => {
+            assert_eq!(a.len(), b.len());
+            a.iter().zip(b).for_each(|(a, b)| assert_same_reports(a, b));
+        }
+        (serde_json::Value::Object(a), serde_json::Value::Object(b)) => {
+            assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+            for (key, x) in a {
                 let y = &b[key];
-                match (x.as_f64(), y.as_f64()) {
-                    (Some(x), Some(y)) => {
-                        let scale = x.abs().max(y.abs()).max(1e-300);
-                        // Measured: 1e-15 relative; energies near zero at 1e-12 of their scale.
-                        assert!(
-                            (x - y).abs() / scale < 1e-9 || (x - y).abs() < 1e-12,
-                            "{key}: {x} vs {y}"
-                        );
-                    }
-                    _ => assert_eq!(x.is_array(), y.is_array(), "{key}"),
+                if key.ends_with("energy_error") {
+                    let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+                    assert!((x - y).abs() < 1e-12, "{key}: {x} vs {y}");
+                } else {
+                    assert_same_reports(x, y);
                 }
             }
         }
+        (serde_json::Value::Number(x), serde_json::Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            assert!((x - y).abs() <= 1e-9 * x.abs().max(y.abs()), "{x} vs {y}");
+        }
+        _ => assert_eq!(a, b),
     }
 }
 
@@ -139,35 +147,28 @@ fn a_nan_velocity_stops_the_rapier_engine() {
     // Rapier quarantines such a body silently; the engine checks the quarantine and its own state.
     let mut engine = free_element(f64::NAN, 1e-7);
     match engine.step() {
-        Err(Fault::NotFinite { element, .. }) => assert_eq!(element, 0),
+        Err(Fault::NotFinite { what, .. }) => assert!(what.starts_with("element 0"), "{what}"),
         other => panic!("expected a non-finite fault, got {:?}", other.err()),
     }
 }
 
 #[test]
 fn the_pair_list_misses_no_contact() {
-    let prepared = prepared(&[]);
-    let scene = &prepared.scene;
+    // The fast scene in its box under a resting piston: after every step, every pair closer
+    // than 2r and every element closer than r to a plane must be among Rapier's candidates.
+    let (scene, placements, dt) = fast_loose_scene();
     let law = scene.contact_law();
-    let placements: Vec<Placement> = prepared
-        .centres
-        .iter()
-        .map(|&position| Placement {
-            position,
-            velocity: [0.0; 2],
-            spin: 0.0,
-        })
-        .collect();
+    let centres: Vec<[f64; 2]> = placements.iter().map(|p| p.position).collect();
     let boundaries = dem2d::engine::Boundaries {
         width: scene.packing.width,
-        piston_y: dem2d::scene::packing::top_of(&prepared.centres) + law.radius,
-        piston_mass: scene.piston.mass.or(f64::NAN),
+        piston_y: dem2d::scene::packing::top_of(&centres) + law.radius,
+        piston_mass: 1.0,
         drive: dem2d::harness::piston::Drive {
-            amplitude: scene.piston.f0,
+            amplitude: 0.0,
             duration: scene.piston.t_max,
         },
     };
-    let settings = scene.engine_settings(scene.run.dt.or(f64::NAN));
+    let settings = scene.engine_settings(dt);
     let mut engine = Rapier::new(
         law,
         scene.inertia(),
@@ -177,12 +178,10 @@ fn the_pair_list_misses_no_contact() {
     )
     .unwrap();
     let (mut checked_pairs, mut checked_walls) = (0, 0);
-    for step in 0..4000 {
+    for step in 0..40 {
         engine.step().unwrap();
-        if step % 50 != 0 {
-            continue;
-        }
         let core = engine.core();
+        let (piston_y, _) = core.piston();
         for i in 0..core.len() {
             let [xi, yi] = core.position(i);
             for j in i + 1..core.len() {
@@ -195,7 +194,6 @@ fn the_pair_list_misses_no_contact() {
                     checked_pairs += 1;
                 }
             }
-            let (piston_y, _) = core.piston();
             let distances = [xi, boundaries.width - xi, yi, piston_y - yi];
             for (wall, distance) in distances.iter().enumerate() {
                 if *distance < law.radius {
@@ -209,9 +207,75 @@ fn the_pair_list_misses_no_contact() {
         }
     }
     assert!(
-        checked_pairs > 10_000 && checked_walls > 1000,
+        checked_pairs > 100 && checked_walls > 20,
         "{checked_pairs} {checked_walls}"
     );
+}
+
+/// A loose, soft packing with every element moving at up to 1.4 m/s (spinning up to 10 rad/s)
+/// and a step in which the fastest moves 0.35 of the prediction distance (the check allows 0.4).
+fn fast_loose_scene() -> (Scene, Vec<Placement>, f64) {
+    let scene = load(
+        "small",
+        &[
+            "packing.kind=loose",
+            "packing.fraction=0.3",
+            "material.youngs_modulus=1e6",
+        ],
+    );
+    let centres = dem2d::scene::packing::generate(&scene, Path::new("small.toml")).unwrap();
+    let mut seed = 7u64;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let placements = centres
+        .iter()
+        .map(|&position| Placement {
+            position,
+            velocity: [next(), next()],
+            spin: 10.0 * next(),
+        })
+        .collect();
+    let dt = 0.35 * scene.engine_settings(1.0).margin / 2f64.sqrt();
+    (scene, placements, dt)
+}
+
+#[test]
+fn fast_elements_near_the_margin_limit_meet_the_same_contacts_in_both_engines() {
+    // A candidate list that is incomplete or one step stale would change the forces, and the
+    // engines, whose candidate lists are found independently, would part at once.
+    let (scene, placements, dt) = fast_loose_scene();
+    let mut engines: Vec<Box<dyn Engine>> = [EngineKind::Reference, EngineKind::Rapier]
+        .into_iter()
+        .map(|kind| {
+            let settings = scene.engine_settings(dt);
+            build(
+                kind,
+                scene.contact_law(),
+                scene.inertia(),
+                settings,
+                &placements,
+                None,
+            )
+            .unwrap()
+        })
+        .collect();
+    let mut contacts = 0;
+    for _ in 0..30 {
+        for engine in engines.iter_mut() {
+            engine.step().unwrap();
+        }
+        let (reference, rapier) = (engines[0].core(), engines[1].core());
+        contacts += reference.contacts().0;
+        for k in 0..reference.len() {
+            let (a, b) = (reference.position(k), rapier.position(k));
+            assert!((a[0] - b[0]).hypot(a[1] - b[1]) < 1e-12, "element {k}");
+        }
+    }
+    assert!(contacts > 100, "{contacts}");
 }
 
 #[test]

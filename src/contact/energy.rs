@@ -8,7 +8,9 @@
 //!   `(4/5)Cδ_pl^{5/2} + 2π r P_pl (δ_m² − δ_pl²)` minus what elastic unloading from `δ_m` returns,
 //!   `(4/5)C(δ_m − δ_k)^{5/2}`. With `x = δ_m/δ_pl ≥ 1` and eq. (5) this is
 //!   `D(δ_m) = C δ_pl^{5/2} · (x² − 1/5 − (4/5)·x^{5/3})`, a function of `δ_m` alone, 0 at `x = 1`
-//!   and increasing; it is 0 below `δ_pl`;
+//!   and increasing; it is 0 below `δ_pl`. It is evaluated with `k = 2π r P_pl = C√δ_pl` as
+//!   `k δ_m² − k δ_pl²/5 − (4/5)·F·(F/C)^{2/3}` with `F = kδ_m`, which neither overflows nor
+//!   underflows into `0·∞` for a tiny P_pl;
 //! * tangential spring energy `F_s²/(2C_s)`;
 //! * friction dissipation of one step: the tangential work not stored in the spring,
 //!   `ΔE_d = −½(F_s,old + F_s,new)·w_t·dt − (F_s,new² − F_s,old²)/(2C_s)`. It is exactly 0 while
@@ -35,8 +37,11 @@ pub fn plastic_dissipation(law: &ContactLaw, max_approach: f64) -> f64 {
     if max_approach.is_nan() || max_approach <= yield_approach {
         return 0.0;
     }
-    let x = max_approach / yield_approach;
-    law.hertz * yield_approach.powf(2.5) * (x * x - 0.2 - 0.8 * x.powf(5.0 / 3.0))
+    // At δ_m the force is F = kδ_m = C(δ_m − δ_k)^{3/2}; unloading returns (4/5)·F·(F/C)^{2/3}.
+    let k = law.plastic_slope();
+    let force = k * max_approach;
+    let returned = 0.8 * force * (force / law.hertz).powf(2.0 / 3.0);
+    k * (max_approach * max_approach - 0.2 * yield_approach * yield_approach) - returned
 }
 
 /// Energy (J) of a tangential spring carrying `F_s`: `F_s²/(2C_s)`.
@@ -116,6 +121,15 @@ mod tests {
             previous = d;
         }
         assert_eq!(plastic_dissipation(&paper_law(f64::INFINITY), 1.0), 0.0);
+    }
+
+    #[test]
+    fn a_vanishing_plastic_limit_gives_finite_dissipation() {
+        for p_pl in [1e-60, 1e-200] {
+            let law = paper_law(p_pl);
+            let d = plastic_dissipation(&law, 1e-3);
+            assert!(d.is_finite() && d >= 0.0, "{p_pl}: {d}");
+        }
     }
 
     #[test]

@@ -346,7 +346,7 @@ impl Core {
         });
         match bad {
             Some(element) => Err(Fault::NotFinite {
-                element,
+                what: format!("element {element}"),
                 time: self.time(),
             }),
             None => Ok(()),
@@ -378,7 +378,12 @@ impl Core {
         self.pairs = listed;
     }
 
-    fn retire(&mut self, pair: Pair) {
+    fn retire(&mut self, mut pair: Pair) {
+        // A pair leaves the candidates only when apart; a spring it still carries (it separated
+        // by more than the margin within one step) is released, its energy dissipated.
+        self.friction_energy += spring_energy(&self.law, pair.state.shear_force);
+        pair.state.shear_force = 0.0;
+        pair.state.touching = false;
         if !pair.state.is_blank() {
             self.dormant.insert((pair.i, pair.j), pair.state);
         }

@@ -113,10 +113,10 @@ pub struct Placement {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum Fault {
     /// A position or velocity became NaN or infinite.
-    #[error("element {element} has a non-finite state at t = {time:e} s")]
+    #[error("{what} has a non-finite state at t = {time:e} s")]
     NotFinite {
-        /// Element index.
-        element: usize,
+        /// What went non-finite, e.g. "element 17" or "the piston".
+        what: String,
         /// Simulated time (s).
         time: f64,
     },

@@ -37,6 +37,8 @@ use crate::contact::ContactLaw;
 const MARGIN_SAFETY: f64 = 1.25;
 /// `user_data` of a wall collider: this tag plus the plane's index; elements carry their index.
 const WALL_TAG: u128 = 1 << 64;
+/// `user_data` of the piston body.
+const PISTON_TAG: u128 = WALL_TAG + PISTON as u128;
 
 /// The contact hook: Rapier lists the pair but computes no response for it.
 struct NoResponse;
@@ -153,12 +155,13 @@ impl Rapier {
                     b.piston_mass,
                     b.piston_mass * b.width * b.width / 12.0,
                 ))
+                .user_data(PISTON_TAG)
                 .build();
             let handle = world.bodies.insert(body);
             world.colliders.insert_with_parent(
                 collider(
                     ColliderBuilder::cuboid(0.5 * b.width, 0.5 * thickness),
-                    WALL_TAG + PISTON as u128,
+                    PISTON_TAG,
                 ),
                 handle,
                 &mut world.bodies,
@@ -301,7 +304,10 @@ impl Rapier {
         match self.world.quarantine().bodies().first() {
             None => Ok(()),
             Some(&handle) => Err(Fault::NotFinite {
-                element: self.world.bodies[handle].user_data as usize,
+                what: match self.world.bodies[handle].user_data {
+                    PISTON_TAG => "the piston (quarantined by Rapier)".into(),
+                    k => format!("element {k} (quarantined by Rapier)"),
+                },
                 time: self.core.time(),
             }),
         }
@@ -320,7 +326,6 @@ impl Engine for Rapier {
     fn step(&mut self) -> Result<(), Fault> {
         let dt = self.core.settings.dt;
         let before = self.core.time();
-        let piston_before = self.core.piston.y;
         let started = std::time::Instant::now();
         let hooks = self.hooks();
         self.world.step_with_events(hooks, &());
@@ -329,6 +334,8 @@ impl Engine for Rapier {
         self.check_quarantine()?;
         self.pull_state();
         self.core.check_finite()?;
+        // The piston's drop over the step, as the reference integrates it: −V_{n+1/2}·dt.
+        let drop = -self.core.piston.velocity * dt;
         let largest_move = self.core.max_speed() * dt;
         let prediction = self.core.settings.margin;
         if 2.0 * largest_move * MARGIN_SAFETY > prediction {
@@ -345,8 +352,7 @@ impl Engine for Rapier {
         self.push_forces();
         let after = self.core.time();
         self.core.kick(0.5 * dt, after);
-        self.core
-            .book_drive_work(before, after, piston_before - self.core.piston.y);
+        self.core.book_drive_work(before, after, drop);
         Ok(())
     }
 

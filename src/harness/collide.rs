@@ -16,9 +16,10 @@
 use nalgebra::Vector2;
 use serde::Serialize;
 
+use super::timestep;
 use crate::contact::normal::Branch;
 use crate::contact::tangential::slip_velocity;
-use crate::engine::{build, Engine, Fault, Placement};
+use crate::engine::{build, Engine, Fault, Pair, Placement};
 use crate::scene::{InputError, Scene};
 
 /// `∫_0^1 dx/√(1 − x^{5/2}) = (2/5)·B(2/5, 1/2)`: the Hertz contact time is
@@ -137,6 +138,9 @@ pub struct Sample {
 /// Why a collision could not be completed.
 #[derive(Debug, thiserror::Error)]
 pub enum CollideError {
+    /// Bad input.
+    #[error(transparent)]
+    Input(#[from] InputError),
     /// The engine stopped.
     #[error(transparent)]
     Fault(#[from] Fault),
@@ -153,8 +157,12 @@ pub enum CollideError {
 /// Elastic Hertz contact time (s) of two elements of mass `mass` meeting at normal speed
 /// `normal_speed` under `F_n = Cδ^{3/2}`: `m δ̈ = −Cδ^{3/2}`, `δ_m = (5 m V²/(16 C))^{2/5}`.
 pub fn elastic_contact_time(hertz: f64, mass: f64, normal_speed: f64) -> f64 {
-    let max_approach = (5.0 * mass * normal_speed * normal_speed / (16.0 * hertz)).powf(0.4);
-    4.0 * HERTZ_TIME_FACTOR * max_approach / normal_speed
+    4.0 * HERTZ_TIME_FACTOR * elastic_max_approach(hertz, mass, normal_speed) / normal_speed
+}
+
+/// Largest approach (m) of that elastic collision: `δ_m = (5 m V²/(16 C))^{2/5}`.
+pub fn elastic_max_approach(hertz: f64, mass: f64, normal_speed: f64) -> f64 {
+    (5.0 * mass * normal_speed * normal_speed / (16.0 * hertz)).powf(0.4)
 }
 
 /// A pair of elements colliding, again and again.
@@ -172,10 +180,23 @@ impl Collider {
         let law = scene.contact_law();
         let inertia = scene.inertia();
         let normal_speed = impact.speed * impact.angle_degrees.to_radians().cos();
-        let dt = scene
-            .run
-            .dt
-            .or(elastic_contact_time(law.hertz, inertia.mass, normal_speed) / STEPS_PER_CONTACT);
+        let auto = elastic_contact_time(law.hertz, inertia.mass, normal_speed) / STEPS_PER_CONTACT;
+        let dt = scene.run.dt.or(auto);
+        let peak =
+            law.hertz * elastic_max_approach(law.hertz, inertia.mass, normal_speed).powf(1.5);
+        let limit = timestep::stability_limit(&law, &inertia, peak);
+        if dt > limit {
+            return Err(InputError::new(
+                "--set",
+                "run.dt",
+                format!(
+                    "{dt:e} s is above the stability estimate {limit:e} s of velocity Verlet for \
+                     this impact (2/ω_max at its elastic peak force {peak:.4e} N); use at most \
+                     that, or \"auto\""
+                ),
+            )
+            .into());
+        }
         let settings = scene.engine_settings(dt);
         let placements = launch(law.radius, 0.0, Vector2::x(), &impact);
         let engine = build(scene.run.engine, law, inertia, settings, &placements, None)?;
@@ -235,11 +256,7 @@ impl Collider {
                 });
             }
             self.engine.step()?;
-            let pair = *self
-                .engine
-                .core()
-                .pair(0, 1)
-                .expect("the pair stays listed");
+            let pair = self.pair();
             max_approach = max_approach.max(pair.approach);
             max_force = max_force.max(pair.normal_force);
             yielded |= pair.branch == Branch::Plastic;
@@ -298,6 +315,23 @@ impl Collider {
             spin_after: [self.engine.core().spin(0), self.engine.core().spin(1)],
             dt: self.dt,
             steps: self.engine.core().steps() - start_steps,
+        })
+    }
+
+    /// The pair as the last force pass saw it; a pair no longer listed is far apart.
+    fn pair(&self) -> Pair {
+        let core = self.engine.core();
+        core.pair(0, 1).copied().unwrap_or_else(|| {
+            let [xi, yi] = core.position(0);
+            let [xj, yj] = core.position(1);
+            Pair {
+                i: 0,
+                j: 1,
+                state: core.pair_state(0, 1).unwrap_or_default(),
+                approach: self.radius - 0.5 * (xi - xj).hypot(yi - yj),
+                normal_force: 0.0,
+                branch: Branch::Apart,
+            }
         })
     }
 

@@ -51,10 +51,15 @@ pub fn prepare(scene: &Scene, scene_file: &Path) -> Result<Prepared, InputError>
         scene.piston.mass = Setting::Value(per_row * inertia.mass);
     }
     let load = scene.piston.f0;
-    let limit = timestep::stability_limit(&law, &inertia, load);
+    let piston = timestep::Piston {
+        mass: scene.piston.mass.or(f64::NAN),
+        contacts: (scene.packing.width / (2.0 * law.radius)).floor().max(1.0),
+    };
+    let limit =
+        timestep::stability_limit(&law, &inertia, load).min(piston.stability_limit(&law, load));
     match scene.run.dt {
         Setting::Auto => {
-            let dt = timestep::automatic(&law, &inertia, load, scene.run.t_end);
+            let dt = timestep::automatic(limit, scene.run.t_end);
             scene.run.dt = Setting::Value(dt);
         }
         Setting::Value(dt) if dt > limit => {
@@ -306,9 +311,10 @@ pub fn run_with_snapshots(
             rows.push(row);
             max_imbalance =
                 max_imbalance.max((row.external_work - row.total + initial_energy).abs());
-            if time >= 0.05 * drive.duration
-                && max_work > 0.0
-                && row.energy_error.abs() > scene.run.max_energy_error
+            // Written so that a NaN energy stops the run too.
+            let balanced = row.energy_error.abs() <= scene.run.max_energy_error;
+            if !row.total.is_finite()
+                || (time >= 0.05 * drive.duration && max_work > 0.0 && !balanced)
             {
                 stop_reason = format!(
                     "unstable: energy error {:.3e} exceeds run.max_energy_error = {} at t = {time:e} s",

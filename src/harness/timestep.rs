@@ -6,17 +6,17 @@
 //! such contacts has, by Gershgorin's bound, `ω² ≤ 2zκ/m`. The tangential spring acts on the
 //! slip with effective mass `1/(2(1/m + r²/I))`, `ω_t² = 2zC_s(1/m + r²/I)`. We take `z = 6`
 //! (hexagonal coordination) and, as an upper bound of any contact force, the whole piston force
-//! `f_0` on one contact (walls alike: the mirror law gives the same ω). The estimate is
-//! `dt_crit = 2/max(ω, ω_t)`; the automatic step is `dt_crit/20` (ω·dt ≤ 0.1), and not more than
-//! a hundredth of the run.
+//! `f_0` on one contact (walls alike: the mirror law gives the same ω). The piston of mass M
+//! rests on about `n = W/2r` elements sharing its load: `ω_p² = n·κ_w(f_0/n)/M` with the
+//! mirror-law stiffness `κ_w = dF/dδ_w = (3/2)C√δ_w`. The estimate is `dt_crit = 2/max(ω, ω_t,
+//! ω_p)`; the automatic step is `dt_crit/20` (ω·dt ≤ 0.1), and not more than a hundredth of the
+//! run.
 
 use crate::contact::ContactLaw;
 use crate::engine::Inertia;
 
 /// Coordination number of the bound.
 const NEIGHBOURS: f64 = 6.0;
-/// The automatic step as a fraction of the stability estimate.
-const AUTO_FRACTION: f64 = 0.05;
 
 /// `2/ω_max` (s) for contacts carrying up to `max_force` (N).
 pub fn stability_limit(law: &ContactLaw, inertia: &Inertia, max_force: f64) -> f64 {
@@ -34,9 +34,28 @@ pub fn stability_limit(law: &ContactLaw, inertia: &Inertia, max_force: f64) -> f
     2.0 / normal.max(tangential).sqrt()
 }
 
-/// The automatic step (s): `dt_crit/20`, at most `duration/100`.
-pub fn automatic(law: &ContactLaw, inertia: &Inertia, max_force: f64, duration: f64) -> f64 {
-    (AUTO_FRACTION * stability_limit(law, inertia, max_force)).min(0.01 * duration)
+/// The automatic step (s) under the stability estimate `limit`: `limit/20`, at most
+/// `duration/100`.
+pub fn automatic(limit: f64, duration: f64) -> f64 {
+    (0.05 * limit).min(0.01 * duration)
+}
+
+/// The piston as the stability estimate sees it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Piston {
+    /// Mass M (kg).
+    pub mass: f64,
+    /// Elements sharing its load, `W/2r`.
+    pub contacts: f64,
+}
+
+impl Piston {
+    /// `2/ω_p` (s) for the piston carrying `load` (N) on its contacts.
+    pub fn stability_limit(&self, law: &ContactLaw, load: f64) -> f64 {
+        let approach = (load / self.contacts / law.hertz).powf(2.0 / 3.0);
+        let stiffness = 1.5 * law.hertz * approach.sqrt();
+        2.0 / (self.contacts * stiffness / self.mass).sqrt()
+    }
 }
 
 #[cfg(test)]

@@ -4,6 +4,11 @@ use super::{PackingKind, Scene, Setting};
 
 type Check = Result<(), (&'static str, String)>;
 
+/// Most elements a scene may hold (memory of the arrays and the pair table).
+const MAX_ELEMENTS: usize = 10_000_000;
+/// Most element diameters across the box (the packing grids have one column per diameter).
+const MAX_ACROSS: f64 = 1e6;
+
 fn positive(key: &'static str, value: f64) -> Check {
     if value > 0.0 && value.is_finite() {
         Ok(())
@@ -69,10 +74,23 @@ pub fn check(scene: &Scene) -> Check {
     positive_or_auto("piston.mass", p.mass)?;
 
     let k = &scene.packing;
-    if k.count == 0 {
-        return Err(("packing.count", "must be at least 1, found 0".into()));
+    if k.count == 0 || k.count > MAX_ELEMENTS {
+        return Err((
+            "packing.count",
+            format!("must lie in [1, {MAX_ELEMENTS}], found {}", k.count),
+        ));
     }
     positive("packing.width", k.width)?;
+    if k.width > MAX_ACROSS * 2.0 * m.radius {
+        return Err((
+            "packing.width",
+            format!(
+                "must be at most {MAX_ACROSS:e} diameters ({} m), found {}",
+                MAX_ACROSS * 2.0 * m.radius,
+                k.width
+            ),
+        ));
+    }
     if k.width < 2.0 * m.radius {
         return Err((
             "packing.width",
