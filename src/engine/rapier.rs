@@ -60,6 +60,10 @@ pub struct Rapier {
     response: Response,
     candidates: Vec<(u32, u32)>,
     wall_candidates: Vec<(u32, u8)>,
+    /// The narrow phase's pairs at the last collection, as raw collider indices, in its order.
+    raw_pairs: Vec<(u32, u32)>,
+    /// `user_data` of every collider, by raw collider index.
+    tags: Vec<u128>,
     relists: u64,
     rapier_seconds: f64,
 }
@@ -169,6 +173,14 @@ impl Rapier {
             piston = Some(handle);
             piston_thickness = thickness;
         }
+        let mut tags = Vec::new();
+        for (handle, collider) in world.colliders.iter() {
+            let index = handle.into_raw_parts().0 as usize;
+            if tags.len() <= index {
+                tags.resize(index + 1, 0);
+            }
+            tags[index] = collider.user_data;
+        }
         let mut engine = Rapier {
             core,
             world,
@@ -178,6 +190,8 @@ impl Rapier {
             response,
             candidates: Vec::new(),
             wall_candidates: Vec::new(),
+            raw_pairs: Vec::new(),
+            tags,
             relists: 0,
             rapier_seconds: 0.0,
         };
@@ -215,14 +229,27 @@ impl Rapier {
         Ok(())
     }
 
-    /// Element–element and element–plane pairs of the narrow phase, each list sorted.
-    fn collect_candidates(&mut self) {
+    /// Element–element and element–plane pairs of the narrow phase, each list sorted; false
+    /// when the narrow phase lists exactly the pairs, in the same order, as at the last call.
+    fn collect_candidates(&mut self) -> bool {
+        let raw: Vec<(u32, u32)> = self
+            .world
+            .narrow_phase
+            .contact_pairs()
+            .map(|pair| {
+                (
+                    pair.collider1.into_raw_parts().0,
+                    pair.collider2.into_raw_parts().0,
+                )
+            })
+            .collect();
+        if raw == self.raw_pairs {
+            return false;
+        }
         self.candidates.clear();
         self.wall_candidates.clear();
-        let colliders = &self.world.colliders;
-        for pair in self.world.narrow_phase.contact_pairs() {
-            let a = colliders[pair.collider1].user_data;
-            let b = colliders[pair.collider2].user_data;
+        for &(first, second) in &raw {
+            let (a, b) = (self.tags[first as usize], self.tags[second as usize]);
             match (a >= WALL_TAG, b >= WALL_TAG) {
                 (false, false) => self.candidates.push((a.min(b) as u32, a.max(b) as u32)),
                 (false, true) => self.wall_candidates.push((a as u32, (b - WALL_TAG) as u8)),
@@ -230,10 +257,12 @@ impl Rapier {
                 (true, true) => {}
             }
         }
+        self.raw_pairs = raw;
         // Sorting (i, j) as one u64 key is the same order, and cheaper.
         self.candidates
             .sort_unstable_by_key(|&(i, j)| (u64::from(i) << 32) | u64::from(j));
         self.wall_candidates.sort_unstable();
+        true
     }
 
     /// Hands the candidates to the core unless they are the pairs it already lists.
@@ -345,8 +374,9 @@ impl Engine for Rapier {
                 time: self.core.time(),
             });
         }
-        self.collect_candidates();
-        self.relist();
+        if self.collect_candidates() {
+            self.relist();
+        }
         self.core
             .compute_forces(Some(dt), WallCandidates::Listed(&self.wall_candidates))?;
         self.push_forces();
