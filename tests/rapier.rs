@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use dem2d::engine::rapier::Rapier;
-use dem2d::engine::{build, Engine, EngineKind, Fault, Placement};
+use dem2d::engine::{build, Engine, EngineKind, Fault, Placement, Response};
 use dem2d::harness::collide::{Collider, Impact};
 use dem2d::harness::compare::compare;
 use dem2d::harness::run::{prepare, run, Prepared};
@@ -248,10 +248,13 @@ fn fast_elements_near_the_margin_limit_meet_the_same_contacts_in_both_engines() 
     // A candidate list that is incomplete or one step stale would change the forces, and the
     // engines, whose candidate lists are found independently, would part at once.
     let (scene, placements, dt) = fast_loose_scene();
-    let mut engines: Vec<Box<dyn Engine>> = [EngineKind::Reference, EngineKind::Rapier]
-        .into_iter()
-        .map(|kind| {
-            let settings = scene.engine_settings(dt);
+    let responses = [Response::Hook, Response::SolverGroups, Response::Sensors];
+    let kinds = std::iter::once((EngineKind::Reference, Response::default()))
+        .chain(responses.map(|response| (EngineKind::Rapier, response)));
+    let mut engines: Vec<Box<dyn Engine>> = kinds
+        .map(|(kind, response)| {
+            let mut settings = scene.engine_settings(dt);
+            settings.response = response;
             build(
                 kind,
                 scene.contact_law(),
@@ -268,21 +271,23 @@ fn fast_elements_near_the_margin_limit_meet_the_same_contacts_in_both_engines() 
         for engine in engines.iter_mut() {
             engine.step().unwrap();
         }
-        let (reference, rapier) = (engines[0].core(), engines[1].core());
+        let reference = engines[0].core();
         contacts += reference.contacts().0;
-        for k in 0..reference.len() {
-            let (a, b) = (reference.position(k), rapier.position(k));
-            assert!((a[0] - b[0]).hypot(a[1] - b[1]) < 1e-12, "element {k}");
+        for rapier in &engines[1..] {
+            for k in 0..reference.len() {
+                let (a, b) = (reference.position(k), rapier.core().position(k));
+                assert!((a[0] - b[0]).hypot(a[1] - b[1]) < 1e-12, "element {k}");
+            }
         }
     }
     assert!(contacts > 100, "{contacts}");
 }
 
 #[test]
-fn hook_and_solver_groups_give_identical_runs() {
+fn every_way_of_switching_the_response_off_gives_identical_runs() {
     let dir = tempfile::tempdir().unwrap();
     let mut files = Vec::new();
-    for response in ["hook", "solver_groups"] {
+    for response in ["hook", "solver_groups", "sensors"] {
         let prepared = prepared(&["run.t_end=1e-3", &format!("run.rapier_response={response}")]);
         let out = dir.path().join(response);
         let summary = run(&prepared, &out, false).unwrap();
@@ -290,4 +295,5 @@ fn hook_and_solver_groups_give_identical_runs() {
         files.push(std::fs::read(out.join("timeseries.csv")).unwrap());
     }
     assert_eq!(files[0], files[1]);
+    assert_eq!(files[0], files[2]);
 }

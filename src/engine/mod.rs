@@ -72,8 +72,10 @@ pub enum Response {
     /// A contact hook (`filter_contact_pair` returning no solver flags), as the design asks.
     Hook,
     /// Colliders in no solver group (`InteractionGroups::none()`).
-    #[default]
     SolverGroups,
+    /// Sensor colliders: the pairs come from the intersection graph (measured fastest).
+    #[default]
+    Sensors,
 }
 
 /// Mass and moment of inertia shared by all elements.

@@ -26,6 +26,11 @@
 //! 400·length_unit m/s); `max_ccd_substeps = 0` (no CCD); zero gravity, no damping, no
 //! sleeping; exact masses through `additional_mass_properties` on density-0 colliders. A NaN
 //! makes Rapier quarantine the body silently: the quarantine is checked after every step.
+//!
+//! Rapier's response is switched off in one of three ways (`run.rapier_response`), all giving
+//! the same candidates: a contact hook returning no solver flags; colliders in no solver group;
+//! or sensor colliders, whose broad-phase pairs become edges of the intersection graph (with a
+//! cheap intersection test instead of contact manifolds and no solver graph).
 
 use rapier2d_f64::prelude::*;
 
@@ -94,6 +99,7 @@ impl Rapier {
             match response {
                 Response::Hook => builder.active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS),
                 Response::SolverGroups => builder.solver_groups(InteractionGroups::none()),
+                Response::Sensors => builder.sensor(true),
             }
         };
         let mut bodies = Vec::with_capacity(placements.len());
@@ -207,7 +213,7 @@ impl Rapier {
     fn hooks(&self) -> &'static dyn PhysicsHooks {
         match self.response {
             Response::Hook => &NoResponse,
-            Response::SolverGroups => &(),
+            Response::SolverGroups | Response::Sensors => &(),
         }
     }
 
@@ -232,17 +238,19 @@ impl Rapier {
     /// Element–element and element–plane pairs of the narrow phase, each list sorted; false
     /// when the narrow phase lists exactly the pairs, in the same order, as at the last call.
     fn collect_candidates(&mut self) -> bool {
-        let raw: Vec<(u32, u32)> = self
-            .world
-            .narrow_phase
-            .contact_pairs()
-            .map(|pair| {
-                (
-                    pair.collider1.into_raw_parts().0,
-                    pair.collider2.into_raw_parts().0,
-                )
-            })
-            .collect();
+        let raw_index = |h: ColliderHandle| h.into_raw_parts().0;
+        let narrow_phase = &self.world.narrow_phase;
+        let raw: Vec<(u32, u32)> = match self.response {
+            // Every pair of the broad phase is an edge of one graph, touching or not.
+            Response::Sensors => narrow_phase
+                .intersection_pairs()
+                .map(|(a, b, _)| (raw_index(a), raw_index(b)))
+                .collect(),
+            Response::Hook | Response::SolverGroups => narrow_phase
+                .contact_pairs()
+                .map(|pair| (raw_index(pair.collider1), raw_index(pair.collider2)))
+                .collect(),
+        };
         if raw == self.raw_pairs {
             return false;
         }

@@ -245,8 +245,9 @@ impl Default for Packing {
 pub struct Run {
     /// The engine: `"rapier"` (default) or `"reference"`.
     pub engine: EngineKind,
-    /// How the Rapier engine switches Rapier's contact response off: `"solver_groups"`
-    /// (default, measured faster) or `"hook"` (a contact hook); the results are identical.
+    /// How the Rapier engine switches Rapier's contact response off: `"sensors"` (default,
+    /// measured fastest), `"solver_groups"` or `"hook"` (a contact hook); the results are
+    /// identical.
     pub rapier_response: Response,
     /// Time step (s); `"auto"`: a fraction of the shortest contact time of the scene.
     pub dt: Setting,
