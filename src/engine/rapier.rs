@@ -228,9 +228,20 @@ impl Rapier {
             .compute_forces(None, WallCandidates::Listed(&self.wall_candidates))?;
         let dt = self.core.settings.dt;
         let time = self.core.time();
+        let synchronised = (
+            self.core.vx.clone(),
+            self.core.vy.clone(),
+            self.core.spin.clone(),
+            self.core.piston.velocity,
+        );
         self.core.kick(-0.5 * dt, time);
         self.push_velocities();
-        self.core.kick(0.5 * dt, time);
+        (
+            self.core.vx,
+            self.core.vy,
+            self.core.spin,
+            self.core.piston.velocity,
+        ) = synchronised;
         self.push_forces();
         Ok(())
     }
