@@ -357,13 +357,21 @@ impl Scene {
         for setting in overrides {
             apply_override(table, setting)?;
         }
-        let scene: Scene = table
-            .clone()
-            .try_into()
-            .map_err(|e: toml::de::Error| InputError {
+        let scene: Scene = table.clone().try_into().map_err(|e: toml::de::Error| {
+            let message = one_line(&e.to_string());
+            // The parser names the key as "in `section.key`": add what it allows.
+            let allowed = message
+                .rsplit_once("in `")
+                .and_then(|(_, rest)| rest.split_once('`'))
+                .and_then(|(key, _)| validate::allowed(key));
+            InputError {
                 origin: source.to_string(),
-                message: one_line(&e.to_string()),
-            })?;
+                message: match allowed {
+                    Some(allowed) => format!("{message}; allowed: {allowed}"),
+                    None => message,
+                },
+            }
+        })?;
         validate::check(&scene).map_err(|(key, range)| InputError::new(source, key, range))?;
         Ok(scene)
     }

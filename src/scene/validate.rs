@@ -45,6 +45,40 @@ fn open_interval(key: &'static str, value: f64, low: f64, high: f64) -> Check {
     }
 }
 
+/// What each key allows, in words, for messages about values that do not parse.
+pub fn allowed(key: &str) -> Option<&'static str> {
+    Some(match key {
+        "version" => "1",
+        "description" => "a string",
+        "material.youngs_modulus" | "material.density" | "material.radius" => "a finite number > 0",
+        "material.poisson_ratio" => "a number in (-1, 0.5)",
+        "material.shape" => "\"sphere\" or \"disc\"",
+        "material.thickness"
+        | "piston.mass"
+        | "packing.height"
+        | "run.record_interval"
+        | "run.dt" => "\"auto\" or a finite number > 0",
+        "contact.p_pl" => "a pressure > 0 in Pa, or inf",
+        "contact.hertz_constant" => "\"paper\" or \"textbook\"",
+        "contact.shear_stiffness" | "piston.t_max" | "packing.width" | "run.t_end" => {
+            "a finite number > 0"
+        }
+        "contact.friction" | "walls.friction" | "piston.f0" => "a finite number ≥ 0",
+        "contact.memory" => "true or false",
+        "packing.kind" => "\"deposition\", \"loose\", \"lattice\" or \"file\"",
+        "packing.count" => "a whole number in [1, 10000000]",
+        "packing.seed" => "a whole number ≥ 0",
+        "packing.fraction" => "a number in (0, 0.5]",
+        "packing.jitter" => "a number in [0, 0.5)",
+        "packing.file" => "a path to a CSV file",
+        "run.engine" => "\"rapier\" or \"reference\"",
+        "run.rapier_response" => "\"sensors\", \"solver_groups\" or \"hook\"",
+        "run.max_approach_over_r" => "a number in (0, 1)",
+        "run.max_energy_error" => "a number in (0, 1]",
+        _ => return None,
+    })
+}
+
 /// Checks every key of the scene against its allowed range.
 pub fn check(scene: &Scene) -> Check {
     if scene.version != 1 {
@@ -171,8 +205,30 @@ mod tests {
     }
 
     #[test]
-    fn wrong_type_names_the_key() {
+    fn wrong_type_names_the_key_and_what_it_allows() {
         let message = error_of("material.radius=abc");
         assert!(message.contains("material.radius"), "{message}");
+        assert!(
+            message.contains("allowed: a finite number > 0"),
+            "{message}"
+        );
+        let message = error_of("packing.count=-3");
+        assert!(message.contains("[1, 10000000]"), "{message}");
+    }
+
+    #[test]
+    fn every_key_of_the_scene_has_its_allowance() {
+        let table = toml::Table::try_from(Scene::default()).unwrap();
+        for (section, value) in &table {
+            match value.as_table() {
+                Some(keys) => {
+                    for key in keys.keys() {
+                        let key = format!("{section}.{key}");
+                        assert!(super::allowed(&key).is_some(), "{key}");
+                    }
+                }
+                None => assert!(super::allowed(section).is_some(), "{section}"),
+            }
+        }
     }
 }
