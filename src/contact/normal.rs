@@ -59,6 +59,14 @@ pub fn residual_approach(law: &ContactLaw, max_approach: f64) -> f64 {
     max_approach - (law.plastic_slope() * max_approach / law.hertz).powf(2.0 / 3.0)
 }
 
+/// Tangent stiffness `dF_n/dδ = (3/2)·C·√δ` (N/m) of the elastic Hertz branch (eq. 2) where it
+/// carries the force `force`, i.e. at `δ = (F/C)^{2/3}`. Against the centre distance of a pair
+/// (the full overlap 2δ) it is half that. The mirror law of a wall has the same form in `δ_w`.
+pub fn hertz_stiffness(law: &ContactLaw, force: f64) -> f64 {
+    let approach = (force / law.hertz).powf(2.0 / 3.0);
+    1.5 * law.hertz * approach.sqrt()
+}
+
 /// Evaluates the normal law at approach `δ` for a pair with memory `state`.
 pub fn normal_force(law: &ContactLaw, approach: f64, state: NormalState) -> NormalResponse {
     let hertz = |overlap: f64| law.hertz * overlap * overlap.sqrt();
@@ -154,6 +162,16 @@ mod tests {
         assert_eq!(normal_force(&law, residual, loaded.state).force, 0.0);
         let just_above = normal_force(&law, residual * (1.0 + 1e-9), loaded.state);
         assert!(just_above.force > 0.0 && just_above.force < 1e-6 * loaded.force);
+    }
+
+    #[test]
+    fn hertz_stiffness_is_the_slope_of_the_force() {
+        let law = paper_law(f64::INFINITY);
+        let approach = 3e-5;
+        let h = 1e-9;
+        let force = |a: f64| normal_force(&law, a, fresh()).force;
+        let slope = (force(approach + h) - force(approach - h)) / (2.0 * h);
+        assert!((hertz_stiffness(&law, force(approach)) / slope - 1.0).abs() < 1e-6);
     }
 
     #[test]

@@ -67,6 +67,8 @@ pub struct Rapier {
     wall_candidates: Vec<(u32, u8)>,
     /// The narrow phase's pairs at the last collection, as raw collider indices, in its order.
     raw_pairs: Vec<(u32, u32)>,
+    /// Reused buffer for the next collection.
+    scratch: Vec<(u32, u32)>,
     /// `user_data` of every collider, by raw collider index.
     tags: Vec<u128>,
     relists: u64,
@@ -197,6 +199,7 @@ impl Rapier {
             candidates: Vec::new(),
             wall_candidates: Vec::new(),
             raw_pairs: Vec::new(),
+            scratch: Vec::new(),
             tags,
             relists: 0,
             rapier_seconds: 0.0,
@@ -251,18 +254,23 @@ impl Rapier {
     fn collect_candidates(&mut self) -> bool {
         let raw_index = |h: ColliderHandle| h.into_raw_parts().0;
         let narrow_phase = &self.world.narrow_phase;
-        let raw: Vec<(u32, u32)> = match self.response {
+        let mut raw = std::mem::take(&mut self.scratch);
+        raw.clear();
+        match self.response {
             // Every pair of the broad phase is an edge of one graph, touching or not.
-            Response::Sensors => narrow_phase
-                .intersection_pairs()
-                .map(|(a, b, _)| (raw_index(a), raw_index(b)))
-                .collect(),
-            Response::Hook | Response::SolverGroups => narrow_phase
-                .contact_pairs()
-                .map(|pair| (raw_index(pair.collider1), raw_index(pair.collider2)))
-                .collect(),
-        };
+            Response::Sensors => raw.extend(
+                narrow_phase
+                    .intersection_pairs()
+                    .map(|(a, b, _)| (raw_index(a), raw_index(b))),
+            ),
+            Response::Hook | Response::SolverGroups => raw.extend(
+                narrow_phase
+                    .contact_pairs()
+                    .map(|pair| (raw_index(pair.collider1), raw_index(pair.collider2))),
+            ),
+        }
         if raw == self.raw_pairs {
+            self.scratch = raw;
             return false;
         }
         self.candidates.clear();
@@ -276,7 +284,7 @@ impl Rapier {
                 (true, true) => {}
             }
         }
-        self.raw_pairs = raw;
+        self.scratch = std::mem::replace(&mut self.raw_pairs, raw);
         // Sorting (i, j) as one u64 key is the same order, and cheaper.
         self.candidates
             .sort_unstable_by_key(|&(i, j)| (u64::from(i) << 32) | u64::from(j));

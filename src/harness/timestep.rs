@@ -12,6 +12,7 @@
 //! ω_p)`; the automatic step is `dt_crit/20` (ω·dt ≤ 0.1), and not more than a hundredth of the
 //! run.
 
+use crate::contact::normal::hertz_stiffness;
 use crate::contact::ContactLaw;
 use crate::engine::Inertia;
 
@@ -20,8 +21,8 @@ const NEIGHBOURS: f64 = 6.0;
 
 /// `2/ω_max` (s) for contacts carrying up to `max_force` (N).
 pub fn stability_limit(law: &ContactLaw, inertia: &Inertia, max_force: f64) -> f64 {
-    let approach = (max_force / law.hertz).powf(2.0 / 3.0);
-    let stiffness = 0.75 * law.hertz * approach.sqrt();
+    // Against the centre distance (the full overlap 2δ).
+    let stiffness = 0.5 * hertz_stiffness(law, max_force);
     let normal = 2.0 * NEIGHBOURS * stiffness / inertia.mass;
     let tangential = if law.has_friction() || law.has_wall_friction() {
         let radius = law.radius;
@@ -52,8 +53,7 @@ pub struct Piston {
 impl Piston {
     /// `2/ω_p` (s) for the piston carrying `load` (N) on its contacts.
     pub fn stability_limit(&self, law: &ContactLaw, load: f64) -> f64 {
-        let approach = (load / self.contacts / law.hertz).powf(2.0 / 3.0);
-        let stiffness = 1.5 * law.hertz * approach.sqrt();
+        let stiffness = hertz_stiffness(law, load / self.contacts);
         2.0 / (self.contacts * stiffness / self.mass).sqrt()
     }
 }
@@ -69,8 +69,7 @@ mod tests {
         // inside the bound for six neighbours.
         let scene = Scene::default();
         let (law, inertia) = (scene.contact_law(), scene.inertia());
-        let approach = (scene.piston.f0 / law.hertz).powf(2.0 / 3.0);
-        let omega = (2.0 * 1.5 * law.hertz * approach.sqrt() / inertia.mass).sqrt();
+        let omega = (2.0 * hertz_stiffness(&law, scene.piston.f0) / inertia.mass).sqrt();
         assert!(stability_limit(&law, &inertia, scene.piston.f0) < 2.0 / omega);
     }
 }
