@@ -219,13 +219,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             out,
             quiet,
         } => {
-            if let Some(engine) = engine {
-                let name = serde_json::to_value(engine).expect("an engine name serializes");
-                set.push(format!(
-                    "run.engine=\"{}\"",
-                    name.as_str().unwrap_or_default()
-                ));
-            }
+            engine_setting(engine, &mut set);
             let (prepared, out) = load_and_prepare(&scene, &set, out, "")?;
             let summary = run(&prepared, &out, !quiet)?;
             print_outcome(&summary, summary.completed(), &summary.stop_reason, &out)

@@ -78,8 +78,6 @@ pub struct PairOutcome {
     pub plastic_dissipation: f64,
     /// Friction dissipation of this step (J).
     pub friction_dissipation: f64,
-    /// Whether the tangential cap clipped.
-    pub sliding: bool,
 }
 
 /// A pair whose geometry has no direction: the centres coincide.
@@ -140,7 +138,6 @@ pub fn evaluate(
     state.normal = response.state;
 
     let mut friction_loss = 0.0;
-    let mut sliding = false;
     if let Some(dt) = dt {
         if law.has_friction() && (response.force > 0.0 || state.shear_force != 0.0) {
             let (mid_normal, mid_approach) = line_of_centres(
@@ -158,7 +155,6 @@ pub fn evaluate(
                 tangential_force(law, law.friction, state.shear_force, response.force, w, dt);
             state.shear_force = tangential.force;
             friction_loss = tangential.dissipation;
-            sliding = tangential.sliding;
         }
     }
 
@@ -188,7 +184,6 @@ pub fn evaluate(
         branch: response.branch,
         plastic_dissipation: plastic,
         friction_dissipation: friction_loss,
-        sliding,
     })
 }
 

@@ -6,8 +6,9 @@
 //! with [`evaluate`] in (i, j) order and every element–plane contact in (element, plane) order,
 //! so that two engines given the same candidates sum the same forces in the same order.
 //!
-//! Velocities in the arrays are synchronised (full-step) between steps; during a force pass they
-//! are the half-step velocities of velocity Verlet (see [`crate::contact::pair`]).
+//! Velocities in the arrays are synchronised (full-step) between steps; during the force pass of
+//! a step they are the half-step velocities of velocity Verlet (see [`crate::contact::pair`]);
+//! at the initial pass (no step, `dt = None`) they are the synchronised ones and unused.
 
 use std::collections::{BTreeMap, HashSet};
 
@@ -184,11 +185,6 @@ impl Core {
         self.x.is_empty()
     }
 
-    /// The contact law in use.
-    pub fn law(&self) -> &ContactLaw {
-        &self.law
-    }
-
     /// Centre of element k (m).
     pub fn position(&self, k: usize) -> [f64; 2] {
         [self.x[k], self.y[k]]
@@ -202,11 +198,6 @@ impl Core {
     /// Angular velocity of element k (rad/s).
     pub fn spin(&self, k: usize) -> f64 {
         self.spin[k]
-    }
-
-    /// Body angle of element k (rad).
-    pub fn angle(&self, k: usize) -> f64 {
-        self.angle[k]
     }
 
     /// Height of the piston's lower face (m) and its velocity (m/s).

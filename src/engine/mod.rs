@@ -1,7 +1,9 @@
-//! The engines that integrate a scene. Both call the same contact law on the same candidate
-//! pairs ([`crate::contact::pair::evaluate`]); they differ in how pairs are found, how walls are
-//! represented and how state is stored.
+//! The engines that integrate a scene. Both call the same contact law
+//! ([`crate::contact::pair::evaluate`]) through the same force pass ([`core`]) and so sum the
+//! same forces in the same order; they differ in how candidate pairs are found (each finds a
+//! superset of the pairs in contact), how walls are represented and how bodies are stored.
 //!
+//! * [`rapier`]: Rapier holds the bodies, finds the pairs and carries walls and piston.
 //! * [`reference`]: hand-written, structure of arrays, cell list + Verlet list, velocity Verlet.
 
 pub mod cells;
@@ -18,8 +20,6 @@ pub use self::core::{Core, Pair, Settings};
 
 /// An engine: moves the elements of a [`Core`] one step at a time.
 pub trait Engine {
-    /// Which engine this is.
-    fn kind(&self) -> EngineKind;
     /// The shared state, for every observation.
     fn core(&self) -> &Core;
     /// Advances one step of velocity Verlet.
@@ -27,7 +27,8 @@ pub trait Engine {
     /// Puts every element at a new position with a new velocity and spin, keeping body angles
     /// and all pair memory (a binary collision sent in again, say), and re-evaluates the forces.
     fn relaunch(&mut self, placements: &[Placement]) -> Result<(), Fault>;
-    /// How many times the candidate pairs were found anew.
+    /// Reference: neighbour-list builds; Rapier: times the element pair list changed; the
+    /// first list included in both.
     fn neighbour_rebuilds(&self) -> u64;
     /// Wall-clock seconds spent inside a physics library's own step, if one is used.
     fn backend_seconds(&self) -> Option<f64> {

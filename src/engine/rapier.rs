@@ -35,7 +35,7 @@
 use rapier2d_f64::prelude::*;
 
 use super::core::{Core, WallCandidates, PISTON};
-use super::{Boundaries, Engine, EngineKind, Fault, Inertia, Placement, Response, Settings};
+use super::{Boundaries, Engine, Fault, Inertia, Placement, Response, Settings};
 use crate::contact::ContactLaw;
 
 /// The margin check's safety factor on `2·v_max·dt ≤ prediction`.
@@ -371,10 +371,6 @@ impl Rapier {
 }
 
 impl Engine for Rapier {
-    fn kind(&self) -> EngineKind {
-        EngineKind::Rapier
-    }
-
     fn core(&self) -> &Core {
         &self.core
     }

@@ -12,7 +12,7 @@
 
 use super::cells::close_pairs;
 use super::core::{Core, WallCandidates};
-use super::{Boundaries, Engine, EngineKind, Fault, Inertia, Placement, Settings};
+use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
 use crate::contact::ContactLaw;
 
 /// The reference engine.
@@ -66,10 +66,6 @@ impl Reference {
 }
 
 impl Engine for Reference {
-    fn kind(&self) -> EngineKind {
-        EngineKind::Reference
-    }
-
     fn core(&self) -> &Core {
         &self.core
     }

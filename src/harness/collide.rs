@@ -7,8 +7,8 @@
 //! separation, touching at `d = 2(r − δ_k)`, with the same relative velocity in that frame and its
 //! memory (eq. 6) kept. The engine is the scene's `run.engine`.
 //!
-//! Reported per collision: normal restitution `e = v_n,after / v_n,before` (relative normal
-//! velocity), tangential restitution `−w_t,after / w_t,before` of the contact-point slip velocity
+//! Reported per collision: normal restitution `e = −v_n,after / v_n,before` (relative normal
+//! velocity along the line of centres), tangential restitution `−w_t,after / w_t,before` of the contact-point slip velocity
 //! (eq. 9; absent when the impact has no slip), the largest approach δ, the residual approach
 //! δ_k, the contact time (the instant of separation interpolated linearly between steps), the
 //! largest `F_n`, the plastic and friction energy it dissipated and the relative energy error.

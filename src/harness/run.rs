@@ -45,6 +45,12 @@ pub fn prepare(scene: &Scene, scene_file: &Path) -> Result<Prepared, InputError>
     let centres = generate(scene, scene_file)?;
     let origin = scene_file.display().to_string();
     let mut scene = scene.clone();
+    if let Some(file) = &scene.packing.file {
+        // The resolved scene lives in the run folder: its packing file must not move with it.
+        let dir = scene_file.parent().unwrap_or(Path::new("."));
+        let absolute = std::path::absolute(dir.join(file)).unwrap_or_else(|_| dir.join(file));
+        scene.packing.file = Some(absolute);
+    }
     let (law, inertia) = (scene.contact_law(), scene.inertia());
     if scene.piston.mass == Setting::Auto {
         let per_row = (scene.packing.width / (2.0 * law.radius)).floor().max(1.0);
@@ -126,7 +132,8 @@ pub struct Summary {
     pub max_approach_over_r: f64,
     /// Yield force F_pl = (2π r P_pl)³/C² (N), for comparison with f0 (MODEL §8).
     pub yield_force: f64,
-    /// How many times the list of candidate pairs changed.
+    /// Reference: neighbour-list builds; Rapier: times the element pair list changed; the
+    /// first list included in both.
     pub neighbour_rebuilds: u64,
     /// Wall-clock seconds inside Rapier's own `step()` (Rapier engine only).
     pub rapier_step_seconds: Option<f64>,
@@ -244,7 +251,7 @@ pub fn run_with_snapshots(
         Ok(engine) => engine,
         Err(fault) => {
             return Err(InputError::new(
-                "packing",
+                prepared.origin.as_str(),
                 "packing",
                 format!("the initial state is unusable: {fault}"),
             )

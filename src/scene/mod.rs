@@ -249,7 +249,8 @@ pub struct Run {
     /// measured fastest), `"solver_groups"` or `"hook"` (a contact hook); the results are
     /// identical.
     pub rapier_response: Response,
-    /// Time step (s); `"auto"`: a fraction of the shortest contact time of the scene.
+    /// Time step (s); `"auto"`: 1/20 of the velocity-Verlet stability estimate, at most
+    /// t_end/100 (see `harness::timestep`).
     pub dt: Setting,
     /// End time (s); the paper's load lasts 2.2 ms, 3 ms shows the unloading.
     pub t_end: f64,

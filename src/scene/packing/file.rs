@@ -1,5 +1,6 @@
 //! `kind = "file"`: centres from a CSV whose header names at least `x` and `y` (metres, in the
-//! box frame: 0 ≤ x ≤ W, bottom wall at y = 0); other columns (`id`, `radius`, …) are ignored.
+//! box frame: walls at x = 0 and x = W, bottom at y = 0, so centres need r ≤ x ≤ W − r and
+//! y ≥ r); other columns (`id`, `radius`, …) are ignored.
 
 use std::path::Path;
 
