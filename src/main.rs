@@ -28,11 +28,26 @@ struct Cli {
     command: Command,
 }
 
+/// What `run` and `compare` share.
+#[derive(clap::Args)]
+struct RunOptions {
+    /// Override a scene key, e.g. contact.p_pl=1e9 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Output folder (default: runs/NAME, runs/NAME-compare for compare).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// The named experiments (experiments/NAME.toml), one line each.
     List,
-    /// The piston experiment on a scene: writes scene.toml, timeseries.csv and summary.json.
+    /// The piston experiment on a scene: writes scene.toml, timeseries.csv, summary.json and SVG
+    /// figures.
     Run {
         /// A named experiment (see `dem2d list`) or a path to a scene file.
         #[arg(default_value = "paper-steel")]
@@ -40,30 +55,16 @@ enum Command {
         /// The engine (same as --set run.engine=...).
         #[arg(long, value_enum)]
         engine: Option<EngineKind>,
-        /// Override a scene key, e.g. contact.p_pl=1e9 (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Output folder (default: runs/NAME).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
+        #[command(flatten)]
+        options: RunOptions,
     },
     /// Both engines on the same scene and seed: writes and prints an agreement report.
     Compare {
         /// A named experiment (see `dem2d list`) or a path to a scene file.
         #[arg(default_value = "small")]
         scene: String,
-        /// Override a scene key, e.g. run.t_end=1e-3 (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Output folder (default: runs/NAME-compare).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
+        #[command(flatten)]
+        options: RunOptions,
     },
     /// A binary collision of two identical elements; one JSON object per collision on stdout.
     Collide {
@@ -215,9 +216,12 @@ fn execute(command: Command) -> Result<(), Failure> {
         Command::Run {
             scene,
             engine,
-            mut set,
-            out,
-            quiet,
+            options:
+                RunOptions {
+                    mut set,
+                    out,
+                    quiet,
+                },
         } => {
             engine_setting(engine, &mut set);
             let (prepared, out) = load_and_prepare(&scene, &set, out, "")?;
@@ -226,9 +230,7 @@ fn execute(command: Command) -> Result<(), Failure> {
         }
         Command::Compare {
             scene,
-            set,
-            out,
-            quiet,
+            options: RunOptions { set, out, quiet },
         } => {
             let (prepared, out) = load_and_prepare(&scene, &set, out, "-compare")?;
             let comparison = compare(&prepared, &out, !quiet)?;

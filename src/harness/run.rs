@@ -259,14 +259,16 @@ pub fn run_with_snapshots(
         }
     };
     let initial_energy = engine.core().ledger().total();
-    let row = |engine: &dyn Engine, max_work: f64| -> Row {
+    // A row of the time series and the energy not accounted for, E_0 + W_ext − E_total.
+    let row = |engine: &dyn Engine, max_work: f64| -> (Row, f64) {
         let (contacts, plastic_contacts) = engine.core().contacts();
         let engine = engine.core();
         let ledger = engine.ledger();
         let (piston_y, piston_velocity) = engine.piston();
         let time = engine.time();
         let total = ledger.total();
-        Row {
+        let imbalance = ledger.imbalance(initial_energy);
+        let row = Row {
             t: time,
             strain: strain(initial_piston_y, piston_y),
             pressure: pressure(engine.piston_reaction(), width, law.radius),
@@ -282,16 +284,17 @@ pub fn run_with_snapshots(
             total,
             external_work: ledger.external_work,
             energy_error: if max_work > 0.0 {
-                ledger.imbalance(initial_energy) / max_work
+                imbalance / max_work
             } else {
                 0.0
             },
             contacts,
             plastic_contacts,
             max_approach_over_r: engine.max_approach() / law.radius,
-        }
+        };
+        (row, imbalance)
     };
-    let first = row(engine.as_ref(), max_work);
+    let (first, _) = row(engine.as_ref(), max_work);
     recorder.write(&first).map_err(output(&timeseries))?;
     rows.push(first);
     while engine.core().steps() < total_steps {
@@ -313,11 +316,10 @@ pub fn run_with_snapshots(
         );
         if steps % record_every == 0 || steps == total_steps {
             max_work = max_work.max(core.external_work);
-            let row = row(engine.as_ref(), max_work);
+            let (row, imbalance) = row(engine.as_ref(), max_work);
             recorder.write(&row).map_err(output(&timeseries))?;
             rows.push(row);
-            max_imbalance =
-                max_imbalance.max((row.external_work - row.total + initial_energy).abs());
+            max_imbalance = max_imbalance.max(imbalance.abs());
             // Written so that a NaN energy stops the run too.
             let balanced = row.energy_error.abs() <= scene.run.max_energy_error;
             if !row.total.is_finite()
