@@ -318,9 +318,26 @@ impl Core {
         }
     }
 
+    /// The end of a velocity-Verlet step whose drift has been done: forces at the new positions
+    /// (with the half-step velocities), the second half kick, and the drive's work over the step
+    /// that began at `before` and moved the piston down by `drop`.
+    pub(crate) fn finish_step(
+        &mut self,
+        walls: WallCandidates,
+        before: f64,
+        drop: f64,
+    ) -> Result<(), Fault> {
+        let dt = self.settings.dt;
+        self.compute_forces(Some(dt), walls)?;
+        let after = self.time();
+        self.kick(0.5 * dt, after);
+        self.book_drive_work(before, after, drop);
+        Ok(())
+    }
+
     /// Books the drive's work over a step that moved the piston down by `drop` between the
     /// times `before` and `after`: `½(f(t_n) + f(t_{n+1}))·drop`.
-    pub(crate) fn book_drive_work(&mut self, before: f64, after: f64, drop: f64) {
+    fn book_drive_work(&mut self, before: f64, after: f64, drop: f64) {
         if let Some(b) = self.boundaries {
             self.external_work += 0.5 * (b.drive.force(before) + b.drive.force(after)) * drop;
         }

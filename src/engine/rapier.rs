@@ -401,11 +401,9 @@ impl Engine for Rapier {
             self.relist();
         }
         self.core
-            .compute_forces(Some(dt), WallCandidates::Listed(&self.wall_candidates))?;
+            .finish_step(WallCandidates::Listed(&self.wall_candidates), before, drop)?;
+        // The kick leaves the forces as they are: Rapier gets them for its next step.
         self.push_forces();
-        let after = self.core.time();
-        self.core.kick(0.5 * dt, after);
-        self.core.book_drive_work(before, after, drop);
         Ok(())
     }
 

@@ -87,11 +87,7 @@ impl Engine for Reference {
         if self.needs_rebuild() {
             self.rebuild();
         }
-        self.core.compute_forces(Some(dt), WallCandidates::All)?;
-        let after = self.core.time();
-        self.core.kick(0.5 * dt, after);
-        self.core.book_drive_work(before, after, drop);
-        Ok(())
+        self.core.finish_step(WallCandidates::All, before, drop)
     }
 
     fn relaunch(&mut self, placements: &[Placement]) -> Result<(), Fault> {
