@@ -9,13 +9,33 @@ use clap::{Parser, Subcommand};
 use dem2d::engine::EngineKind;
 use dem2d::harness::collide::{CollideError, Collider, Impact};
 use dem2d::harness::compare::compare;
-use dem2d::harness::run::{prepare, run, Prepared, RunError};
-use dem2d::scene::{experiments, InputError, Scene};
+use dem2d::harness::observers::run_folder;
+use dem2d::harness::run::RunError;
+use dem2d::scene::{experiments, InputError, Resolved, Scene};
 
 /// Exit code of bad input.
 const BAD_INPUT: u8 = 2;
 /// Exit code of a run stopped as unstable.
 const UNSTABLE: u8 = 3;
+
+/// The engines, as the command line names them.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum EngineArg {
+    /// Rapier holds the bodies, finds the pairs and carries walls and piston; our law supplies
+    /// the forces.
+    Rapier,
+    /// The hand-written reference engine (cell list + velocity Verlet).
+    Reference,
+}
+
+impl From<EngineArg> for EngineKind {
+    fn from(engine: EngineArg) -> Self {
+        match engine {
+            EngineArg::Rapier => EngineKind::Rapier,
+            EngineArg::Reference => EngineKind::Reference,
+        }
+    }
+}
 
 #[derive(Parser)]
 #[command(
@@ -54,7 +74,7 @@ enum Command {
         scene: String,
         /// The engine (same as --set run.engine=...).
         #[arg(long, value_enum)]
-        engine: Option<EngineKind>,
+        engine: Option<EngineArg>,
         #[command(flatten)]
         options: RunOptions,
     },
@@ -82,7 +102,7 @@ enum Command {
         repeat: u32,
         /// The engine (same as --set run.engine=...).
         #[arg(long, value_enum)]
-        engine: Option<EngineKind>,
+        engine: Option<EngineArg>,
         /// Override a scene key, e.g. contact.p_pl=1e9 (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
@@ -90,13 +110,9 @@ enum Command {
 }
 
 /// `--engine NAME` as the `--set` it stands for.
-fn engine_setting(engine: Option<EngineKind>, set: &mut Vec<String>) {
+fn engine_setting(engine: Option<EngineArg>, set: &mut Vec<String>) {
     if let Some(engine) = engine {
-        let name = serde_json::to_value(engine).expect("an engine name serializes");
-        set.push(format!(
-            "run.engine=\"{}\"",
-            name.as_str().unwrap_or_default()
-        ));
+        set.push(format!("run.engine=\"{}\"", EngineKind::from(engine)));
     }
 }
 
@@ -117,7 +133,7 @@ impl From<RunError> for Failure {
     fn from(e: RunError) -> Self {
         match e {
             RunError::Input(e) => Failure::Input(e),
-            RunError::Output { .. } => Failure::Output(e.to_string()),
+            RunError::Output(e) => Failure::Output(e.to_string()),
         }
     }
 }
@@ -171,13 +187,13 @@ fn load_and_prepare(
     set: &[String],
     out: Option<PathBuf>,
     suffix: &str,
-) -> Result<(Prepared, PathBuf), Failure> {
+) -> Result<(Resolved, PathBuf), Failure> {
     let (loaded, path) = Scene::load(scene, set)?;
     let name = path
         .file_stem()
         .map_or("run".into(), |s| s.to_string_lossy());
     let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{name}{suffix}")));
-    Ok((prepare(&loaded, &path)?, out))
+    Ok((Resolved::new(&loaded, &path)?, out))
 }
 
 /// Prints a report as JSON; a run that stopped early is a failure naming its reason.
@@ -224,16 +240,17 @@ fn execute(command: Command) -> Result<(), Failure> {
                 },
         } => {
             engine_setting(engine, &mut set);
-            let (prepared, out) = load_and_prepare(&scene, &set, out, "")?;
-            let summary = run(&prepared, &out, !quiet)?;
-            print_outcome(&summary, summary.completed(), &summary.stop_reason, &out)
+            let (resolved, out) = load_and_prepare(&scene, &set, out, "")?;
+            let summary = run_folder(&resolved, &out, !quiet, &mut [])?;
+            let reason = summary.stop_reason.to_string();
+            print_outcome(&summary, summary.stop_reason.completed(), &reason, &out)
         }
         Command::Compare {
             scene,
             options: RunOptions { set, out, quiet },
         } => {
-            let (prepared, out) = load_and_prepare(&scene, &set, out, "-compare")?;
-            let comparison = compare(&prepared, &out, !quiet)?;
+            let (resolved, out) = load_and_prepare(&scene, &set, out, "-compare")?;
+            let comparison = compare(&resolved, &out, !quiet)?;
             let stopped = "a run stopped early";
             print_outcome(&comparison, comparison.completed(), stopped, &out)
         }

@@ -5,9 +5,10 @@ use std::path::Path;
 
 use dem2d::engine::reference::Reference;
 use dem2d::engine::{Engine, Placement};
-use dem2d::harness::run::{prepare, run, Summary};
+use dem2d::harness::observers::run_folder;
+use dem2d::harness::run::Summary;
 use dem2d::scene::packing::{check, generate};
-use dem2d::scene::Scene;
+use dem2d::scene::{Resolved, Scene};
 
 fn load(name: &str, settings: &[&str]) -> Scene {
     let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
@@ -15,18 +16,15 @@ fn load(name: &str, settings: &[&str]) -> Scene {
 }
 
 fn run_in(scene: &Scene, out: &Path) -> Summary {
-    let prepared = prepare(scene, Path::new("experiments/scene.toml")).unwrap();
-    run(&prepared, out, false).unwrap()
+    let resolved = Resolved::new(scene, Path::new("experiments/scene.toml")).unwrap();
+    run_folder(&resolved, out, false, &mut []).unwrap()
 }
 
 #[test]
 fn energy_balance_of_the_small_scene_converges_as_dt_squared() {
-    let auto_dt = prepare(&load("small", &[]), Path::new("small.toml"))
+    let auto_dt = Resolved::new(&load("small", &[]), Path::new("small.toml"))
         .unwrap()
-        .scene
-        .run
-        .dt
-        .or(f64::NAN);
+        .dt;
     let dir = tempfile::tempdir().unwrap();
     let errors: Vec<f64> = [4.0, 2.0, 1.0]
         .iter()
@@ -34,7 +32,9 @@ fn energy_balance_of_the_small_scene_converges_as_dt_squared() {
             let dt = format!("run.dt={}", auto_dt * factor);
             let summary = run_in(&load("small", &[&dt]), dir.path());
             assert!(
-                summary.completed() && summary.plastic_pairs > 0 && summary.ledger.friction > 0.0
+                summary.stop_reason.completed()
+                    && summary.plastic_pairs > 0
+                    && summary.ledger.friction > 0.0
             );
             summary.max_energy_error
         })
@@ -199,15 +199,15 @@ fn printed_constants_cannot_yield_while_steel_at_one_gigapascal_does() {
         &load("paper-literal", &["run.engine=reference"]),
         &dir.path().join("literal"),
     );
-    assert!(literal.completed() && literal.touched_pairs > 10_000);
+    assert!(literal.stop_reason.completed() && literal.touched_pairs > 10_000);
     assert_eq!(literal.plastic_pair_fraction, 0.0);
-    // MODEL §8: the yield force exceeds f0 itself.
+    // docs/model.md §8: the yield force exceeds f0 itself.
     assert!(literal.yield_force > 2e5);
     let steel = run_in(
         &load("paper-steel", &["contact.p_pl=1e9", "run.engine=reference"]),
         &dir.path().join("steel"),
     );
-    assert!(steel.completed());
+    assert!(steel.stop_reason.completed());
     assert!(
         steel.plastic_pair_fraction > 0.01,
         "{}",

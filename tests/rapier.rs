@@ -2,20 +2,22 @@
 
 use std::path::Path;
 
-use dem2d::engine::rapier::Rapier;
-use dem2d::engine::{build, Engine, EngineKind, Fault, Placement, Response};
+use std::sync::Arc;
+
+use dem2d::engine::rapier::{Rapier, Response};
+use dem2d::engine::{build, Choice, Engine, Fault, Placement};
 use dem2d::harness::collide::{Collider, Impact};
 use dem2d::harness::compare::compare;
-use dem2d::harness::run::{prepare, run, Prepared};
-use dem2d::scene::Scene;
+use dem2d::harness::observers::run_folder;
+use dem2d::scene::{Resolved, Scene};
 
 fn load(name: &str, settings: &[&str]) -> Scene {
     let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
     Scene::load(name, &settings).unwrap().0
 }
 
-fn prepared(settings: &[&str]) -> Prepared {
-    prepare(
+fn prepared(settings: &[&str]) -> Resolved {
+    Resolved::new(
         &load("small", settings),
         Path::new("experiments/small.toml"),
     )
@@ -28,13 +30,8 @@ fn both_engines_agree_to_round_off_over_the_first_steps() {
     let prepared = prepared(&[]);
     // Until t = 1000 dt: a coupling bug (a missed half kick, a force one step late, Rapier's
     // response left on) shows as differences of 1e-9 m and more within 10 steps.
-    let dt = prepared.scene.run.dt.or(f64::NAN);
-    let mut short = Prepared {
-        scene: prepared.scene.clone(),
-        centres: prepared.centres.clone(),
-        origin: prepared.origin.clone(),
-    };
-    short.scene.run.t_end = 1000.5 * dt;
+    let mut short = prepared.clone();
+    short.scene.run.t_end = 1000.5 * prepared.dt;
     let report = compare(&short, dir.path(), false).unwrap();
     assert!(report.completed());
     assert_eq!(report.positions.len(), 3);
@@ -112,7 +109,7 @@ fn free_element(speed: f64, dt: f64) -> Box<dyn Engine> {
         spin: 0.0,
     };
     build(
-        EngineKind::Rapier,
+        Choice::Rapier(Response::default()),
         scene.contact_law(),
         scene.inertia(),
         settings,
@@ -163,16 +160,18 @@ fn the_pair_list_misses_no_contact() {
         width: scene.packing.width,
         piston_y: dem2d::scene::packing::top_of(&centres) + law.radius,
         piston_mass: 1.0,
-        drive: dem2d::harness::piston::Drive {
+        load: Arc::new(dem2d::harness::drive::Drive {
             amplitude: 0.0,
             duration: scene.piston.t_max,
-        },
+        }),
     };
+    let width = boundaries.width;
     let settings = scene.engine_settings(dt);
     let mut engine = Rapier::new(
         law,
         scene.inertia(),
         settings,
+        Response::default(),
         &placements,
         Some(boundaries),
     )
@@ -194,7 +193,7 @@ fn the_pair_list_misses_no_contact() {
                     checked_pairs += 1;
                 }
             }
-            let distances = [xi, boundaries.width - xi, yi, piston_y - yi];
+            let distances = [xi, width - xi, yi, piston_y - yi];
             for (wall, distance) in distances.iter().enumerate() {
                 if *distance < law.radius {
                     let listed = engine
@@ -249,14 +248,12 @@ fn fast_elements_near_the_margin_limit_meet_the_same_contacts_in_both_engines() 
     // engines, whose candidate lists are found independently, would part at once.
     let (scene, placements, dt) = fast_loose_scene();
     let responses = [Response::Hook, Response::SolverGroups, Response::Sensors];
-    let kinds = std::iter::once((EngineKind::Reference, Response::default()))
-        .chain(responses.map(|response| (EngineKind::Rapier, response)));
-    let mut engines: Vec<Box<dyn Engine>> = kinds
-        .map(|(kind, response)| {
-            let mut settings = scene.engine_settings(dt);
-            settings.response = response;
+    let choices = std::iter::once(Choice::Reference).chain(responses.map(Choice::Rapier));
+    let mut engines: Vec<Box<dyn Engine>> = choices
+        .map(|choice| {
+            let settings = scene.engine_settings(dt);
             build(
-                kind,
+                choice,
                 scene.contact_law(),
                 scene.inertia(),
                 settings,
@@ -290,8 +287,8 @@ fn every_way_of_switching_the_response_off_gives_identical_runs() {
     for response in ["hook", "solver_groups", "sensors"] {
         let prepared = prepared(&["run.t_end=1e-3", &format!("run.rapier_response={response}")]);
         let out = dir.path().join(response);
-        let summary = run(&prepared, &out, false).unwrap();
-        assert!(summary.completed());
+        let summary = run_folder(&prepared, &out, false, &mut []).unwrap();
+        assert!(summary.stop_reason.completed());
         files.push(std::fs::read(out.join("timeseries.csv")).unwrap());
     }
     assert_eq!(files[0], files[1]);

@@ -9,12 +9,15 @@
 //! * [`memory`]: what a pair remembers across separation and the eq. (6) rotation test;
 //! * [`wall`]: the mirror law of an element against a wall or the piston (eq. 10's box);
 //! * [`energy`]: the per-contact energies of the ledger (the paper's Fig. 2);
-//! * [`pair`]: one pair evaluated end to end, as both engines call it.
+//! * [`pair`]: one pair evaluated end to end;
+//! * [`model`]: the [`model::ContactModel`] the engines call, compiled once per combination of
+//!   the features a scene turns on.
 //!
 //! [`ContactLaw`] holds the constants and the quantities derived from them once.
 
 pub mod energy;
 pub mod memory;
+pub mod model;
 pub mod normal;
 pub mod pair;
 pub mod tangential;

@@ -67,10 +67,54 @@ pub fn hertz_stiffness(law: &ContactLaw, force: f64) -> f64 {
     1.5 * law.hertz * approach.sqrt()
 }
 
+/// The Hertz force `C·x^{3/2}` (N) at an elastic overlap `x > 0` (m): eq. (2) at `x = δ`,
+/// eq. (4) at `x = δ − δ_k`, and the mirror law of a wall at `x = δ_w`. Written once, here.
+pub fn hertz_force(law: &ContactLaw, overlap: f64) -> f64 {
+    law.hertz * overlap * overlap.sqrt()
+}
+
 /// Evaluates the normal law at approach `δ` for a pair with memory `state`.
+///
+/// The force is continuous where the branches meet, at `δ_pl` (eq. 2 against eq. 3):
+///
+/// ```
+/// use dem2d::contact::normal::{normal_force, Branch, NormalState};
+/// use dem2d::contact::{ContactLaw, HertzConstant};
+///
+/// let law = ContactLaw {
+///     radius: 0.01,
+///     hertz: HertzConstant::Paper.value(2.0e11, 0.29, 0.01),
+///     plastic_limit: 1.0e9,
+///     shear_stiffness: 2.7e6,
+///     friction: 0.1,
+///     wall_friction: 0.0,
+///     memory: true,
+/// };
+/// let yield_approach = law.yield_approach();
+/// let below = normal_force(&law, yield_approach * (1.0 - 1e-12), NormalState::default());
+/// let above = normal_force(&law, yield_approach * (1.0 + 1e-12), NormalState::default());
+/// assert_eq!((below.branch, above.branch), (Branch::Elastic, Branch::Plastic));
+/// assert!((below.force / above.force - 1.0).abs() < 1e-10);
+/// assert!((above.force / law.yield_force() - 1.0).abs() < 1e-10);
+/// ```
 pub fn normal_force(law: &ContactLaw, approach: f64, state: NormalState) -> NormalResponse {
-    let hertz = |overlap: f64| law.hertz * overlap * overlap.sqrt();
-    if !law.is_plastic() {
+    if law.is_plastic() {
+        normal_force_as::<true>(law, approach, state)
+    } else {
+        normal_force_as::<false>(law, approach, state)
+    }
+}
+
+/// [`normal_force`] compiled for a law known to be plastic (`PLASTIC`, `P_pl` finite) or
+/// elastic; the contact models of [`super::model`] call it with their variant's constant.
+#[inline(always)]
+pub fn normal_force_as<const PLASTIC: bool>(
+    law: &ContactLaw,
+    approach: f64,
+    state: NormalState,
+) -> NormalResponse {
+    let hertz = |overlap: f64| hertz_force(law, overlap);
+    if !PLASTIC {
         let (force, branch) = if approach > 0.0 {
             (hertz(approach), Branch::Elastic)
         } else {

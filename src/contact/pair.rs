@@ -19,7 +19,7 @@ use nalgebra::Vector2;
 
 use super::energy::plastic_dissipation;
 use super::memory::{recall, SeparationPose};
-use super::normal::{normal_force, Branch, NormalState};
+use super::normal::{normal_force_as, Branch, NormalState};
 use super::tangential::{slip_velocity, tangential_force};
 use super::ContactLaw;
 
@@ -103,8 +103,30 @@ fn line_of_centres(
 }
 
 /// Evaluates the pair (i, j) over a step of length `dt` (`None` for the initial evaluation) and
-/// updates its state.
+/// updates its state. The features are read from `law`; the engines call the compiled variant
+/// of [`super::model`] instead.
 pub fn evaluate(
+    law: &ContactLaw,
+    i: &Element,
+    j: &Element,
+    dt: Option<f64>,
+    state: &mut PairState,
+) -> Result<PairOutcome, CentresCoincide> {
+    match (law.is_plastic(), law.has_friction(), law.memory) {
+        (false, false, _) => evaluate_as::<false, false, false>(law, i, j, dt, state),
+        (false, true, _) => evaluate_as::<false, true, false>(law, i, j, dt, state),
+        (true, false, false) => evaluate_as::<true, false, false>(law, i, j, dt, state),
+        (true, false, true) => evaluate_as::<true, false, true>(law, i, j, dt, state),
+        (true, true, false) => evaluate_as::<true, true, false>(law, i, j, dt, state),
+        (true, true, true) => evaluate_as::<true, true, true>(law, i, j, dt, state),
+    }
+}
+
+/// [`evaluate`] compiled for one combination of features: `PLASTIC` (`P_pl` finite),
+/// `FRICTION` (a tangential spring) and `MEMORY` (eq. 6; meaningful only with `PLASTIC`, since
+/// an elastic pair has no flat to remember). A feature that is off is not in the code at all.
+#[inline(always)]
+pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool>(
     law: &ContactLaw,
     i: &Element,
     j: &Element,
@@ -113,7 +135,7 @@ pub fn evaluate(
 ) -> Result<PairOutcome, CentresCoincide> {
     let (normal, approach) = line_of_centres(law, i.position, j.position)?;
     let overlapping = approach > 0.0;
-    if overlapping && !state.overlapping {
+    if PLASTIC && MEMORY && overlapping && !state.overlapping {
         // The elements meet again: do the flats still face each other (eq. 6)?
         if let Some(pose) = state.separation {
             let now = SeparationPose {
@@ -128,8 +150,8 @@ pub fn evaluate(
         }
     }
 
-    let response = normal_force(law, approach, state.normal);
-    let plastic = if response.branch == Branch::Plastic {
+    let response = normal_force_as::<PLASTIC>(law, approach, state.normal);
+    let plastic = if PLASTIC && response.branch == Branch::Plastic {
         plastic_dissipation(law, response.state.max_approach)
             - plastic_dissipation(law, state.normal.max_approach)
     } else {
@@ -139,7 +161,7 @@ pub fn evaluate(
 
     let mut friction_loss = 0.0;
     if let Some(dt) = dt {
-        if law.has_friction() && (response.force > 0.0 || state.shear_force != 0.0) {
+        if FRICTION && (response.force > 0.0 || state.shear_force != 0.0) {
             let (mid_normal, mid_approach) = line_of_centres(
                 law,
                 i.position - i.velocity * (0.5 * dt),
@@ -161,14 +183,14 @@ pub fn evaluate(
     let touching = response.force > 0.0;
     if touching {
         state.separation = None;
-    } else if state.touching && law.memory && state.normal.residual_approach > 0.0 {
+    } else if PLASTIC && MEMORY && state.touching && state.normal.residual_approach > 0.0 {
         state.separation = Some(SeparationPose {
             angle_i: i.angle,
             angle_j: j.angle,
             line_angle: normal.y.atan2(normal.x),
         });
     }
-    if !overlapping && !law.memory {
+    if PLASTIC && !MEMORY && !overlapping {
         // Without eq. (6) a pair forgets its flat once the elements are really apart.
         state.normal = NormalState::default();
     }

@@ -10,6 +10,7 @@
 
 use nalgebra::Vector2;
 
+use super::normal::hertz_force;
 use super::tangential::{slip_velocity, tangential_force};
 use super::ContactLaw;
 
@@ -44,7 +45,7 @@ pub struct WallSlip {
 /// Normal force of the mirror law at wall approach `δ_w` (m): `C δ_w^{3/2}`, 0 if apart.
 pub fn wall_normal_force(law: &ContactLaw, wall_approach: f64) -> f64 {
     if wall_approach > 0.0 {
-        law.hertz * wall_approach * wall_approach.sqrt()
+        hertz_force(law, wall_approach)
     } else {
         0.0
     }
@@ -59,11 +60,27 @@ pub fn wall_contact(
     shear_force: f64,
     slip: Option<WallSlip>,
 ) -> WallOutcome {
+    if law.has_wall_friction() {
+        wall_contact_as::<true>(law, inward, distance, shear_force, slip)
+    } else {
+        wall_contact_as::<false>(law, inward, distance, shear_force, slip)
+    }
+}
+
+/// [`wall_contact`] compiled with or without wall friction (`FRICTION`).
+#[inline(always)]
+pub fn wall_contact_as<const FRICTION: bool>(
+    law: &ContactLaw,
+    inward: Vector2<f64>,
+    distance: f64,
+    shear_force: f64,
+    slip: Option<WallSlip>,
+) -> WallOutcome {
     let approach = law.radius - distance;
     let normal_force = wall_normal_force(law, approach);
     let tangent = Vector2::new(-inward.y, inward.x);
     let (shear, dissipation) = match slip {
-        Some(slip) if law.has_wall_friction() && (normal_force > 0.0 || shear_force != 0.0) => {
+        Some(slip) if FRICTION && (normal_force > 0.0 || shear_force != 0.0) => {
             // The lever arm r − δ_w is the centre's distance from the plane.
             let w = slip_velocity(slip.velocity.dot(&tangent), slip.mid_distance, slip.spin);
             let response = tangential_force(

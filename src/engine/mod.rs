@@ -1,22 +1,32 @@
-//! The engines that integrate a scene. Both call the same contact law
-//! ([`crate::contact::pair::evaluate`]) through the same force pass ([`core`]) and so sum the
-//! same forces in the same order; they differ in how candidate pairs are found (each finds a
-//! superset of the pairs in contact), how walls are represented and how bodies are stored.
+//! The engines that integrate a scene. Both run the same force pass ([`forces`]) over the same
+//! shared state ([`core`]) with the contact model the scene selects, and so sum the same forces
+//! in the same order; they differ in how candidate pairs are found (each finds a superset of the
+//! pairs in contact), how walls are represented and how bodies are stored.
 //!
 //! * [`rapier`]: Rapier holds the bodies, finds the pairs and carries walls and piston.
 //! * [`reference`]: hand-written, structure of arrays, cell list + Verlet list, velocity Verlet.
+//!
+//! The engine owns what it integrates: the element state ([`state`]), the pair memory
+//! ([`pairs`]), the energy ledger ([`ledger`]), the time step's stability ([`timestep`]), and
+//! the piston's [`Load`], which the caller supplies (the harness's drive of eq. 10).
 
-pub mod cells;
 pub mod core;
+pub mod forces;
+pub mod ledger;
+pub mod pairs;
 pub mod rapier;
 pub mod reference;
+pub mod state;
+pub mod timestep;
+
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
 use crate::contact::ContactLaw;
-use crate::harness::piston::Drive;
 
-pub use self::core::{Core, Pair, Settings};
+pub use self::core::Core;
+pub use self::pairs::Pair;
 
 /// An engine: moves the elements of a [`Core`] one step at a time.
 pub trait Engine {
@@ -36,27 +46,64 @@ pub trait Engine {
     }
 }
 
-/// Builds the engine of `kind` on the given elements and box.
+/// The force of a piston drive (N, pushing the piston down) at a time (s).
+pub trait Load: Send + Sync {
+    /// The force at `time`.
+    fn force(&self, time: f64) -> f64;
+}
+
+/// Settings every engine reads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// Time step (s).
+    pub dt: f64,
+    /// Margin of the candidate pairs (m): the Verlet skin of the reference engine (pairs closer
+    /// than `2r + margin` are listed), the prediction distance of Rapier's narrow phase.
+    pub margin: f64,
+    /// Largest approach δ/r tolerated before the run stops.
+    pub max_approach_over_r: f64,
+}
+
+/// Which engine to build, with the settings only that engine reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Choice {
+    /// The hand-written reference engine.
+    Reference,
+    /// The Rapier engine, with the way it switches Rapier's response off.
+    Rapier(rapier::Response),
+}
+
+impl Choice {
+    /// The engine's kind.
+    pub fn kind(&self) -> EngineKind {
+        match self {
+            Choice::Reference => EngineKind::Reference,
+            Choice::Rapier(_) => EngineKind::Rapier,
+        }
+    }
+}
+
+/// Builds the engine `choice` on the given elements and box.
 pub fn build(
-    kind: EngineKind,
+    choice: Choice,
     law: ContactLaw,
     inertia: Inertia,
     settings: Settings,
     placements: &[Placement],
     boundaries: Option<Boundaries>,
 ) -> Result<Box<dyn Engine>, Fault> {
-    Ok(match kind {
-        EngineKind::Reference => Box::new(reference::Reference::new(
+    Ok(match choice {
+        Choice::Reference => Box::new(reference::Reference::new(
             law, inertia, settings, placements, boundaries,
         )?),
-        EngineKind::Rapier => Box::new(rapier::Rapier::new(
-            law, inertia, settings, placements, boundaries,
+        Choice::Rapier(response) => Box::new(rapier::Rapier::new(
+            law, inertia, settings, response, placements, boundaries,
         )?),
     })
 }
 
 /// Which engine integrates a scene.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum EngineKind {
     /// Rapier holds the bodies, finds the pairs and carries walls and piston; our law supplies
@@ -66,17 +113,20 @@ pub enum EngineKind {
     Reference,
 }
 
-/// How the Rapier engine switches Rapier's own contact response off.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Response {
-    /// A contact hook (`filter_contact_pair` returning no solver flags), as the design asks.
-    Hook,
-    /// Colliders in no solver group (`InteractionGroups::none()`).
-    SolverGroups,
-    /// Sensor colliders: the pairs come from the intersection graph (measured fastest).
-    #[default]
-    Sensors,
+impl EngineKind {
+    /// The name scenes and outputs use.
+    pub fn name(self) -> &'static str {
+        match self {
+            EngineKind::Rapier => "rapier",
+            EngineKind::Reference => "reference",
+        }
+    }
+}
+
+impl std::fmt::Display for EngineKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 /// Mass and moment of inertia shared by all elements.
@@ -89,7 +139,7 @@ pub struct Inertia {
 }
 
 /// The box: walls at `x = 0`, `x = width` and `y = 0`, and a piston on top.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone)]
 pub struct Boundaries {
     /// Box width `W` (m).
     pub width: f64,
@@ -97,8 +147,8 @@ pub struct Boundaries {
     pub piston_y: f64,
     /// Piston mass `M` (kg).
     pub piston_mass: f64,
-    /// The piston's load, eq. (10).
-    pub drive: Drive,
+    /// The piston's load (eq. 10 in the piston experiment).
+    pub load: Arc<dyn Load>,
 }
 
 /// The initial state of one element.

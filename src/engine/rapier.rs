@@ -34,9 +34,25 @@
 
 use rapier2d_f64::prelude::*;
 
-use super::core::{Core, WallCandidates, PISTON};
-use super::{Boundaries, Engine, Fault, Inertia, Placement, Response, Settings};
+use serde::{Deserialize, Serialize};
+
+use super::core::Core;
+use super::forces::{WallCandidates, PISTON};
+use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
 use crate::contact::ContactLaw;
+
+/// How the Rapier engine switches Rapier's own contact response off (`run.rapier_response`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Response {
+    /// A contact hook (`filter_contact_pair` returning no solver flags), as the design asks.
+    Hook,
+    /// Colliders in no solver group (`InteractionGroups::none()`).
+    SolverGroups,
+    /// Sensor colliders: the pairs come from the intersection graph (measured fastest).
+    #[default]
+    Sensors,
+}
 
 /// The margin check's safety factor on `2·v_max·dt ≤ prediction`.
 const MARGIN_SAFETY: f64 = 1.25;
@@ -82,9 +98,13 @@ impl Rapier {
         law: ContactLaw,
         inertia: Inertia,
         settings: Settings,
+        response: Response,
         placements: &[Placement],
         boundaries: Option<Boundaries>,
     ) -> Result<Self, Fault> {
+        let piston_box = boundaries
+            .as_ref()
+            .map(|b| (b.width, b.piston_y, b.piston_mass));
         let core = Core::new(law, inertia, settings, placements, boundaries);
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
@@ -95,7 +115,6 @@ impl Rapier {
         params.normalized_prediction_distance = settings.margin / law.radius;
         params.normalized_max_linear_velocity = Real::MAX;
         params.max_ccd_substeps = 0;
-        let response = settings.response;
         let collider = |shape: ColliderBuilder, tag: u128| {
             let builder = shape.density(0.0).user_data(tag);
             match response {
@@ -126,10 +145,10 @@ impl Rapier {
         }
         let mut piston = None;
         let mut piston_thickness = 0.0;
-        if let Some(b) = boundaries {
+        if let Some((width, piston_y, piston_mass)) = piston_box {
             // Plates far thicker than any step; side walls far taller than the packing.
-            let thickness = b.width.max(10.0 * law.radius);
-            let height = 2.0 * b.piston_y + thickness;
+            let thickness = width.max(10.0 * law.radius);
+            let height = 2.0 * piston_y + thickness;
             let walls = [
                 (
                     Vector::new(-0.5 * thickness, 0.5 * height),
@@ -137,13 +156,13 @@ impl Rapier {
                     0.5 * height,
                 ),
                 (
-                    Vector::new(b.width + 0.5 * thickness, 0.5 * height),
+                    Vector::new(width + 0.5 * thickness, 0.5 * height),
                     0.5 * thickness,
                     0.5 * height,
                 ),
                 (
-                    Vector::new(0.5 * b.width, -0.5 * thickness),
-                    0.5 * b.width + thickness,
+                    Vector::new(0.5 * width, -0.5 * thickness),
+                    0.5 * width + thickness,
                     0.5 * thickness,
                 ),
             ];
@@ -158,21 +177,21 @@ impl Rapier {
                 );
             }
             let body = RigidBodyBuilder::dynamic()
-                .translation(Vector::new(0.5 * b.width, b.piston_y + 0.5 * thickness))
+                .translation(Vector::new(0.5 * width, piston_y + 0.5 * thickness))
                 .lock_rotations()
                 .enabled_translations(false, true)
                 .can_sleep(false)
                 .additional_mass_properties(MassProperties::new(
                     Vector::ZERO,
-                    b.piston_mass,
-                    b.piston_mass * b.width * b.width / 12.0,
+                    piston_mass,
+                    piston_mass * width * width / 12.0,
                 ))
                 .user_data(PISTON_TAG)
                 .build();
             let handle = world.bodies.insert(body);
             world.colliders.insert_with_parent(
                 collider(
-                    ColliderBuilder::cuboid(0.5 * b.width, 0.5 * thickness),
+                    ColliderBuilder::cuboid(0.5 * width, 0.5 * thickness),
                     PISTON_TAG,
                 ),
                 handle,
@@ -231,20 +250,10 @@ impl Rapier {
             .compute_forces(None, WallCandidates::Listed(&self.wall_candidates))?;
         let dt = self.core.settings.dt;
         let time = self.core.time();
-        let synchronised = (
-            self.core.vx.clone(),
-            self.core.vy.clone(),
-            self.core.spin.clone(),
-            self.core.piston.velocity,
-        );
+        let synchronised = (self.core.elements.clone(), self.core.piston.velocity);
         self.core.kick(-0.5 * dt, time);
         self.push_velocities();
-        (
-            self.core.vx,
-            self.core.vy,
-            self.core.spin,
-            self.core.piston.velocity,
-        ) = synchronised;
+        (self.core.elements, self.core.piston.velocity) = synchronised;
         self.push_forces();
         Ok(())
     }
@@ -294,13 +303,7 @@ impl Rapier {
 
     /// Hands the candidates to the core unless they are the pairs it already lists.
     fn relist(&mut self) {
-        let listed = self.core.pairs();
-        let unchanged = listed.len() == self.candidates.len()
-            && listed
-                .iter()
-                .zip(&self.candidates)
-                .all(|(p, &(i, j))| p.i == i && p.j == j);
-        if !unchanged {
+        if !self.core.pairs.lists(&self.candidates) {
             self.core.relist(&self.candidates);
             self.relists += 1;
         }
@@ -308,10 +311,11 @@ impl Rapier {
 
     /// Copies the core's velocities into Rapier's bodies.
     fn push_velocities(&mut self) {
+        let e = &self.core.elements;
         for (k, &handle) in self.bodies.iter().enumerate() {
             let body = &mut self.world.bodies[handle];
-            body.set_linvel(Vector::new(self.core.vx[k], self.core.vy[k]), false);
-            body.set_angvel(self.core.spin[k], false);
+            body.set_linvel(Vector::new(e.vx[k], e.vy[k]), false);
+            body.set_angvel(e.spin[k], false);
         }
         if let Some(handle) = self.piston {
             let velocity = self.core.piston.velocity;
@@ -321,12 +325,13 @@ impl Rapier {
 
     /// Replaces every body's external force by the core's.
     fn push_forces(&mut self) {
+        let e = &self.core.elements;
         for (k, &handle) in self.bodies.iter().enumerate() {
             let body = &mut self.world.bodies[handle];
             body.reset_forces(false);
             body.reset_torques(false);
-            body.add_force(Vector::new(self.core.fx[k], self.core.fy[k]), false);
-            body.add_torque(self.core.torque[k], false);
+            body.add_force(Vector::new(e.fx[k], e.fy[k]), false);
+            body.add_torque(e.torque[k], false);
         }
         if let Some(handle) = self.piston {
             let force = self.core.piston_force(self.core.time());
@@ -339,15 +344,16 @@ impl Rapier {
     /// Reads positions and half-step velocities back from Rapier.
     fn pull_state(&mut self) {
         let dt = self.core.settings.dt;
+        let e = &mut self.core.elements;
         for (k, &handle) in self.bodies.iter().enumerate() {
             let body = &self.world.bodies[handle];
             let (position, velocity) = (body.translation(), body.linvel());
-            self.core.x[k] = position.x;
-            self.core.y[k] = position.y;
-            self.core.vx[k] = velocity.x;
-            self.core.vy[k] = velocity.y;
-            self.core.spin[k] = body.angvel();
-            self.core.angle[k] += self.core.spin[k] * dt;
+            e.x[k] = position.x;
+            e.y[k] = position.y;
+            e.vx[k] = velocity.x;
+            e.vy[k] = velocity.y;
+            e.spin[k] = body.angvel();
+            e.angle[k] += e.spin[k] * dt;
         }
         if let Some(handle) = self.piston {
             let body = &self.world.bodies[handle];

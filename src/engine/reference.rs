@@ -1,4 +1,4 @@
-//! The hand-written reference engine (DESIGN §4): a Verlet neighbour list built from a cell
+//! The hand-written reference engine (docs/design.md §4): a Verlet neighbour list built from a cell
 //! list, walls and piston as analytic planes, velocity Verlet, f64; the state and the force pass
 //! are [`Core`]'s.
 //!
@@ -10,9 +10,10 @@
 //! 4. half kick: `v ← v + a·dt/2`, so the stored velocities are synchronised again;
 //! 5. the drive's work `½(f(t_n) + f(t_{n+1}))·(−Δy_p)`, the quadrature the integrator uses.
 
-use super::cells::close_pairs;
-use super::core::{Core, WallCandidates};
+use super::core::Core;
+use super::forces::WallCandidates;
 use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
+use crate::cells::close_pairs;
 use crate::contact::ContactLaw;
 
 /// The reference engine.
@@ -46,9 +47,10 @@ impl Reference {
     fn needs_rebuild(&self) -> bool {
         let margin = self.core.settings.margin;
         let limit = 0.25 * margin * margin;
-        (0..self.core.len()).any(|k| {
-            let dx = self.core.x[k] - self.listed_x[k];
-            let dy = self.core.y[k] - self.listed_y[k];
+        let e = &self.core.elements;
+        (0..e.len()).any(|k| {
+            let dx = e.x[k] - self.listed_x[k];
+            let dy = e.y[k] - self.listed_y[k];
             dx * dx + dy * dy > limit
         })
     }
@@ -57,10 +59,10 @@ impl Reference {
     fn rebuild(&mut self) {
         let core = &mut self.core;
         let cutoff = 2.0 * core.law.radius + core.settings.margin;
-        let candidates = close_pairs(&core.x, &core.y, cutoff);
+        let candidates = close_pairs(&core.elements.x, &core.elements.y, cutoff);
         core.relist(&candidates);
-        self.listed_x.clone_from(&core.x);
-        self.listed_y.clone_from(&core.y);
+        self.listed_x.clone_from(&core.elements.x);
+        self.listed_y.clone_from(&core.elements.y);
         self.rebuilds += 1;
     }
 }
@@ -75,11 +77,7 @@ impl Engine for Reference {
         let before = self.core.time();
         self.core.kick(0.5 * dt, before);
         let core = &mut self.core;
-        for k in 0..core.len() {
-            core.x[k] += core.vx[k] * dt;
-            core.y[k] += core.vy[k] * dt;
-            core.angle[k] += core.spin[k] * dt;
-        }
+        core.elements.drift(dt);
         let drop = -core.piston.velocity * dt;
         core.piston.y -= drop;
         core.steps += 1;

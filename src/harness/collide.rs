@@ -16,10 +16,9 @@
 use nalgebra::Vector2;
 use serde::Serialize;
 
-use super::timestep;
 use crate::contact::normal::Branch;
 use crate::contact::tangential::slip_velocity;
-use crate::engine::{build, Engine, Fault, Pair, Placement};
+use crate::engine::{build, timestep, Engine, Fault, Pair, Placement};
 use crate::scene::{InputError, Scene};
 
 /// `∫_0^1 dx/√(1 − x^{5/2}) = (2/5)·B(2/5, 1/2)`: the Hertz contact time is
@@ -199,7 +198,14 @@ impl Collider {
         }
         let settings = scene.engine_settings(dt);
         let placements = launch(law.radius, 0.0, Vector2::x(), &impact);
-        let engine = build(scene.run.engine, law, inertia, settings, &placements, None)?;
+        let engine = build(
+            scene.engine_choice(),
+            law,
+            inertia,
+            settings,
+            &placements,
+            None,
+        )?;
         Ok(Collider {
             engine,
             impact,

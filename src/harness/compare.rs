@@ -16,9 +16,12 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::record::{read_rows, Row};
-use super::run::{run_with_snapshots, Prepared, RunError, Summary};
-use crate::engine::EngineKind;
+use super::observers::run_folder;
+use super::record::{Row, Rows};
+use super::run::{Observer, OutputError, RunError, StopReason, Summary};
+use crate::engine::ledger::COLUMNS;
+use crate::engine::{Core, EngineKind};
+use crate::scene::Resolved;
 
 /// Step counts at which positions are compared.
 pub const SNAPSHOT_STEPS: [u64; 3] = [10, 100, 1000];
@@ -44,7 +47,7 @@ pub struct EngineRun {
     /// Seconds inside Rapier's own `step()` (Rapier only).
     pub rapier_step_seconds: Option<f64>,
     /// How the run ended.
-    pub stop_reason: String,
+    pub stop_reason: StopReason,
 }
 
 /// The agreement report.
@@ -77,7 +80,21 @@ pub struct Comparison {
 impl Comparison {
     /// True when both runs reached t_end.
     pub fn completed(&self) -> bool {
-        self.reference.stop_reason == "completed" && self.rapier.stop_reason == "completed"
+        self.reference.stop_reason.completed() && self.rapier.stop_reason.completed()
+    }
+}
+
+/// Every element's centre (m) after each of [`SNAPSHOT_STEPS`] the run reaches.
+#[derive(Debug, Default)]
+struct Snapshots(Vec<Vec<[f64; 2]>>);
+
+impl Observer for Snapshots {
+    fn step(&mut self, core: &Core) -> Result<(), OutputError> {
+        if SNAPSHOT_STEPS.contains(&core.steps()) {
+            self.0
+                .push((0..core.len()).map(|k| core.position(k)).collect());
+        }
+        Ok(())
     }
 }
 
@@ -139,35 +156,25 @@ fn largest_difference(a: &[Row], b: &[Row], column: impl Fn(&Row) -> f64) -> f64
         .fold(0.0, f64::max)
 }
 
-/// Runs both engines on `prepared` into `out` and writes `compare.json`.
+/// Runs both engines on `resolved` into `out` and writes `compare.json`.
 pub fn compare(
-    prepared: &Prepared,
+    resolved: &Resolved,
     out: &Path,
     show_progress: bool,
 ) -> Result<Comparison, RunError> {
     let mut runs = Vec::new();
-    for (kind, folder) in [
-        (EngineKind::Reference, "reference"),
-        (EngineKind::Rapier, "rapier"),
-    ] {
-        let mut one = Prepared {
-            scene: prepared.scene.clone(),
-            centres: prepared.centres.clone(),
-            origin: prepared.origin.clone(),
-        };
-        one.scene.run.engine = kind;
-        let folder = out.join(folder);
-        let (summary, snapshots) =
-            run_with_snapshots(&one, &folder, show_progress, &SNAPSHOT_STEPS)?;
-        let path = folder.join("timeseries.csv");
-        let rows = read_rows(&path).map_err(|e| RunError::Output {
-            path,
-            source: std::io::Error::other(e),
-        })?;
-        runs.push((summary, snapshots, rows));
+    for kind in [EngineKind::Reference, EngineKind::Rapier] {
+        let (mut snapshots, mut rows) = (Snapshots::default(), Rows::default());
+        let summary = run_folder(
+            &resolved.on_engine(kind),
+            &out.join(kind.name()),
+            show_progress,
+            &mut [&mut snapshots, &mut rows],
+        )?;
+        runs.push((summary, snapshots.0, rows.0));
     }
     let (reference, rapier) = (&runs[0], &runs[1]);
-    let radius = prepared.scene.material.radius;
+    let radius = resolved.scene.material.radius;
     let positions = SNAPSHOT_STEPS
         .iter()
         .zip(reference.1.iter().zip(&rapier.1))
@@ -198,25 +205,14 @@ pub fn compare(
     let work = rows_a
         .iter()
         .chain(rows_b)
-        .map(|r| r.external_work)
+        .map(|r| r.ledger.external_work)
         .fold(0.0, f64::max);
     let scaled = |difference: f64, scale: f64| if scale > 0.0 { difference / scale } else { 0.0 };
-    type Column = fn(&Row) -> f64;
-    let energy_columns: [(&str, Column); 8] = [
-        ("E_k", |r| r.kinetic),
-        ("E_r", |r| r.rotational),
-        ("E_p", |r| r.potential),
-        ("E_pl", |r| r.plastic),
-        ("E_d", |r| r.friction),
-        ("E_pis", |r| r.piston),
-        ("E_total", |r| r.total),
-        ("W_ext", |r| r.external_work),
-    ];
-    let energies = energy_columns
+    let energies = COLUMNS
         .iter()
-        .map(|(name, column)| {
-            let d = largest_difference(rows_a, rows_b, column);
-            (name.to_string(), scaled(d, work))
+        .map(|column| {
+            let d = largest_difference(rows_a, rows_b, |r| (column.value)(&r.ledger));
+            (column.name.to_string(), scaled(d, work))
         })
         .collect();
     let (figures_a, figures_b) = (figures(&reference.0), figures(&rapier.0));
@@ -239,6 +235,6 @@ pub fn compare(
     };
     let path = out.join("compare.json");
     let text = serde_json::to_string_pretty(&comparison).expect("a comparison serializes");
-    std::fs::write(&path, text + "\n").map_err(|source| RunError::Output { path, source })?;
+    std::fs::write(&path, text + "\n").map_err(|e| OutputError::new(&path, e))?;
     Ok(comparison)
 }

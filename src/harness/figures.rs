@@ -1,4 +1,4 @@
-//! The summary figures of a deformation diagram P(ε), defined once (DESIGN §5) and updated
+//! The summary figures of a deformation diagram P(ε), defined once (docs/design.md §5) and updated
 //! every step:
 //! `peak_pressure`, the largest pressure of the elements on the piston, and `strain_at_peak`,
 //! the strain at that moment; `max_strain`, the largest strain; `residual_strain`, the strain at

@@ -1,11 +1,14 @@
-//! The parts of an experiment that do not depend on the engine: the piston drive, the energy
-//! ledger, and the experiments that use them.
+//! The experiments, driven from code: the piston drive, the run loop and its observers, the
+//! figures of P(ε), the binary collision and the comparison of the engines.
+//!
+//! A run is [`run::run`] on a [`crate::scene::Resolved`] scene: it returns the
+//! [`run::Summary`] and writes nothing unless it is handed observers ([`observers`]), which is
+//! how `dem2d run` writes its run folder.
 
 pub mod collide;
 pub mod compare;
+pub mod drive;
 pub mod figures;
-pub mod ledger;
-pub mod piston;
+pub mod observers;
 pub mod record;
 pub mod run;
-pub mod timestep;

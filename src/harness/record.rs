@@ -1,20 +1,24 @@
-//! `timeseries.csv`: one row per recording interval, flushed as it is written so that a run
-//! stopped early leaves every row so far intact.
+//! The rows of a run and `timeseries.csv`, one row per recording interval, flushed as it is
+//! written so that a run stopped early leaves every row so far intact.
 //!
-//! Columns (SI units): `t` (s); `strain` ε = (y_p(0) − y_p)/y_p(0); `pressure` (Pa), the force of
-//! the elements on the piston over W·2r; `applied_pressure` (Pa), f(t)/(W·2r); `piston_y` (m);
-//! `piston_velocity` (m/s, up positive); the ledger `E_k`, `E_r`, `E_p`, `E_pl`, `E_d`, `E_pis`,
-//! `E_total`, `W_ext` (J); `energy_error` = (W_ext − E_total)/max W_ext so far (0 before any
-//! work); `contacts`, pairs pressing on each other; `plastic_contacts`, those on the plastic
-//! branch (eq. 3) at this step; `max_approach_over_r`, the largest δ/r so far.
+//! Columns (SI units), in [`FIRST`], then the ledger's [`COLUMNS`], then [`LAST`]: `t` (s);
+//! `strain` ε = (y_p(0) − y_p)/y_p(0); `pressure` (Pa), the force of the elements on the piston
+//! over W·2r; `applied_pressure` (Pa), f(t)/(W·2r); `piston_y` (m); `piston_velocity` (m/s, up
+//! positive); `E_k`, `E_r`, `E_p`, `E_pl`, `E_d`, `E_pis`, `E_total`, `W_ext` (J);
+//! `energy_error` = (E_0 + W_ext − E_total)/max W_ext so far (0 before any work); `contacts`,
+//! pairs pressing on each other; `plastic_contacts`, those on the plastic branch (eq. 3) at
+//! this step; `max_approach_over_r`, the largest δ/r so far.
 
 use std::fs::File;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use serde::{Deserialize, Serialize};
+use serde::ser::{Serialize, SerializeStruct, Serializer};
+
+use super::run::{Context, Observer, OutputError, Summary};
+use crate::engine::ledger::{Ledger, COLUMNS};
 
 /// One row of the time series.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Row {
     /// Time (s).
     pub t: f64,
@@ -28,30 +32,8 @@ pub struct Row {
     pub piston_y: f64,
     /// Piston velocity (m/s).
     pub piston_velocity: f64,
-    /// Translational kinetic energy (J).
-    #[serde(rename = "E_k")]
-    pub kinetic: f64,
-    /// Rotational kinetic energy (J).
-    #[serde(rename = "E_r")]
-    pub rotational: f64,
-    /// Stored elastic energy (J).
-    #[serde(rename = "E_p")]
-    pub potential: f64,
-    /// Plastic dissipation (J).
-    #[serde(rename = "E_pl")]
-    pub plastic: f64,
-    /// Friction dissipation (J).
-    #[serde(rename = "E_d")]
-    pub friction: f64,
-    /// Piston kinetic energy (J).
-    #[serde(rename = "E_pis")]
-    pub piston: f64,
-    /// The paper's total (J).
-    #[serde(rename = "E_total")]
-    pub total: f64,
-    /// Work of the drive (J).
-    #[serde(rename = "W_ext")]
-    pub external_work: f64,
+    /// The ledger (J).
+    pub ledger: Ledger,
     /// Relative imbalance.
     pub energy_error: f64,
     /// Touching pairs.
@@ -62,28 +44,101 @@ pub struct Row {
     pub max_approach_over_r: f64,
 }
 
-/// Reads the rows of a `timeseries.csv`.
-pub fn read_rows(path: &Path) -> Result<Vec<Row>, csv::Error> {
-    csv::Reader::from_path(path)?.deserialize().collect()
+/// The columns before the ledger's.
+pub const FIRST: [&str; 6] = [
+    "t",
+    "strain",
+    "pressure",
+    "applied_pressure",
+    "piston_y",
+    "piston_velocity",
+];
+
+/// The columns after the ledger's.
+pub const LAST: [&str; 4] = [
+    "energy_error",
+    "contacts",
+    "plastic_contacts",
+    "max_approach_over_r",
+];
+
+impl Serialize for Row {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut row =
+            serializer.serialize_struct("Row", FIRST.len() + COLUMNS.len() + LAST.len())?;
+        let first = [
+            self.t,
+            self.strain,
+            self.pressure,
+            self.applied_pressure,
+            self.piston_y,
+            self.piston_velocity,
+        ];
+        for (name, value) in FIRST.iter().zip(first) {
+            row.serialize_field(name, &value)?;
+        }
+        for column in &COLUMNS {
+            row.serialize_field(column.name, &(column.value)(&self.ledger))?;
+        }
+        let [error, contacts, plastic, approach] = LAST;
+        row.serialize_field(error, &self.energy_error)?;
+        row.serialize_field(contacts, &self.contacts)?;
+        row.serialize_field(plastic, &self.plastic_contacts)?;
+        row.serialize_field(approach, &self.max_approach_over_r)?;
+        row.end()
+    }
 }
 
-/// Writes rows to `timeseries.csv`.
-pub struct Recorder {
-    writer: csv::Writer<File>,
+/// Writes the rows to `timeseries.csv` in a folder.
+pub struct CsvRecorder {
+    path: PathBuf,
+    writer: Option<csv::Writer<File>>,
 }
 
-impl Recorder {
-    /// Creates the file (header written with the first row).
-    pub fn create(path: &Path) -> std::io::Result<Self> {
-        Ok(Recorder {
-            writer: csv::Writer::from_writer(File::create(path)?),
-        })
+impl CsvRecorder {
+    /// A recorder of `dir/timeseries.csv`; the file is created when the run starts.
+    pub fn new(dir: &Path) -> Self {
+        CsvRecorder {
+            path: dir.join("timeseries.csv"),
+            writer: None,
+        }
     }
 
-    /// Appends a row and flushes it to the file.
-    pub fn write(&mut self, row: &Row) -> std::io::Result<()> {
-        self.writer.serialize(row).map_err(std::io::Error::other)?;
+    fn fail(&self) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
+        |source| OutputError::new(&self.path, source)
+    }
+}
+
+impl Observer for CsvRecorder {
+    fn start(&mut self, _run: &Context) -> Result<(), OutputError> {
+        let file = File::create(&self.path).map_err(self.fail())?;
+        self.writer = Some(csv::Writer::from_writer(file));
+        Ok(())
+    }
+
+    fn row(&mut self, row: &Row) -> Result<(), OutputError> {
+        let path = &self.path;
+        let writer = self.writer.as_mut().expect("rows come after the start");
+        writer
+            .serialize(row)
+            .map_err(|e| OutputError::new(path, std::io::Error::other(e)))?;
         // Flushes csv's buffer and the file.
-        self.writer.flush()
+        writer.flush().map_err(|e| OutputError::new(path, e))
+    }
+
+    fn finish(&mut self, _run: &Context, _summary: &Summary) -> Result<(), OutputError> {
+        self.writer = None;
+        Ok(())
+    }
+}
+
+/// Keeps the rows in memory.
+#[derive(Debug, Default)]
+pub struct Rows(pub Vec<Row>);
+
+impl Observer for Rows {
+    fn row(&mut self, row: &Row) -> Result<(), OutputError> {
+        self.0.push(*row);
+        Ok(())
     }
 }

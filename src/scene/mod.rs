@@ -1,4 +1,4 @@
-//! Scenes: the experiment files `experiments/NAME.toml` (DESIGN §5), their defaults, `--set`
+//! Scenes: the experiment files `experiments/NAME.toml` (docs/design.md §5), their defaults, `--set`
 //! overrides and validation.
 //!
 //! Every default is the paper's value where the paper gives one; where it is silent the choice
@@ -8,6 +8,7 @@
 
 mod overrides;
 pub mod packing;
+mod resolve;
 mod validate;
 
 use std::path::{Path, PathBuf};
@@ -15,9 +16,11 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 pub use overrides::apply_override;
+pub use resolve::Resolved;
 
 use crate::contact::{ContactLaw, HertzConstant};
-use crate::engine::{EngineKind, Inertia, Response, Settings};
+use crate::engine::rapier::Response;
+use crate::engine::{Choice, EngineKind, Inertia, Settings};
 
 /// A bad input: which file (or command line), which key, what is allowed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -83,7 +86,7 @@ impl Default for Scene {
     }
 }
 
-/// Shape of an element (MODEL §1, note D).
+/// Shape of an element (docs/model.md §1, note D).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Shape {
@@ -250,7 +253,7 @@ pub struct Run {
     /// identical.
     pub rapier_response: Response,
     /// Time step (s); `"auto"`: 1/20 of the velocity-Verlet stability estimate, at most
-    /// t_end/100 (see `harness::timestep`).
+    /// t_end/100 (see `engine::timestep`).
     pub dt: Setting,
     /// End time (s); the paper's load lasts 2.2 ms, 3 ms shows the unloading.
     pub t_end: f64,
@@ -412,11 +415,18 @@ impl Scene {
             dt,
             margin: 0.2 * self.material.radius,
             max_approach_over_r: self.run.max_approach_over_r,
-            response: self.run.rapier_response,
         }
     }
 
-    /// Mass and moment of inertia of one element (MODEL §1).
+    /// The engine `run.engine` names, with its own settings (`run.rapier_response`).
+    pub fn engine_choice(&self) -> Choice {
+        match self.run.engine {
+            EngineKind::Reference => Choice::Reference,
+            EngineKind::Rapier => Choice::Rapier(self.run.rapier_response),
+        }
+    }
+
+    /// Mass and moment of inertia of one element (docs/model.md §1).
     pub fn inertia(&self) -> Inertia {
         let m = &self.material;
         let r = m.radius;
@@ -516,7 +526,7 @@ mod tests {
 
     #[test]
     fn paper_mass_matches_model_scale() {
-        // MODEL §8: m ≈ 0.0327 kg.
+        // docs/model.md §8: m ≈ 0.0327 kg.
         let m = Scene::default().inertia().mass;
         assert!((m / 0.0327 - 1.0).abs() < 1e-3, "{m}");
     }

@@ -13,7 +13,7 @@ use rand_core::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
 use super::{InputError, PackingKind, Scene, Setting};
-use crate::engine::cells::close_pairs;
+use crate::cells::close_pairs;
 
 /// Relative tolerance of the overlap and box checks: touching discs made by the generators sit
 /// at d = 2r up to round-off.

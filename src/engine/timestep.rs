@@ -1,4 +1,4 @@
-//! The time step: the stability estimate of velocity Verlet for a scene, and the automatic step.
+//! The time step (docs/model.md §6): the stability estimate of velocity Verlet for a scene, and the automatic step.
 //!
 //! Velocity Verlet is stable for `ω_max·dt < 2`. A contact whose force is `F` has normal
 //! stiffness `κ = dF_n/dδ̃ = (3/4)·C·√δ` with `δ = (F/C)^{2/3}` (eq. 2 in the full overlap δ̃ = 2δ);
@@ -12,9 +12,9 @@
 //! ω_p)`; the automatic step is `dt_crit/20` (ω·dt ≤ 0.1), and not more than a hundredth of the
 //! run.
 
+use super::Inertia;
 use crate::contact::normal::hertz_stiffness;
 use crate::contact::ContactLaw;
-use crate::engine::Inertia;
 
 /// Coordination number of the bound.
 const NEIGHBOURS: f64 = 6.0;

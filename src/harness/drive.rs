@@ -1,8 +1,10 @@
-//! The piston: its drive, eq. (10), and the deformation diagram it measures (MODEL §5).
+//! The piston: its drive, eq. (10), and the deformation diagram it measures (docs/model.md §5).
 //!
 //! `f(t) = f_0 sin²(π t / t_max)` for `0 ≤ t ≤ t_max`, 0 after, pushing the piston down.
 //! Strain `ε = (y_p(0) − y_p(t)) / (y_p(0) − y_bottom)`; pressure on the piston
 //! `P = F_elements / (W·2r)` (a slab one element thick), and the applied pressure `f(t)/(W·2r)`.
+
+use crate::engine::Load;
 
 /// The load of eq. (10).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,6 +24,12 @@ impl Drive {
         } else {
             0.0
         }
+    }
+}
+
+impl Load for Drive {
+    fn force(&self, time: f64) -> f64 {
+        Drive::force(self, time)
     }
 }
 

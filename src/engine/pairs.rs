@@ -1,0 +1,130 @@
+//! The pair store: the candidate pairs with their memory, the dormant pairs that left the
+//! candidates with something to remember (a plastic flat, eq. 6), and the pairs' history
+//! (which ever touched, which ever yielded, the largest approach).
+//!
+//! A pair's state lives here, keyed by (i, j), whoever finds the candidates: a pair that leaves
+//! the list and comes back finds its memory as it left it.
+
+use std::collections::{BTreeMap, HashSet};
+
+use crate::contact::energy::spring_energy;
+use crate::contact::normal::Branch;
+use crate::contact::pair::PairState;
+use crate::contact::ContactLaw;
+
+/// A candidate pair with its state and what its last evaluation found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pair {
+    /// Lower index.
+    pub i: u32,
+    /// Higher index.
+    pub j: u32,
+    /// The pair's memory.
+    pub state: PairState,
+    /// Approach δ at the last evaluation (m).
+    pub approach: f64,
+    /// `F_n` at the last evaluation (N).
+    pub normal_force: f64,
+    /// Branch of the normal law at the last evaluation.
+    pub branch: Branch,
+}
+
+/// Candidate pairs, dormant memories and history.
+#[derive(Clone, Debug, Default)]
+pub struct PairStore {
+    pub(super) listed: Vec<Pair>,
+    dormant: BTreeMap<(u32, u32), PairState>,
+    pub(super) touched: HashSet<(u32, u32)>,
+    pub(super) yielded: HashSet<(u32, u32)>,
+    pub(super) max_approach: f64,
+}
+
+impl PairStore {
+    /// The candidate pairs, sorted by (i, j).
+    pub fn pairs(&self) -> &[Pair] {
+        &self.listed
+    }
+
+    /// Candidate pair (i, j), i < j, if listed.
+    pub fn pair(&self, i: u32, j: u32) -> Option<&Pair> {
+        self.listed
+            .binary_search_by_key(&(i, j), |p| (p.i, p.j))
+            .ok()
+            .map(|k| &self.listed[k])
+    }
+
+    /// The state of pair (i, j), i < j, wherever it is kept.
+    pub fn pair_state(&self, i: u32, j: u32) -> Option<PairState> {
+        self.pair(i, j)
+            .map(|p| p.state)
+            .or_else(|| self.dormant.get(&(i, j)).copied())
+    }
+
+    /// Pairs that have ever touched, and those of them that went past `δ_pl`.
+    pub fn counts(&self) -> (usize, usize) {
+        (self.touched.len(), self.yielded.len())
+    }
+
+    /// Pairs pressing now, and those of them on the plastic branch.
+    pub fn contacts(&self) -> (usize, usize) {
+        let touching = self.listed.iter().filter(|p| p.state.touching).count();
+        let plastic = self
+            .listed
+            .iter()
+            .filter(|p| p.branch == Branch::Plastic)
+            .count();
+        (touching, plastic)
+    }
+
+    /// Largest approach δ (m) of any pair so far.
+    pub fn max_approach(&self) -> f64 {
+        self.max_approach
+    }
+
+    /// True when the candidates are exactly `candidates` (sorted, i < j).
+    pub fn lists(&self, candidates: &[(u32, u32)]) -> bool {
+        self.listed.len() == candidates.len()
+            && self
+                .listed
+                .iter()
+                .zip(candidates)
+                .all(|(p, &(i, j))| p.i == i && p.j == j)
+    }
+
+    /// Replaces the candidate pairs by `candidates` (sorted, i < j), carrying every pair's
+    /// state over; a pair that leaves with something to remember waits in the dormant map. A
+    /// spring released on the way is booked into `friction` (J).
+    pub fn relist(&mut self, candidates: &[(u32, u32)], law: &ContactLaw, friction: &mut f64) {
+        let mut old = std::mem::take(&mut self.listed).into_iter().peekable();
+        let mut listed = Vec::with_capacity(candidates.len());
+        for &(i, j) in candidates {
+            while let Some(p) = old.next_if(|p| (p.i, p.j) < (i, j)) {
+                self.retire(p, law, friction);
+            }
+            let carried = old.next_if(|p| (p.i, p.j) == (i, j));
+            listed.push(carried.unwrap_or_else(|| Pair {
+                i,
+                j,
+                state: self.dormant.remove(&(i, j)).unwrap_or_default(),
+                approach: 0.0,
+                normal_force: 0.0,
+                branch: Branch::Apart,
+            }));
+        }
+        for p in old {
+            self.retire(p, law, friction);
+        }
+        self.listed = listed;
+    }
+
+    fn retire(&mut self, mut pair: Pair, law: &ContactLaw, friction: &mut f64) {
+        // A pair leaves the candidates only when apart; a spring it still carries (it separated
+        // by more than the margin within one step) is released, its energy dissipated.
+        *friction += spring_energy(law, pair.state.shear_force);
+        pair.state.shear_force = 0.0;
+        pair.state.touching = false;
+        if !pair.state.is_blank() {
+            self.dormant.insert((pair.i, pair.j), pair.state);
+        }
+    }
+}

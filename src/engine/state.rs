@@ -1,0 +1,137 @@
+//! The moving parts: the elements as a structure of arrays and the piston.
+//!
+//! Velocities are synchronised (full-step) between steps; during the force pass of a step they
+//! are the half-step velocities of velocity Verlet (docs/model.md §6).
+
+use super::{Inertia, Placement};
+
+/// Every element's state and the force on it, one array per quantity.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Elements {
+    /// Centres (m).
+    pub x: Vec<f64>,
+    /// Centres (m).
+    pub y: Vec<f64>,
+    /// Velocities (m/s).
+    pub vx: Vec<f64>,
+    /// Velocities (m/s).
+    pub vy: Vec<f64>,
+    /// Body angles (rad), for the eq. (6) rotation test.
+    pub angle: Vec<f64>,
+    /// Angular velocities (rad/s).
+    pub spin: Vec<f64>,
+    /// Forces (N).
+    pub fx: Vec<f64>,
+    /// Forces (N).
+    pub fy: Vec<f64>,
+    /// Torques (N·m).
+    pub torque: Vec<f64>,
+}
+
+impl Elements {
+    /// Elements at rest angles, placed as given, with no force on them.
+    pub fn new(placements: &[Placement]) -> Self {
+        let column = |f: fn(&Placement) -> f64| placements.iter().map(f).collect::<Vec<_>>();
+        let count = placements.len();
+        Elements {
+            x: column(|p| p.position[0]),
+            y: column(|p| p.position[1]),
+            vx: column(|p| p.velocity[0]),
+            vy: column(|p| p.velocity[1]),
+            angle: vec![0.0; count],
+            spin: column(|p| p.spin),
+            fx: vec![0.0; count],
+            fy: vec![0.0; count],
+            torque: vec![0.0; count],
+        }
+    }
+
+    /// Number of elements.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True when there are none.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Moves every element to a new position, velocity and spin, keeping the angles.
+    pub fn place(&mut self, placements: &[Placement]) {
+        assert_eq!(placements.len(), self.len(), "one placement per element");
+        for (k, p) in placements.iter().enumerate() {
+            [self.x[k], self.y[k]] = p.position;
+            [self.vx[k], self.vy[k]] = p.velocity;
+            self.spin[k] = p.spin;
+        }
+    }
+
+    /// `v ← v + F/m·h`, `ω ← ω + τ/I·h`.
+    pub fn kick(&mut self, inertia: &Inertia, h: f64) {
+        let (inv_mass, inv_moment) = (1.0 / inertia.mass, 1.0 / inertia.moment);
+        for k in 0..self.len() {
+            self.vx[k] += self.fx[k] * inv_mass * h;
+            self.vy[k] += self.fy[k] * inv_mass * h;
+            self.spin[k] += self.torque[k] * inv_moment * h;
+        }
+    }
+
+    /// `x ← x + v·dt`, `θ ← θ + ω·dt`.
+    pub fn drift(&mut self, dt: f64) {
+        for k in 0..self.len() {
+            self.x[k] += self.vx[k] * dt;
+            self.y[k] += self.vy[k] * dt;
+            self.angle[k] += self.spin[k] * dt;
+        }
+    }
+
+    /// Sets every force and torque to zero.
+    pub fn clear_forces(&mut self) {
+        self.fx.fill(0.0);
+        self.fy.fill(0.0);
+        self.torque.fill(0.0);
+    }
+
+    /// The first element whose position, velocity or spin is not finite.
+    pub fn first_not_finite(&self) -> Option<usize> {
+        (0..self.len()).find(|&k| {
+            !(self.x[k].is_finite()
+                && self.y[k].is_finite()
+                && self.vx[k].is_finite()
+                && self.vy[k].is_finite()
+                && self.spin[k].is_finite())
+        })
+    }
+
+    /// Largest speed of any element (m/s).
+    pub fn max_speed(&self) -> f64 {
+        (0..self.len())
+            .map(|k| self.vx[k] * self.vx[k] + self.vy[k] * self.vy[k])
+            .fold(0.0, f64::max)
+            .sqrt()
+    }
+
+    /// `Σ½mv²` (J).
+    pub fn kinetic_energy(&self, mass: f64) -> f64 {
+        let half_mass = 0.5 * mass;
+        (0..self.len())
+            .map(|k| half_mass * (self.vx[k] * self.vx[k] + self.vy[k] * self.vy[k]))
+            .sum()
+    }
+
+    /// `Σ½Iω²` (J).
+    pub fn rotational_energy(&self, moment: f64) -> f64 {
+        0.5 * moment * self.spin.iter().map(|w| w * w).sum::<f64>()
+    }
+}
+
+/// The piston: a plate moving only vertically.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Piston {
+    /// Height of its lower face (m).
+    pub y: f64,
+    /// Velocity (m/s, up positive); synchronised between steps.
+    pub velocity: f64,
+    /// Force of the elements on it (N, up positive).
+    pub reaction: f64,
+}

@@ -1,0 +1,224 @@
+//! The observers of a run folder, and the folder as one composition of them:
+//!
+//! | observer | writes | when |
+//! |---|---|---|
+//! | [`SceneFile`] | `scene.toml`, the resolved scene | at the start |
+//! | [`CsvRecorder`] | `timeseries.csv` | a row per recording interval, flushed |
+//! | [`Progress`] | a progress bar on a terminal | every 64 steps |
+//! | [`SvgFigures`] | `deformation.svg`, `energies.svg` | at the end, stopped or not |
+//! | [`SummaryFile`] | `summary.json` | at the end |
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::record::{CsvRecorder, Row};
+use super::run::{run, Context, Observer, OutputError, RunError, Summary};
+use crate::engine::ledger::COLUMNS;
+use crate::engine::Core;
+use crate::report::plots::{self, Series};
+use crate::scene::Resolved;
+
+/// Runs `resolved` into the run folder `out` (with a progress bar if `show_progress` and
+/// stderr is a terminal), then tells `extra` observers too.
+pub fn run_folder(
+    resolved: &Resolved,
+    out: &Path,
+    show_progress: bool,
+    extra: &mut [&mut dyn Observer],
+) -> Result<Summary, RunError> {
+    let mut scene = SceneFile::new(out);
+    let mut csv = CsvRecorder::new(out);
+    let mut progress = Progress::new(show_progress);
+    let mut figures = SvgFigures::new(out);
+    let mut summary = SummaryFile::new(out);
+    let mut observers: Vec<&mut dyn Observer> = vec![
+        &mut scene,
+        &mut csv,
+        &mut progress,
+        &mut figures,
+        &mut summary,
+    ];
+    observers.extend(extra.iter_mut().map(|o| &mut **o as &mut dyn Observer));
+    run(resolved, &mut observers)
+}
+
+/// Writes the resolved scene to `scene.toml`, creating the folder.
+pub struct SceneFile {
+    dir: PathBuf,
+}
+
+impl SceneFile {
+    /// The scene file of folder `dir`.
+    pub fn new(dir: &Path) -> Self {
+        SceneFile {
+            dir: dir.to_path_buf(),
+        }
+    }
+}
+
+impl Observer for SceneFile {
+    fn start(&mut self, run: &Context) -> Result<(), OutputError> {
+        std::fs::create_dir_all(&self.dir).map_err(|e| OutputError::new(&self.dir, e))?;
+        let path = self.dir.join("scene.toml");
+        std::fs::write(&path, run.resolved.scene.to_toml()).map_err(|e| OutputError::new(&path, e))
+    }
+}
+
+/// Writes `summary.json`.
+pub struct SummaryFile {
+    path: PathBuf,
+}
+
+impl SummaryFile {
+    /// The summary of folder `dir`.
+    pub fn new(dir: &Path) -> Self {
+        SummaryFile {
+            path: dir.join("summary.json"),
+        }
+    }
+}
+
+impl Observer for SummaryFile {
+    fn finish(&mut self, _run: &Context, summary: &Summary) -> Result<(), OutputError> {
+        let text = serde_json::to_string_pretty(summary).expect("a summary serializes");
+        std::fs::write(&self.path, text + "\n").map_err(|e| OutputError::new(&self.path, e))
+    }
+}
+
+/// A progress bar on stderr, when it is a terminal.
+pub struct Progress {
+    wanted: bool,
+    bar: ProgressBar,
+}
+
+impl Progress {
+    /// A bar, shown only if `wanted` and stderr is a terminal.
+    pub fn new(wanted: bool) -> Self {
+        Progress {
+            wanted,
+            bar: ProgressBar::hidden(),
+        }
+    }
+}
+
+impl Observer for Progress {
+    fn start(&mut self, run: &Context) -> Result<(), OutputError> {
+        if self.wanted && std::io::stderr().is_terminal() {
+            self.bar = ProgressBar::new(run.total_steps).with_style(
+                ProgressStyle::with_template(
+                    "{bar:40} {pos}/{len} steps, {elapsed} elapsed, {eta} left",
+                )
+                .expect("a valid template"),
+            );
+        }
+        Ok(())
+    }
+
+    fn step(&mut self, core: &Core) -> Result<(), OutputError> {
+        if core.steps().is_multiple_of(64) {
+            self.bar.set_position(core.steps());
+        }
+        Ok(())
+    }
+
+    fn finish(&mut self, _run: &Context, _summary: &Summary) -> Result<(), OutputError> {
+        self.bar.finish_and_clear();
+        Ok(())
+    }
+}
+
+/// Draws `deformation.svg` (the paper's Fig. 1) and `energies.svg` (Fig. 2) from the rows.
+pub struct SvgFigures {
+    dir: PathBuf,
+    rows: Vec<Row>,
+}
+
+impl SvgFigures {
+    /// The figures of folder `dir`.
+    pub fn new(dir: &Path) -> Self {
+        SvgFigures {
+            dir: dir.to_path_buf(),
+            rows: Vec::new(),
+        }
+    }
+}
+
+/// Colours of the energy plot, by ledger column.
+const ENERGY_COLOURS: [(&str, [u8; 3]); 8] = [
+    ("W_ext", [190, 190, 190]),
+    ("E_total", [0, 0, 0]),
+    ("E_k", [31, 119, 180]),
+    ("E_r", [255, 127, 14]),
+    ("E_p", [44, 160, 44]),
+    ("E_pl", [214, 39, 40]),
+    ("E_d", [148, 103, 189]),
+    ("E_pis", [140, 86, 75]),
+];
+
+impl Observer for SvgFigures {
+    fn row(&mut self, row: &Row) -> Result<(), OutputError> {
+        self.rows.push(*row);
+        Ok(())
+    }
+
+    fn finish(&mut self, run: &Context, summary: &Summary) -> Result<(), OutputError> {
+        let scene = &run.resolved.scene;
+        let title = format!(
+            "{} elements, E = {:e} Pa, P_pl = {:e} Pa, {} engine",
+            summary.elements, scene.material.youngs_modulus, scene.contact.p_pl, summary.engine
+        );
+        let rows = &self.rows;
+        let mpa = |f: fn(&Row) -> f64| rows.iter().map(|r| (r.strain, f(r) * 1e-6)).collect();
+        let deformation = [
+            Series {
+                label: "P: elements on the piston".into(),
+                colour: [31, 119, 180],
+                width: 2,
+                points: mpa(|r| r.pressure),
+            },
+            Series {
+                label: "applied f(t)/(W·2r)".into(),
+                colour: [214, 39, 40],
+                width: 2,
+                points: mpa(|r| r.applied_pressure),
+            },
+        ];
+        // W_ext first and wide, E total over it: where the balance holds only E total shows.
+        let energies: Vec<Series> = ENERGY_COLOURS
+            .iter()
+            .enumerate()
+            .map(|(k, &(name, colour))| {
+                let column = COLUMNS
+                    .iter()
+                    .find(|c| c.name == name)
+                    .expect("a ledger column");
+                Series {
+                    label: format!("{} {}", column.name, column.meaning),
+                    colour,
+                    width: if k == 0 { 6 } else { 2 },
+                    points: rows
+                        .iter()
+                        .map(|r| (r.t * 1e3, (column.value)(&r.ledger)))
+                        .collect(),
+                }
+            })
+            .collect();
+        let figures = [
+            (
+                "deformation.svg",
+                "strain ε",
+                "pressure (MPa)",
+                &deformation[..],
+            ),
+            ("energies.svg", "time (ms)", "energy (J)", &energies[..]),
+        ];
+        for (file, x_label, y_label, series) in figures {
+            let path = self.dir.join(file);
+            plots::line_chart(&path, &title, x_label, y_label, series)
+                .map_err(|e| OutputError::new(&path, std::io::Error::other(e.message)))?;
+        }
+        Ok(())
+    }
+}

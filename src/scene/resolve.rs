@@ -1,0 +1,144 @@
+//! A scene made ready to run: its packing generated and checked, and every `"auto"` replaced by
+//! the value it stands for, so that what runs is what the resolved `scene.toml` says.
+//!
+//! * `piston.mass = "auto"`: one row of elements across the box, `floor(W/2r)·m`;
+//! * `run.dt = "auto"`: the automatic step under the stability estimate
+//!   ([`crate::engine::timestep`], docs/model.md §6); a given `run.dt` above the estimate is
+//!   refused;
+//! * `run.record_interval = "auto"`: `t_end/1000`;
+//! * `material.thickness = "auto"` of a disc: one diameter.
+
+use std::path::Path;
+
+use super::packing::{generate, top_of};
+use super::{InputError, Scene, Setting, Shape};
+use crate::contact::ContactLaw;
+use crate::engine::{timestep, Choice, Inertia, Placement, Settings};
+
+/// A scene with concrete values and its initial packing.
+#[derive(Clone, Debug)]
+pub struct Resolved {
+    /// The scene with every `auto` replaced by the value used (and a packing file's path made
+    /// absolute); its TOML reruns the same run.
+    pub scene: Scene,
+    /// Initial centres (m).
+    pub centres: Vec<[f64; 2]>,
+    /// The scene's file, for messages.
+    pub origin: String,
+    /// Time step (s).
+    pub dt: f64,
+    /// Time between recorded rows (s).
+    pub record_interval: f64,
+    /// Piston mass M (kg).
+    pub piston_mass: f64,
+}
+
+impl Resolved {
+    /// Generates the packing and resolves the automatic values; checks the time step.
+    /// `scene_file` names the scene in errors and resolves a relative packing file.
+    pub fn new(scene: &Scene, scene_file: &Path) -> Result<Self, InputError> {
+        let centres = generate(scene, scene_file)?;
+        let origin = scene_file.display().to_string();
+        let mut scene = scene.clone();
+        if let Some(file) = &scene.packing.file {
+            // The resolved scene lives in the run folder: its packing file must not move with it.
+            let dir = scene_file.parent().unwrap_or(Path::new("."));
+            let absolute = std::path::absolute(dir.join(file)).unwrap_or_else(|_| dir.join(file));
+            scene.packing.file = Some(absolute);
+        }
+        if scene.material.shape == Shape::Disc && scene.material.thickness == Setting::Auto {
+            scene.material.thickness = Setting::Value(2.0 * scene.material.radius);
+        }
+        let (law, inertia) = (scene.contact_law(), scene.inertia());
+        let per_row = (scene.packing.width / (2.0 * law.radius)).floor().max(1.0);
+        let piston_mass = scene.piston.mass.or(per_row * inertia.mass);
+        scene.piston.mass = Setting::Value(piston_mass);
+        let load = scene.piston.f0;
+        let piston = timestep::Piston {
+            mass: piston_mass,
+            contacts: per_row,
+        };
+        let limit =
+            timestep::stability_limit(&law, &inertia, load).min(piston.stability_limit(&law, load));
+        let dt = match scene.run.dt {
+            Setting::Auto => timestep::automatic(limit, scene.run.t_end),
+            Setting::Value(dt) if dt > limit => {
+                return Err(InputError::new(
+                    origin,
+                    "run.dt",
+                    format!(
+                        "{dt:e} s is above the stability estimate {limit:e} s of velocity Verlet \
+                         for this scene (2/ω_max at contact force f0 = {load} N); use at most \
+                         that, or \"auto\""
+                    ),
+                ));
+            }
+            Setting::Value(dt) => dt,
+        };
+        scene.run.dt = Setting::Value(dt);
+        let record_interval = scene.run.record_interval.or(scene.run.t_end / 1000.0);
+        scene.run.record_interval = Setting::Value(record_interval);
+        Ok(Resolved {
+            scene,
+            centres,
+            origin,
+            dt,
+            record_interval,
+            piston_mass,
+        })
+    }
+
+    /// The same scene and packing on another engine.
+    pub fn on_engine(&self, kind: crate::engine::EngineKind) -> Self {
+        let mut other = self.clone();
+        other.scene.run.engine = kind;
+        other
+    }
+
+    /// The contact law.
+    pub fn law(&self) -> ContactLaw {
+        self.scene.contact_law()
+    }
+
+    /// Mass and moment of inertia of one element.
+    pub fn inertia(&self) -> Inertia {
+        self.scene.inertia()
+    }
+
+    /// The engine and its own settings.
+    pub fn engine(&self) -> Choice {
+        self.scene.engine_choice()
+    }
+
+    /// What every engine reads.
+    pub fn engine_settings(&self) -> Settings {
+        self.scene.engine_settings(self.dt)
+    }
+
+    /// The elements at rest at their initial centres.
+    pub fn placements(&self) -> Vec<Placement> {
+        self.centres
+            .iter()
+            .map(|&position| Placement {
+                position,
+                velocity: [0.0, 0.0],
+                spin: 0.0,
+            })
+            .collect()
+    }
+
+    /// Initial height of the piston's face (m): resting on the highest element.
+    pub fn initial_piston_y(&self) -> f64 {
+        top_of(&self.centres) + self.scene.material.radius
+    }
+
+    /// Steps to `t_end`.
+    pub fn total_steps(&self) -> u64 {
+        (self.scene.run.t_end / self.dt).round() as u64
+    }
+
+    /// Steps between recorded rows.
+    pub fn record_every(&self) -> u64 {
+        ((self.record_interval / self.dt).round() as u64).max(1)
+    }
+}
