@@ -1,4 +1,4 @@
-//! Binary collisions against closed forms derived from the paper's equations (MODEL §3–4, §7).
+//! Binary collisions against closed forms derived from the paper's equations (docs/model.md §3–4, §7).
 //!
 //! Two identical elements of mass m approach at relative speed V. With the half overlap δ the
 //! relative coordinate obeys `m δ̈ = −F_n(δ)` (reduced mass m/2, full overlap 2δ), and the work
@@ -279,6 +279,44 @@ fn a_fast_grazing_impact_slides_throughout() {
         "{found} vs {predicted}"
     );
     assert!(report.friction_energy > 0.0);
+}
+
+#[test]
+fn discs_collide_with_disc_mass_and_disc_inertia() {
+    // A disc of thickness 2r: m = 2π r³ ρ, I = m r²/2. Head on and frictionless, the Hertz
+    // closed form with that mass; sliding throughout, Δw = −2C_k J_n (1/m + r²/I) = −6C_k J_n/m
+    // (against −7C_k J_n/m for spheres) and each disc's spin changes by r·C_k J_n/I.
+    let disc = scene(&["material.shape=\"disc\"", "contact.friction=0"]);
+    let (c, m) = (disc.contact_law().hertz, disc.inertia().mass);
+    let r = disc.material.radius;
+    let expected_mass = 2.0 * std::f64::consts::PI * r.powi(3) * disc.material.density;
+    assert!(relative_error(m, expected_mass) < 1e-12);
+    let speed = 1.0;
+    let report = collide_once(&disc, head_on(speed));
+    let max_approach = (5.0 * m * speed * speed / (16.0 * c)).powf(0.4);
+    let contact_time = 4.0 * hertz_time_integral() * max_approach / speed;
+    assert!(relative_error(report.max_approach, max_approach) < 1e-6);
+    assert!(relative_error(report.contact_time, contact_time) < 1e-6);
+
+    let (scene, samples, report) = oblique(2.0, 60.0, &["material.shape=\"disc\""]);
+    let (law, inertia) = (scene.contact_law(), scene.inertia());
+    assert!(relative_error(inertia.moment, 0.5 * inertia.mass * r * r) < 1e-12);
+    let w0 = samples[0].slip_velocity;
+    let impulse = samples.last().unwrap().normal_impulse;
+    let predicted = w0 - 6.0 * law.friction * impulse / inertia.mass;
+    let found = -report.tangential_restitution.unwrap() * w0;
+    // (r − δ)² vs r² and the turning line of centres: δ/r < 0.5 % here.
+    assert!(
+        (found - predicted).abs() < 0.01 * (w0 - predicted).abs(),
+        "{found} vs {predicted}"
+    );
+    let spin = r * law.friction * impulse / inertia.moment;
+    for after in report.spin_after {
+        assert!(
+            relative_error(after.abs(), spin) < 0.01,
+            "{after} vs {spin}"
+        );
+    }
 }
 
 #[test]

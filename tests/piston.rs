@@ -46,6 +46,35 @@ fn energy_balance_of_the_small_scene_converges_as_dt_squared() {
 }
 
 #[test]
+fn energy_balance_with_frictional_walls_converges_as_dt_squared() {
+    // Frictionless elements in a box whose walls and piston have friction: every joule of E_d
+    // is dissipated at a wall, and the balance must hold at second order as between elements.
+    let settings = [
+        "run.engine=reference",
+        "contact.friction=0",
+        "walls.friction=0.3",
+    ];
+    let auto_dt = Resolved::new(&load("small", &settings), Path::new("small.toml"))
+        .unwrap()
+        .dt;
+    let dir = tempfile::tempdir().unwrap();
+    let errors: Vec<f64> = [4.0, 2.0, 1.0]
+        .iter()
+        .map(|factor| {
+            let dt = format!("run.dt={}", auto_dt * factor);
+            let scene = load("small", &[settings[0], settings[1], settings[2], &dt]);
+            let summary = run_in(&scene, dir.path());
+            assert!(summary.stop_reason.completed() && summary.ledger.friction > 0.0);
+            summary.max_energy_error
+        })
+        .collect();
+    for pair in errors.windows(2) {
+        let order = (pair[0] / pair[1]).log2();
+        assert!(order >= 1.8, "order {order}, errors {errors:?}");
+    }
+}
+
+#[test]
 fn every_packing_kind_stays_inside_the_box_without_overlaps() {
     for kind in ["deposition", "loose", "lattice"] {
         for seed in [1, 7] {

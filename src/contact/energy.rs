@@ -1,4 +1,4 @@
-//! Per-contact energies of the ledger (MODEL §7, the paper's Fig. 2).
+//! Per-contact energies of the ledger (docs/model.md §7, the paper's Fig. 2).
 //!
 //! The work of the normal force along the centre distance is `F_n·dδ̃ = 2F_n·dδ`, so
 //!

@@ -25,7 +25,7 @@ pub mod wall;
 
 use serde::{Deserialize, Serialize};
 
-/// Which constant multiplies `δ^{3/2}` (MODEL §2, note C).
+/// Which constant multiplies `δ^{3/2}` (docs/model.md §2, note C).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum HertzConstant {
@@ -81,7 +81,7 @@ impl ContactLaw {
         (self.plastic_slope() / self.hertz).powi(2)
     }
 
-    /// Yield force `F_pl = C·δ_pl^{3/2} = (2π r P_pl)³/C²` (N), MODEL §8.
+    /// Yield force `F_pl = C·δ_pl^{3/2} = (2π r P_pl)³/C²` (N), docs/model.md §8.
     pub fn yield_force(&self) -> f64 {
         self.plastic_slope().powi(3) / (self.hertz * self.hertz)
     }
@@ -121,7 +121,7 @@ pub(crate) mod tests {
 
     #[test]
     fn paper_hertz_constant_matches_model_scale() {
-        // MODEL §8: C ≈ 1.029e9 N/m^{3/2} with the printed constants.
+        // docs/model.md §8: C ≈ 1.029e9 N/m^{3/2} with the printed constants.
         let c = HertzConstant::Paper.value(2.0e10, 0.29, 0.01);
         assert!((c / 1.029e9 - 1.0).abs() < 1e-3, "C = {c}");
         let textbook = HertzConstant::Textbook.value(2.0e10, 0.29, 0.01);
@@ -133,7 +133,7 @@ pub(crate) mod tests {
         let law = paper_law(1e9);
         let via_hertz = law.hertz * law.yield_approach().powf(1.5);
         assert!((law.yield_force() / via_hertz - 1.0).abs() < 1e-12);
-        // MODEL §8: about 2.3e5 N at P_pl = 1e9 with E = 2e10.
+        // docs/model.md §8: about 2.3e5 N at P_pl = 1e9 with E = 2e10.
         assert!((law.yield_force() / 2.3e5 - 1.0).abs() < 0.02);
     }
 

@@ -220,7 +220,7 @@ mod tests {
 
     #[test]
     fn plastic_branch_is_softer_than_hertz() {
-        // MODEL §3: the plastic tangent 2π r P_pl is 2/3 of Hertz's tangent (3/2)Cδ^{1/2} at δ_pl.
+        // docs/model.md §3: the plastic tangent 2π r P_pl is 2/3 of Hertz's tangent (3/2)Cδ^{1/2} at δ_pl.
         let law = paper_law(2e9);
         let hertz_tangent = 1.5 * law.hertz * law.yield_approach().sqrt();
         assert!((law.plastic_slope() / hertz_tangent - 2.0 / 3.0).abs() < 1e-12);

@@ -2,7 +2,7 @@
 //! (eqs. 2–5), tangential law (eqs. 7–9), the force and torques on both elements and the step's
 //! dissipation. Both engines call [`evaluate`] on the same candidate pairs.
 //!
-//! Timing (MODEL §6): positions are those at the end of the step, velocities and spins the
+//! Timing (docs/model.md §6): positions are those at the end of the step, velocities and spins the
 //! half-step ones of velocity Verlet. The normal force and the directions of the force use the
 //! end-of-step geometry; the tangential increment `−C_s·w_t·dt` uses the half-step velocities
 //! with the mid-step geometry (`x − v·dt/2`), which keeps the energy balance of a frictional
@@ -212,7 +212,17 @@ pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::energy::stored_normal_energy;
+    use crate::contact::normal::{hertz_force, normal_force};
     use crate::contact::tests::paper_law;
+
+    /// The paper's law with steel's modulus: δ_pl ≈ 0.004 r at P_pl = 1e9 Pa.
+    fn steel_law(plastic_limit: f64) -> ContactLaw {
+        ContactLaw {
+            hertz: crate::contact::HertzConstant::Paper.value(2.0e11, 0.29, 0.01),
+            ..paper_law(plastic_limit)
+        }
+    }
 
     fn at(x: f64, vx: f64, spin: f64) -> Element {
         Element {
@@ -224,17 +234,116 @@ mod tests {
     }
 
     #[test]
-    fn forces_are_equal_and_opposite_and_torques_equal() {
+    fn a_sliding_spinning_pair_conserves_angular_momentum_about_any_point() {
+        // The torques −(r − δ)F_s on both elements balance the moment of the contact force
+        // about any point only because the lever arms add up to the centre distance
+        // d = 2(r − δ): (x_i − x_j) × F = d·F_s.
         let law = paper_law(1e9);
         let mut state = PairState::default();
-        let i = at(0.0099, -1.0, 3.0);
-        let j = at(-0.0099, 1.0, 5.0);
-        let out = evaluate(&law, &i, &j, Some(1e-7), &mut state).unwrap();
-        assert!(out.force_on_i.x > 0.0);
-        // Spins in the same sense slip the surfaces past each other: a tangential force appears.
-        assert!(out.force_on_i.y != 0.0);
-        assert_eq!(out.torque, -(law.radius - out.approach) * state.shear_force);
-        assert!(state.touching);
+        let line = Vector2::new(0.6, 0.8);
+        let i = Element {
+            position: Vector2::new(0.3, -0.2) + line * 0.0099,
+            velocity: Vector2::new(-1.0, 0.4),
+            angle: 0.0,
+            spin: 3.0,
+        };
+        let j = Element {
+            position: Vector2::new(0.3, -0.2) - line * 0.0099,
+            velocity: Vector2::new(1.0, -2.0),
+            angle: 0.0,
+            spin: 50.0,
+        };
+        let mut out = evaluate(&law, &i, &j, Some(1e-6), &mut state).unwrap();
+        for _ in 0..3 {
+            out = evaluate(&law, &i, &j, Some(1e-6), &mut state).unwrap();
+        }
+        assert!(
+            state.shear_force.abs() > 1e-3 * out.normal_force,
+            "{state:?}"
+        );
+        let cross = |a: Vector2<f64>, b: Vector2<f64>| a.x * b.y - a.y * b.x;
+        for origin in [Vector2::zeros(), Vector2::new(-4.0, 7.0)] {
+            let moment = cross(i.position - origin, out.force_on_i)
+                + cross(j.position - origin, -out.force_on_i)
+                + 2.0 * out.torque;
+            let scale = (i.position - origin).norm() * out.force_on_i.norm();
+            assert!(moment.abs() < 1e-12 * scale, "{moment} of {scale}");
+        }
+    }
+
+    /// The pair apart by `distance` along x, evaluated from `state` without touching it.
+    fn normal_at(law: &ContactLaw, distance: f64, state: PairState) -> (f64, f64) {
+        let mut probe = state;
+        let i = at(0.5 * distance, 0.0, 0.0);
+        let j = at(-0.5 * distance, 0.0, 0.0);
+        let out = evaluate(law, &i, &j, None, &mut probe).unwrap();
+        let energy = stored_normal_energy(law, out.approach, state.normal);
+        (out.normal_force, energy)
+    }
+
+    #[test]
+    fn the_normal_force_is_minus_the_gradient_of_the_stored_energy_along_the_centre_distance() {
+        let law = steel_law(1e9);
+        let mut loaded = PairState::default();
+        let deep = 2.0 * (law.radius - 4.0 * law.yield_approach());
+        evaluate(
+            &law,
+            &at(deep / 2.0, 0.0, 0.0),
+            &at(-deep / 2.0, 0.0, 0.0),
+            None,
+            &mut loaded,
+        )
+        .unwrap();
+        assert!(loaded.normal.residual_approach > 0.0);
+        // Virgin elastic (below δ_pl) and reloading along eq. (4) below δ_m.
+        let cases = [
+            (PairState::default(), 0.5 * law.yield_approach()),
+            (
+                loaded,
+                0.5 * (loaded.normal.residual_approach + loaded.normal.max_approach),
+            ),
+        ];
+        for (state, approach) in cases {
+            let distance = 2.0 * (law.radius - approach);
+            let h = 1e-4 * approach;
+            let (force, _) = normal_at(&law, distance, state);
+            let (_, closer) = normal_at(&law, distance - h, state);
+            let (_, farther) = normal_at(&law, distance + h, state);
+            let slope = (farther - closer) / (2.0 * h);
+            assert!((-slope / force - 1.0).abs() < 1e-6, "{slope} vs {force}");
+        }
+    }
+
+    #[test]
+    fn without_memory_a_pair_apart_reloads_as_new_and_with_memory_on_its_flat() {
+        let press = |law: &ContactLaw, state: &mut PairState, approach: f64| {
+            let half = law.radius - approach;
+            evaluate(law, &at(half, 0.0, 0.0), &at(-half, 0.0, 0.0), None, state).unwrap()
+        };
+        for memory in [true, false] {
+            let law = ContactLaw {
+                memory,
+                ..steel_law(1e9)
+            };
+            let mut state = PairState::default();
+            press(&law, &mut state, 4.0 * law.yield_approach());
+            let residual = state.normal.residual_approach;
+            // Unloaded but still overlapping: both laws keep the flat.
+            press(&law, &mut state, 0.5 * residual);
+            assert_eq!(state.normal.residual_approach, residual);
+            // Apart, then pressed again to 2δ_k.
+            press(&law, &mut state, -1e-6);
+            let again = press(&law, &mut state, 2.0 * residual);
+            let expected = if memory {
+                hertz_force(&law, residual)
+            } else {
+                normal_force(&law, 2.0 * residual, NormalState::default()).force
+            };
+            assert!(
+                (again.normal_force / expected - 1.0).abs() < 1e-12,
+                "{memory}"
+            );
+        }
     }
 
     #[test]
@@ -247,7 +356,7 @@ mod tests {
 
     #[test]
     fn a_plastic_pair_remembers_its_flat_after_separation() {
-        let law = paper_law(1e9);
+        let law = steel_law(1e9);
         let mut state = PairState::default();
         let deep = 2.0 * (law.radius - 3.0 * law.yield_approach());
         evaluate(

@@ -85,12 +85,36 @@ mod tests {
     }
 
     #[test]
-    fn rigid_corotation_has_no_slip() {
-        // Two elements in contact turning rigidly at Ω about their midpoint: the relative velocity
-        // is Ω·d along t and both spins are Ω, so w_t = Ω(d − 2(r − δ)) = 0 because d = 2(r − δ).
-        let (radius, approach, omega) = (0.01, 3e-5, 17.0);
-        let distance = 2.0 * (radius - approach);
-        let w = slip_velocity(omega * distance, radius - approach, 2.0 * omega);
-        assert!(w.abs() < 1e-15, "{w}");
+    fn steady_slip_loads_the_spring_linearly_then_slides_at_the_coulomb_force() {
+        // Under a constant slip w the spring rises by C_s·w·dt a step until it reaches the cap
+        // C_k·F_n, after exactly ⌈C_k F_n/(C_s w dt)⌉ steps; from then on each step dissipates
+        // the Coulomb work C_k F_n·w·dt, and the work done on the contact is what the spring
+        // stores plus what friction dissipated.
+        let law = paper_law(1e9);
+        let (friction, normal_force, slip, dt) = (0.1, 50.0, 0.37, 1e-6);
+        let cap = friction * normal_force;
+        let loading_steps = (cap / (law.shear_stiffness * slip * dt)).ceil() as usize;
+        let mut force = 0.0;
+        let (mut work, mut dissipated) = (0.0, 0.0);
+        for step in 1..=loading_steps + 50 {
+            let out = tangential_force(&law, friction, force, normal_force, slip, dt);
+            work += -0.5 * (force + out.force) * slip * dt;
+            dissipated += out.dissipation;
+            assert_eq!(out.sliding, step >= loading_steps, "step {step}");
+            if step < loading_steps {
+                let expected = -(step as f64) * law.shear_stiffness * slip * dt;
+                assert!((out.force / expected - 1.0).abs() < 1e-12);
+                // Zero but for the round-off of the step's work.
+                assert!(out.dissipation.abs() <= 1e-12 * (out.force * slip * dt).abs());
+            } else {
+                assert_eq!(out.force, -cap);
+            }
+            if step > loading_steps {
+                assert!((out.dissipation / (cap * slip * dt) - 1.0).abs() < 1e-12);
+            }
+            force = out.force;
+        }
+        let stored = force * force / (2.0 * law.shear_stiffness);
+        assert!(((stored + dissipated) / work - 1.0).abs() < 1e-12);
     }
 }

@@ -1,4 +1,4 @@
-//! An element against a wall or the piston: the mirror law (MODEL §5, the paper's elastic walls).
+//! An element against a wall or the piston: the mirror law (docs/model.md §5, the paper's elastic walls).
 //!
 //! A plane with inward unit normal `n_w` is touched as the element would touch its mirror image:
 //! with `dist` the distance of the centre from the plane, the approach is `δ_w = r − dist`, the

@@ -60,16 +60,72 @@ impl Piston {
 
 #[cfg(test)]
 mod tests {
+    use std::sync::Arc;
+
     use super::*;
+    use crate::contact::normal::hertz_force;
+    use crate::engine::reference::Reference;
+    use crate::engine::{Boundaries, Engine, Load, Placement};
     use crate::scene::Scene;
 
+    struct NoLoad;
+
+    impl Load for NoLoad {
+        fn force(&self, _time: f64) -> f64 {
+            0.0
+        }
+    }
+
+    /// One frictionless element pressed between the side walls with force `force`, displaced by
+    /// `offset` from the middle and released; its largest excursion from the middle over
+    /// `steps` steps of `dt`, or `None` if the engine stopped (an overlap past the limit).
+    fn pressed_between_walls(force: f64, offset: f64, dt: f64, steps: usize) -> Option<f64> {
+        let scene = Scene::with_overrides(&["contact.friction=0".into()]).unwrap();
+        let (law, inertia) = (scene.contact_law(), scene.inertia());
+        let wall_approach = (force / law.hertz).powf(2.0 / 3.0);
+        assert!((hertz_force(&law, wall_approach) / force - 1.0).abs() < 1e-12);
+        let width = 2.0 * (law.radius - wall_approach);
+        let boundaries = Boundaries {
+            width,
+            piston_y: 1.0,
+            piston_mass: 1.0,
+            load: Arc::new(NoLoad),
+        };
+        let placement = Placement {
+            position: [0.5 * width + offset, 0.1],
+            velocity: [0.0, 0.0],
+            spin: 0.0,
+        };
+        let settings = scene.engine_settings(dt);
+        let mut engine =
+            Reference::new(law, inertia, settings, &[placement], Some(boundaries)).unwrap();
+        let mut excursion = offset.abs();
+        for _ in 0..steps {
+            engine.step().ok()?;
+            excursion = excursion.max((engine.core().position(0)[0] - 0.5 * width).abs());
+        }
+        Some(excursion)
+    }
+
     #[test]
-    fn a_single_hertz_contact_at_the_load_is_below_the_limit() {
-        // One element between two walls under f0: ω² = 2κ_w/m with κ_w = (3/2)C√δ_w, well
-        // inside the bound for six neighbours.
+    fn verlet_is_stable_just_below_two_over_omega_and_not_just_above() {
+        // Between two mirror-law walls the element oscillates at ω² = 2κ_w/m, κ_w = (3/2)C√δ_w
+        // the tangent stiffness at the wall force: velocity Verlet is stable for ω·dt < 2. With
+        // the displacement released from rest, the linearised scheme gives x_n = x_0 cos(nφ)
+        // below the limit, and growth by |λ| ≈ 1.5 per step at 1.02 × the limit.
         let scene = Scene::default();
         let (law, inertia) = (scene.contact_law(), scene.inertia());
-        let omega = (2.0 * hertz_stiffness(&law, scene.piston.f0) / inertia.mass).sqrt();
-        assert!(stability_limit(&law, &inertia, scene.piston.f0) < 2.0 / omega);
+        let force = scene.piston.f0;
+        let omega = (2.0 * hertz_stiffness(&law, force) / inertia.mass).sqrt();
+        let critical = 2.0 / omega;
+        let offset = 1e-4 * (force / law.hertz).powf(2.0 / 3.0);
+        let below = pressed_between_walls(force, offset, 0.98 * critical, 2000).unwrap();
+        assert!(below < 1.01 * offset, "{below} vs {offset}");
+        let above = pressed_between_walls(force, offset, 1.02 * critical, 2000);
+        assert!(above.is_none_or(|a| a > 1e3 * offset), "{above:?}");
+        // The estimate bounds an element pressed by six pair contacts of stiffness κ_w/2 each,
+        // ω² ≤ 6κ_w/m: for this element, pressed by two walls, it is conservative by √3.
+        let estimate = stability_limit(&law, &inertia, force);
+        assert!((critical / estimate / 3f64.sqrt() - 1.0).abs() < 1e-12);
     }
 }

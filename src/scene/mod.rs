@@ -339,7 +339,22 @@ fn plastic_limit<'de, D: Deserializer<'de>>(deserializer: D) -> Result<f64, D::E
 
 impl Scene {
     /// Reads a scene from TOML text, applies the overrides and validates it. `source` names the
-    /// text in errors.
+    /// text in errors. Keys left out take their defaults (the paper's constants):
+    ///
+    /// ```
+    /// use dem2d::scene::Scene;
+    ///
+    /// let text = "version = 1\n[contact]\np_pl = 3.0e9\n[packing]\ncount = 200\n";
+    /// let scene = Scene::from_toml(text, "inline", &["contact.friction=0".into()])?;
+    /// assert_eq!(scene.contact.p_pl, 3.0e9);
+    /// assert_eq!(scene.contact.friction, 0.0);
+    /// assert_eq!(scene.material.youngs_modulus, 2.0e10);
+    ///
+    /// let bad = Scene::from_toml("version = 1\n[material]\npoisson_ratio = 0.7\n", "inline", &[]);
+    /// let message = bad.unwrap_err().to_string();
+    /// assert!(message.starts_with("inline: material.poisson_ratio"), "{message}");
+    /// # Ok::<(), dem2d::scene::InputError>(())
+    /// ```
     pub fn from_toml(text: &str, source: &str, overrides: &[String]) -> Result<Self, InputError> {
         let mut table: toml::Table = toml::from_str(text)
             .map_err(|e| InputError::new(source, "syntax", one_line(&e.to_string())))?;
@@ -376,8 +391,14 @@ impl Scene {
                 },
             }
         })?;
-        validate::check(&scene).map_err(|(key, range)| InputError::new(source, key, range))?;
+        scene.validate(source)?;
         Ok(scene)
+    }
+
+    /// Checks every key's range; `source` names the scene in the error. Scenes read from TOML
+    /// are checked as they are read, scenes built in code when they are resolved.
+    pub fn validate(&self, source: &str) -> Result<(), InputError> {
+        validate::check(self).map_err(|(key, range)| InputError::new(source, key, range))
     }
 
     /// Loads a named experiment (`experiments/NAME.toml`) or a path to a TOML file.

@@ -34,11 +34,12 @@ pub struct Resolved {
 }
 
 impl Resolved {
-    /// Generates the packing and resolves the automatic values; checks the time step.
-    /// `scene_file` names the scene in errors and resolves a relative packing file.
+    /// Checks the scene, generates the packing and resolves the automatic values; checks the
+    /// time step. `scene_file` names the scene in errors and resolves a relative packing file.
     pub fn new(scene: &Scene, scene_file: &Path) -> Result<Self, InputError> {
-        let centres = generate(scene, scene_file)?;
         let origin = scene_file.display().to_string();
+        scene.validate(&origin)?;
+        let centres = generate(scene, scene_file)?;
         let mut scene = scene.clone();
         if let Some(file) = &scene.packing.file {
             // The resolved scene lives in the run folder: its packing file must not move with it.
@@ -86,6 +87,12 @@ impl Resolved {
             record_interval,
             piston_mass,
         })
+    }
+
+    /// [`Resolved::new`] for a scene built in code: errors name it `(in memory)`, and a
+    /// relative packing file is relative to the working directory.
+    pub fn in_memory(scene: &Scene) -> Result<Self, InputError> {
+        Self::new(scene, Path::new("(in memory)"))
     }
 
     /// The same scene and packing on another engine.
