@@ -20,9 +20,10 @@ fn run_in(scene: &Scene, out: &Path) -> Summary {
     run_folder(&resolved, out, false, &mut []).unwrap()
 }
 
-#[test]
-fn energy_balance_of_the_small_scene_converges_as_dt_squared() {
-    let auto_dt = Resolved::new(&load("small", &[]), Path::new("small.toml"))
+/// The `small` scene with `settings` at 4, 2 and 1 × its automatic step: each run must pass
+/// `check`, and its largest energy error must fall at second order in dt.
+fn assert_energy_balance_of_order_two(settings: &[&str], check: impl Fn(&Summary) -> bool) {
+    let auto_dt = Resolved::new(&load("small", settings), Path::new("small.toml"))
         .unwrap()
         .dt;
     let dir = tempfile::tempdir().unwrap();
@@ -30,11 +31,12 @@ fn energy_balance_of_the_small_scene_converges_as_dt_squared() {
         .iter()
         .map(|factor| {
             let dt = format!("run.dt={}", auto_dt * factor);
-            let summary = run_in(&load("small", &[&dt]), dir.path());
+            let mut with_dt = settings.to_vec();
+            with_dt.push(&dt);
+            let summary = run_in(&load("small", &with_dt), dir.path());
             assert!(
-                summary.stop_reason.completed()
-                    && summary.plastic_pairs > 0
-                    && summary.ledger.friction > 0.0
+                summary.stop_reason.completed() && check(&summary),
+                "{summary:?}"
             );
             summary.max_energy_error
         })
@@ -46,6 +48,11 @@ fn energy_balance_of_the_small_scene_converges_as_dt_squared() {
 }
 
 #[test]
+fn energy_balance_of_the_small_scene_converges_as_dt_squared() {
+    assert_energy_balance_of_order_two(&[], |s| s.plastic_pairs > 0 && s.ledger.friction > 0.0);
+}
+
+#[test]
 fn energy_balance_with_frictional_walls_converges_as_dt_squared() {
     // Frictionless elements in a box whose walls and piston have friction: every joule of E_d
     // is dissipated at a wall, and the balance must hold at second order as between elements.
@@ -54,24 +61,7 @@ fn energy_balance_with_frictional_walls_converges_as_dt_squared() {
         "contact.friction=0",
         "walls.friction=0.3",
     ];
-    let auto_dt = Resolved::new(&load("small", &settings), Path::new("small.toml"))
-        .unwrap()
-        .dt;
-    let dir = tempfile::tempdir().unwrap();
-    let errors: Vec<f64> = [4.0, 2.0, 1.0]
-        .iter()
-        .map(|factor| {
-            let dt = format!("run.dt={}", auto_dt * factor);
-            let scene = load("small", &[settings[0], settings[1], settings[2], &dt]);
-            let summary = run_in(&scene, dir.path());
-            assert!(summary.stop_reason.completed() && summary.ledger.friction > 0.0);
-            summary.max_energy_error
-        })
-        .collect();
-    for pair in errors.windows(2) {
-        let order = (pair[0] / pair[1]).log2();
-        assert!(order >= 1.8, "order {order}, errors {errors:?}");
-    }
+    assert_energy_balance_of_order_two(&settings, |s| s.ledger.friction > 0.0);
 }
 
 #[test]
