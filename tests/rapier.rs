@@ -4,7 +4,7 @@ use std::path::Path;
 
 use std::sync::Arc;
 
-use dem2d::engine::rapier::{Rapier, Response};
+use dem2d::engine::rapier::{Options, Pipeline, Rapier, Response};
 use dem2d::engine::{build, Choice, Engine, Fault, Placement};
 use dem2d::harness::collide::{Collider, Impact};
 use dem2d::harness::compare::compare;
@@ -100,6 +100,12 @@ fn assert_same_reports(a: &serde_json::Value, b: &serde_json::Value) {
     }
 }
 
+/// Rapier stepping the bodies itself, with the default response.
+const EVERY_STEP: Options = Options {
+    response: Response::Sensors,
+    pipeline: Pipeline::EveryStep,
+};
+
 fn free_element(speed: f64, dt: f64) -> Box<dyn Engine> {
     let scene = Scene::default();
     let settings = scene.engine_settings(dt);
@@ -109,7 +115,7 @@ fn free_element(speed: f64, dt: f64) -> Box<dyn Engine> {
         spin: 0.0,
     };
     build(
-        Choice::Rapier(Response::default()),
+        Choice::Rapier(EVERY_STEP),
         scene.contact_law(),
         scene.inertia(),
         settings,
@@ -171,7 +177,7 @@ fn the_pair_list_misses_no_contact() {
         law,
         scene.inertia(),
         settings,
-        Response::default(),
+        Options::default(),
         &placements,
         Some(boundaries),
     )
@@ -248,7 +254,11 @@ fn fast_elements_near_the_margin_limit_meet_the_same_contacts_in_both_engines() 
     // engines, whose candidate lists are found independently, would part at once.
     let (scene, placements, dt) = fast_loose_scene();
     let responses = [Response::Hook, Response::SolverGroups, Response::Sensors];
-    let choices = std::iter::once(Choice::Reference).chain(responses.map(Choice::Rapier));
+    let pipelines = [Pipeline::Skin, Pipeline::EveryStep];
+    let options = pipelines
+        .into_iter()
+        .flat_map(|pipeline| responses.map(|response| Options { response, pipeline }));
+    let choices = std::iter::once(Choice::Reference).chain(options.map(Choice::Rapier));
     let mut engines: Vec<Box<dyn Engine>> = choices
         .map(|choice| {
             let settings = scene.engine_settings(dt);
@@ -283,14 +293,81 @@ fn fast_elements_near_the_margin_limit_meet_the_same_contacts_in_both_engines() 
 #[test]
 fn every_way_of_switching_the_response_off_gives_identical_runs() {
     let dir = tempfile::tempdir().unwrap();
-    let mut files = Vec::new();
-    for response in ["hook", "solver_groups", "sensors"] {
-        let prepared = prepared(&["run.t_end=1e-3", &format!("run.rapier_response={response}")]);
-        let out = dir.path().join(response);
-        let summary = run_folder(&prepared, &out, false, &mut []).unwrap();
-        assert!(summary.stop_reason.completed());
-        files.push(std::fs::read(out.join("timeseries.csv")).unwrap());
+    for pipeline in ["skin", "every_step"] {
+        let mut files = Vec::new();
+        for response in ["hook", "solver_groups", "sensors"] {
+            let prepared = prepared(&[
+                "run.t_end=1e-3",
+                &format!("run.rapier_response={response}"),
+                &format!("run.rapier_pipeline={pipeline}"),
+            ]);
+            let out = dir.path().join(format!("{pipeline}-{response}"));
+            let summary = run_folder(&prepared, &out, false, &mut []).unwrap();
+            assert!(summary.stop_reason.completed());
+            files.push(std::fs::read(out.join("timeseries.csv")).unwrap());
+        }
+        assert_eq!(files[0], files[1], "{pipeline}");
+        assert_eq!(files[0], files[2], "{pipeline}");
     }
-    assert_eq!(files[0], files[1]);
-    assert_eq!(files[0], files[2]);
+}
+
+#[test]
+fn the_skin_pipeline_writes_the_reference_engines_files_byte_for_byte() {
+    // Our velocity Verlet on Rapier's candidates, kept within the margin: the reference's
+    // candidates, forces and sums, so the whole time series is the same to the last bit, for
+    // every variant of the law.
+    let dir = tempfile::tempdir().unwrap();
+    let variants: [&[&str]; 3] = [
+        &[],
+        &["contact.p_pl=inf", "contact.friction=0"],
+        &["walls.friction=0.3", "contact.memory=false"],
+    ];
+    for (k, variant) in variants.iter().enumerate() {
+        let mut files = Vec::new();
+        for engine in ["reference", "rapier"] {
+            let mut settings = vec!["run.t_end=1.5e-3"];
+            settings.extend_from_slice(variant);
+            let engine = format!("run.engine={engine}");
+            settings.push(&engine);
+            let out = dir.path().join(format!("{k}-{engine}"));
+            let summary = run_folder(&prepared(&settings), &out, false, &mut []).unwrap();
+            assert!(summary.stop_reason.completed());
+            files.push(std::fs::read(out.join("timeseries.csv")).unwrap());
+        }
+        assert!(files[0] == files[1], "{variant:?}");
+    }
+}
+
+#[test]
+fn rapiers_rotation_clamp_stops_the_every_step_pipeline_and_cannot_touch_the_skin() {
+    // Rapier's solver turns a body by at most π/4 a step and would silently slow it.
+    let spin = 1e9;
+    let mut outcomes = Vec::new();
+    for pipeline in ["every_step", "skin"] {
+        let scene = Scene::with_overrides(&[
+            "run.engine=rapier".into(),
+            format!("run.rapier_pipeline={pipeline}"),
+        ])
+        .unwrap();
+        let impact = Impact {
+            speed: 1.0,
+            angle_degrees: 0.0,
+            spin,
+        };
+        outcomes.push(Collider::new(&scene, impact).unwrap().collide(None));
+    }
+    assert!(
+        matches!(
+            outcomes[0],
+            Err(dem2d::harness::collide::CollideError::Fault(
+                Fault::Rotation { .. }
+            ))
+        ),
+        "{:?}",
+        outcomes[0]
+    );
+    let skin = outcomes[1].as_ref().unwrap();
+    for after in skin.spin_after {
+        assert!((after / spin - 1.0).abs() < 1e-3, "{after}");
+    }
 }

@@ -51,7 +51,7 @@ pub(crate) fn stored_energy(core: &Core) -> f64 {
 }
 
 /// Distances of element k from the left, right, bottom and piston planes.
-fn wall_distances(core: &Core, width: f64, k: usize) -> [f64; WALLS] {
+pub(crate) fn wall_distances(core: &Core, width: f64, k: usize) -> [f64; WALLS] {
     let e = &core.elements;
     [e.x[k], width - e.x[k], e.y[k], core.piston.y - e.y[k]]
 }

@@ -16,6 +16,7 @@ pub mod ledger;
 pub mod pairs;
 pub mod rapier;
 pub mod reference;
+pub mod skin;
 pub mod state;
 pub mod timestep;
 
@@ -69,8 +70,8 @@ pub struct Settings {
 pub enum Choice {
     /// The hand-written reference engine.
     Reference,
-    /// The Rapier engine, with the way it switches Rapier's response off.
-    Rapier(rapier::Response),
+    /// The Rapier engine, with its own settings.
+    Rapier(rapier::Options),
 }
 
 impl Choice {
@@ -96,8 +97,8 @@ pub fn build(
         Choice::Reference => Box::new(reference::Reference::new(
             law, inertia, settings, placements, boundaries,
         )?),
-        Choice::Rapier(response) => Box::new(rapier::Rapier::new(
-            law, inertia, settings, response, placements, boundaries,
+        Choice::Rapier(options) => Box::new(rapier::Rapier::new(
+            law, inertia, settings, options, placements, boundaries,
         )?),
     })
 }
@@ -184,6 +185,18 @@ pub enum Fault {
         largest_move: f64,
         /// Prediction distance (m).
         prediction: f64,
+        /// Simulated time (s).
+        time: f64,
+    },
+    /// A body would turn by more than Rapier's solver allows in one step.
+    #[error(
+        "an element would turn by {largest_turn:e} rad in one step at t = {time:e} s: Rapier's \
+         solver caps a body's rotation at π/4 per step (MAX_ROTATION) and would silently slow \
+         it; lower run.dt or use run.rapier_pipeline = \"skin\""
+    )]
+    Rotation {
+        /// Largest |ω|·dt (rad).
+        largest_turn: f64,
         /// Simulated time (s).
         time: f64,
     },

@@ -1,43 +1,50 @@
 //! The Rapier engine: Rapier (rapier2d-f64 0.36) holds the rigid bodies, finds the candidate
 //! pairs in its broad and narrow phase and carries the walls and the piston as bodies with
 //! colliders; Rapier's own contact response is switched off and the contact law of
-//! [`crate::contact`] supplies every force, applied as external forces before each step.
+//! [`crate::contact`] supplies every force. Two pipelines (`run.rapier_pipeline`):
 //!
-//! Exact velocity Verlet through Rapier's symplectic Euler. With one solver iteration a Rapier
-//! step is `v ← v + F/m·dt; x ← x + v·dt`, so the velocities Rapier stores are the half-step
-//! velocities of velocity Verlet: they start at `v_{−1/2} = v_0 − a_0·dt/2`, a step takes them
-//! from `v_{n−1/2}` to `v_{n+1/2}` with `F(x_n)` and moves `x_n` to `x_{n+1}`. The force pass at
-//! `x_{n+1}` then sees the half-step velocities it needs, and the engine reports the
-//! synchronised `v_{n+1} = v_{n+1/2} + a_{n+1}·dt/2`. Body angles are integrated alongside
-//! (`θ ← θ + ω·dt`) for the eq. (6) rotation test.
+//! **`skin` (default): Rapier finds the pairs, we integrate.** A step is the reference engine's
+//! velocity Verlet on the shared state; Rapier's collision detection runs only when the skin is
+//! used up ([`super::skin`]: an element or the piston moved more than half the margin since the
+//! last detection), on the bodies moved to the current positions. The narrow phase then lists
+//! every pair whose bounding boxes, loosened by the prediction distance (the margin), overlap: a
+//! superset of the pairs closer than the margin, so the list holds every contact until the next
+//! detection. Rapier's `step()` is never called, so neither its speed cap nor its rotation clamp
+//! (π/4 per step) can touch the motion.
 //!
-//! Candidate pairs: the narrow phase lists every pair whose AABBs, loosened by half the
-//! prediction distance each, overlap at the start-of-step positions; that includes every pair
-//! closer than the prediction distance. A pair touching after the step was closer than twice
-//! the largest displacement of the step before it, so the list is complete when
-//! `2·v_max·dt ≤ prediction`: checked every step with a safety factor of 1.25, a violation stops
-//! the run ([`Fault::Margin`]). Overlaps are computed from body positions, never from Rapier's
-//! manifolds (whose distances are stale under contact recycling); pair memory lives in the
-//! shared [`Core`], keyed by the element pair.
+//! **`every_step`: Rapier steps the bodies.** Exact velocity Verlet through Rapier's symplectic
+//! Euler: with one solver iteration a Rapier step is `v ← v + F/m·dt; x ← x + v·dt`, so the
+//! velocities Rapier stores are the half-step velocities of velocity Verlet: they start at
+//! `v_{−1/2} = v_0 − a_0·dt/2`, a step takes them from `v_{n−1/2}` to `v_{n+1/2}` with `F(x_n)`
+//! and moves `x_n` to `x_{n+1}`. The force pass at `x_{n+1}` then sees the half-step velocities
+//! it needs, and the engine reports the synchronised `v_{n+1} = v_{n+1/2} + a_{n+1}·dt/2`. Body
+//! angles are integrated alongside (`θ ← θ + ω·dt`) for the eq. (6) rotation test. The narrow
+//! phase runs every step at the start-of-step positions; a pair touching after the step was
+//! closer than twice the largest displacement of the step before it, so the list is complete
+//! when `2·v_max·dt ≤ prediction`: checked every step with a safety factor of 1.25, a violation
+//! stops the run ([`Fault::Margin`]). Rapier's settings and why: `num_solver_iterations = 1`
+//! (symplectic Euler); `length_unit = r` with `normalized_max_linear_velocity = MAX` (the
+//! default silently caps speeds at 400·length_unit m/s); `max_ccd_substeps = 0` (no CCD); zero
+//! gravity, no damping, no sleeping; exact masses through `additional_mass_properties` on
+//! density-0 colliders. A NaN makes Rapier quarantine the body silently: the quarantine is
+//! checked after every step. Rapier's solver still caps a body's rotation at π/4 per step
+//! (`MAX_ROTATION`, not configurable): a spin that fast stops the run ([`Fault::Rotation`]).
 //!
-//! Rapier's settings and why: `num_solver_iterations = 1` (symplectic Euler; more iterations
-//! hold the force across substeps and break symplecticity); `length_unit = r` with
-//! `normalized_max_linear_velocity = MAX` (the default silently caps speeds at
-//! 400·length_unit m/s); `max_ccd_substeps = 0` (no CCD); zero gravity, no damping, no
-//! sleeping; exact masses through `additional_mass_properties` on density-0 colliders. A NaN
-//! makes Rapier quarantine the body silently: the quarantine is checked after every step.
-//!
-//! Rapier's response is switched off in one of three ways (`run.rapier_response`), all giving
-//! the same candidates: a contact hook returning no solver flags; colliders in no solver group;
-//! or sensor colliders, whose broad-phase pairs become edges of the intersection graph (with a
-//! cheap intersection test instead of contact manifolds and no solver graph).
+//! In both, overlaps are computed from body positions, never from Rapier's manifolds (whose
+//! distances are stale under contact recycling), and pair memory lives in the shared [`Core`],
+//! keyed by the element pair. Rapier's response is switched off in one of three ways
+//! (`run.rapier_response`), all giving the same candidates: a contact hook returning no solver
+//! flags; colliders in no solver group; or sensor colliders, whose broad-phase pairs become
+//! edges of the intersection graph (with a cheap intersection test instead of contact manifolds
+//! and no solver graph).
 
 use rapier2d_f64::prelude::*;
 
 use serde::{Deserialize, Serialize};
 
 use super::core::Core;
-use super::forces::{WallCandidates, PISTON};
+use super::forces::{wall_distances, WallCandidates, PISTON};
+use super::skin::Skin;
 use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
 use crate::contact::ContactLaw;
 
@@ -61,6 +68,30 @@ const WALL_TAG: u128 = 1 << 64;
 /// `user_data` of the piston body.
 const PISTON_TAG: u128 = WALL_TAG + PISTON as u128;
 
+/// Who integrates the bodies (`run.rapier_pipeline`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Pipeline {
+    /// Our velocity Verlet; Rapier's collision detection when the skin is used up.
+    #[default]
+    Skin,
+    /// Rapier's step every step, its narrow phase every step.
+    EveryStep,
+}
+
+/// The settings only the Rapier engine reads.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Options {
+    /// How Rapier's response is switched off.
+    pub response: Response,
+    /// Who integrates.
+    pub pipeline: Pipeline,
+}
+
+/// Largest rotation Rapier's solver lets a body make in one step (rad): `MAX_ROTATION` in
+/// `dynamics/solver/.../worker.rs`, not configurable.
+const MAX_ROTATION: f64 = std::f64::consts::FRAC_PI_4;
+
 /// The contact hook: Rapier lists the pair but computes no response for it.
 struct NoResponse;
 
@@ -79,6 +110,8 @@ pub struct Rapier {
     /// Thickness of the piston plate (m): its body sits at `face + thickness/2`.
     piston_thickness: f64,
     response: Response,
+    pipeline: Pipeline,
+    skin: Skin,
     candidates: Vec<(u32, u32)>,
     wall_candidates: Vec<(u32, u8)>,
     /// The narrow phase's pairs at the last collection, as raw collider indices, in its order.
@@ -98,7 +131,7 @@ impl Rapier {
         law: ContactLaw,
         inertia: Inertia,
         settings: Settings,
-        response: Response,
+        options: Options,
         placements: &[Placement],
         boundaries: Option<Boundaries>,
     ) -> Result<Self, Fault> {
@@ -115,6 +148,7 @@ impl Rapier {
         params.normalized_prediction_distance = settings.margin / law.radius;
         params.normalized_max_linear_velocity = Real::MAX;
         params.max_ccd_substeps = 0;
+        let response = options.response;
         let collider = |shape: ColliderBuilder, tag: u128| {
             let builder = shape.density(0.0).user_data(tag);
             match response {
@@ -215,6 +249,8 @@ impl Rapier {
             piston,
             piston_thickness,
             response,
+            pipeline: options.pipeline,
+            skin: Skin::new(true),
             candidates: Vec::new(),
             wall_candidates: Vec::new(),
             raw_pairs: Vec::new(),
@@ -225,6 +261,31 @@ impl Rapier {
         };
         engine.restart()?;
         Ok(engine)
+    }
+
+    /// Moves the bodies to the current positions, runs Rapier's collision detection and
+    /// relists the candidates (the skin pipeline).
+    fn detect(&mut self) {
+        let started = std::time::Instant::now();
+        let e = &self.core.elements;
+        for (k, &handle) in self.bodies.iter().enumerate() {
+            self.world.bodies[handle].set_translation(Vector::new(e.x[k], e.y[k]), false);
+        }
+        if let Some(handle) = self.piston {
+            let body = &mut self.world.bodies[handle];
+            let centre = Vector::new(
+                body.translation().x,
+                self.core.piston.y + 0.5 * self.piston_thickness,
+            );
+            body.set_translation(centre, false);
+        }
+        let hooks = self.hooks();
+        self.world.detect_collisions(hooks, &());
+        self.rapier_seconds += started.elapsed().as_secs_f64();
+        self.collect_candidates();
+        self.keep_within_margin();
+        self.relist();
+        self.skin.record(&self.core);
     }
 
     /// The element–plane candidates of the last step, sorted.
@@ -239,9 +300,15 @@ impl Rapier {
         }
     }
 
-    /// Candidates at the current positions, initial forces, and Rapier's velocities set back
-    /// half a step (`v_{−1/2} = v_0 − a_0·dt/2`).
+    /// Candidates at the current positions and the initial forces; for Rapier's own steps, its
+    /// velocities set back half a step (`v_{−1/2} = v_0 − a_0·dt/2`).
     fn restart(&mut self) -> Result<(), Fault> {
+        if self.pipeline == Pipeline::Skin {
+            self.detect();
+            return self
+                .core
+                .compute_forces(None, WallCandidates::Listed(&self.wall_candidates));
+        }
         let hooks = self.hooks();
         self.world.detect_collisions(hooks, &());
         self.collect_candidates();
@@ -259,7 +326,8 @@ impl Rapier {
     }
 
     /// Element–element and element–plane pairs of the narrow phase, each list sorted; false
-    /// when the narrow phase lists exactly the pairs, in the same order, as at the last call.
+    /// when the narrow phase lists exactly the pairs, in the same order, as at the last call
+    /// (every step), and then the lists are left as they were.
     fn collect_candidates(&mut self) -> bool {
         let raw_index = |h: ColliderHandle| h.into_raw_parts().0;
         let narrow_phase = &self.world.narrow_phase;
@@ -278,7 +346,7 @@ impl Rapier {
                     .map(|pair| (raw_index(pair.collider1), raw_index(pair.collider2))),
             ),
         }
-        if raw == self.raw_pairs {
+        if raw == self.raw_pairs && self.pipeline == Pipeline::EveryStep {
             self.scratch = raw;
             return false;
         }
@@ -299,6 +367,28 @@ impl Rapier {
             .sort_unstable_by_key(|&(i, j)| (u64::from(i) << 32) | u64::from(j));
         self.wall_candidates.sort_unstable();
         true
+    }
+
+    /// Keeps of the broad phase's candidates those within the margin now: element pairs whose
+    /// centres are closer than `2r + margin`, element–plane pairs closer than `r + margin`.
+    /// Rapier's list is a superset (its leaves' boxes are loosened further by its own change
+    /// detection), and what is kept is then exactly the reference engine's list.
+    fn keep_within_margin(&mut self) {
+        let core = &self.core;
+        let e = &core.elements;
+        let cutoff = 2.0 * core.law.radius + core.settings.margin;
+        let cutoff_squared = cutoff * cutoff;
+        self.candidates.retain(|&(i, j)| {
+            let (i, j) = (i as usize, j as usize);
+            let (dx, dy) = (e.x[i] - e.x[j], e.y[i] - e.y[j]);
+            dx * dx + dy * dy < cutoff_squared
+        });
+        if let Some(b) = &core.boundaries {
+            let reach = core.law.radius + core.settings.margin;
+            self.wall_candidates.retain(|&(k, wall)| {
+                wall_distances(core, b.width, k as usize)[wall as usize] < reach
+            });
+        }
     }
 
     /// Hands the candidates to the core unless they are the pairs it already lists.
@@ -382,8 +472,66 @@ impl Engine for Rapier {
     }
 
     fn step(&mut self) -> Result<(), Fault> {
+        match self.pipeline {
+            Pipeline::Skin => self.skin_step(),
+            Pipeline::EveryStep => self.rapier_step(),
+        }
+    }
+
+    fn relaunch(&mut self, placements: &[Placement]) -> Result<(), Fault> {
+        self.core.place(placements);
+        for (k, &handle) in self.bodies.iter().enumerate() {
+            let position = self.core.position(k);
+            self.world.bodies[handle].set_translation(Vector::new(position[0], position[1]), false);
+        }
+        self.restart()
+    }
+
+    fn neighbour_rebuilds(&self) -> u64 {
+        self.relists
+    }
+
+    fn backend_seconds(&self) -> Option<f64> {
+        Some(self.rapier_seconds)
+    }
+}
+
+impl Rapier {
+    /// One step of the skin pipeline: the reference engine's velocity Verlet, with Rapier's
+    /// detection when the skin is used up.
+    fn skin_step(&mut self) -> Result<(), Fault> {
         let dt = self.core.settings.dt;
         let before = self.core.time();
+        self.core.kick(0.5 * dt, before);
+        let core = &mut self.core;
+        core.elements.drift(dt);
+        let drop = -core.piston.velocity * dt;
+        core.piston.y -= drop;
+        core.steps += 1;
+        core.check_finite()?;
+        if self.skin.used_up(&self.core) {
+            self.detect();
+        }
+        self.core
+            .finish_step(WallCandidates::Listed(&self.wall_candidates), before, drop)
+    }
+
+    /// One step of the every-step pipeline: Rapier's step, then our force pass.
+    fn rapier_step(&mut self) -> Result<(), Fault> {
+        let dt = self.core.settings.dt;
+        let before = self.core.time();
+        // The half-step spins Rapier's solver will turn the bodies by: ω_n + τ_n/I·dt/2.
+        let e = &self.core.elements;
+        let inv_moment = 1.0 / self.core.inertia.moment;
+        let largest_turn = (0..e.len())
+            .map(|k| (e.spin[k] + e.torque[k] * inv_moment * 0.5 * dt).abs() * dt)
+            .fold(0.0, f64::max);
+        if largest_turn > MAX_ROTATION {
+            return Err(Fault::Rotation {
+                largest_turn,
+                time: before,
+            });
+        }
         let started = std::time::Instant::now();
         let hooks = self.hooks();
         self.world.step_with_events(hooks, &());
@@ -411,22 +559,5 @@ impl Engine for Rapier {
         // The kick leaves the forces as they are: Rapier gets them for its next step.
         self.push_forces();
         Ok(())
-    }
-
-    fn relaunch(&mut self, placements: &[Placement]) -> Result<(), Fault> {
-        self.core.place(placements);
-        for (k, &handle) in self.bodies.iter().enumerate() {
-            let position = self.core.position(k);
-            self.world.bodies[handle].set_translation(Vector::new(position[0], position[1]), false);
-        }
-        self.restart()
-    }
-
-    fn neighbour_rebuilds(&self) -> u64 {
-        self.relists
-    }
-
-    fn backend_seconds(&self) -> Option<f64> {
-        Some(self.rapier_seconds)
     }
 }

@@ -12,6 +12,7 @@
 
 use super::core::Core;
 use super::forces::WallCandidates;
+use super::skin::Skin;
 use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
 use crate::cells::close_pairs;
 use crate::contact::ContactLaw;
@@ -19,8 +20,7 @@ use crate::contact::ContactLaw;
 /// The reference engine.
 pub struct Reference {
     core: Core,
-    listed_x: Vec<f64>,
-    listed_y: Vec<f64>,
+    skin: Skin,
     rebuilds: u64,
 }
 
@@ -35,24 +35,12 @@ impl Reference {
     ) -> Result<Self, Fault> {
         let mut engine = Reference {
             core: Core::new(law, inertia, settings, placements, boundaries),
-            listed_x: Vec::new(),
-            listed_y: Vec::new(),
+            skin: Skin::new(false),
             rebuilds: 0,
         };
         engine.rebuild();
         engine.core.compute_forces(None, WallCandidates::All)?;
         Ok(engine)
-    }
-
-    fn needs_rebuild(&self) -> bool {
-        let margin = self.core.settings.margin;
-        let limit = 0.25 * margin * margin;
-        let e = &self.core.elements;
-        (0..e.len()).any(|k| {
-            let dx = e.x[k] - self.listed_x[k];
-            let dy = e.y[k] - self.listed_y[k];
-            dx * dx + dy * dy > limit
-        })
     }
 
     /// Lists the pairs closer than `2r + margin`, carrying every pair's state over.
@@ -61,8 +49,7 @@ impl Reference {
         let cutoff = 2.0 * core.law.radius + core.settings.margin;
         let candidates = close_pairs(&core.elements.x, &core.elements.y, cutoff);
         core.relist(&candidates);
-        self.listed_x.clone_from(&core.elements.x);
-        self.listed_y.clone_from(&core.elements.y);
+        self.skin.record(core);
         self.rebuilds += 1;
     }
 }
@@ -82,7 +69,7 @@ impl Engine for Reference {
         core.piston.y -= drop;
         core.steps += 1;
         core.check_finite()?;
-        if self.needs_rebuild() {
+        if self.skin.used_up(&self.core) {
             self.rebuild();
         }
         self.core.finish_step(WallCandidates::All, before, drop)

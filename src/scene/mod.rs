@@ -19,7 +19,7 @@ pub use overrides::apply_override;
 pub use resolve::Resolved;
 
 use crate::contact::{ContactLaw, HertzConstant};
-use crate::engine::rapier::Response;
+use crate::engine::rapier::{Options, Pipeline, Response};
 use crate::engine::{Choice, EngineKind, Inertia, Settings};
 
 /// A bad input: which file (or command line), which key, what is allowed.
@@ -252,6 +252,10 @@ pub struct Run {
     /// measured fastest), `"solver_groups"` or `"hook"` (a contact hook); the results are
     /// identical.
     pub rapier_response: Response,
+    /// Who integrates with the Rapier engine: `"skin"` (default: our velocity Verlet, Rapier's
+    /// collision detection when the Verlet skin is used up) or `"every_step"` (Rapier's own
+    /// step and narrow phase every step); the results are identical.
+    pub rapier_pipeline: Pipeline,
     /// Time step (s); `"auto"`: 1/20 of the velocity-Verlet stability estimate, at most
     /// t_end/100 (see `engine::timestep`).
     pub dt: Setting,
@@ -270,6 +274,7 @@ impl Default for Run {
         Run {
             engine: EngineKind::Rapier,
             rapier_response: Response::default(),
+            rapier_pipeline: Pipeline::default(),
             dt: Setting::Auto,
             t_end: 3.0e-3,
             max_approach_over_r: 0.5,
@@ -439,11 +444,15 @@ impl Scene {
         }
     }
 
-    /// The engine `run.engine` names, with its own settings (`run.rapier_response`).
+    /// The engine `run.engine` names, with its own settings (`run.rapier_response`,
+    /// `run.rapier_pipeline`).
     pub fn engine_choice(&self) -> Choice {
         match self.run.engine {
             EngineKind::Reference => Choice::Reference,
-            EngineKind::Rapier => Choice::Rapier(self.run.rapier_response),
+            EngineKind::Rapier => Choice::Rapier(Options {
+                response: self.run.rapier_response,
+                pipeline: self.run.rapier_pipeline,
+            }),
         }
     }
 

@@ -73,6 +73,7 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "packing.file" => "a path to a CSV file",
         "run.engine" => "\"rapier\" or \"reference\"",
         "run.rapier_response" => "\"sensors\", \"solver_groups\" or \"hook\"",
+        "run.rapier_pipeline" => "\"skin\" or \"every_step\"",
         "run.max_approach_over_r" => "a number in (0, 1)",
         "run.max_energy_error" => "a number in (0, 1]",
         _ => return None,
