@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use clap::{Parser, Subcommand};
 
 use dem2d::engine::EngineKind;
+use dem2d::harness::bench::{bench, Bench};
 use dem2d::harness::collide::{CollideError, Collider, Impact};
 use dem2d::harness::compare::compare;
 use dem2d::harness::observers::run_folder;
@@ -85,6 +86,21 @@ enum Command {
         scene: String,
         #[command(flatten)]
         options: RunOptions,
+    },
+    /// The speed of an engine on the elastic frictional piston scene, phase by phase (JSON).
+    Bench {
+        /// The engine.
+        #[arg(long, value_enum, default_value = "rapier")]
+        engine: EngineArg,
+        /// Number of elements.
+        #[arg(long, default_value_t = 10_500, value_parser = clap::value_parser!(u64).range(2..=10_000_000))]
+        count: u64,
+        /// Steps to time.
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+        steps: u64,
+        /// Override a scene key, e.g. packing.kind="lattice" (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// A binary collision of two identical elements; one JSON object per collision on stdout.
     Collide {
@@ -253,6 +269,25 @@ fn execute(command: Command) -> Result<(), Failure> {
             let comparison = compare(&resolved, &out, !quiet)?;
             let stopped = "a run stopped early";
             print_outcome(&comparison, comparison.completed(), stopped, &out)
+        }
+        Command::Bench {
+            engine,
+            count,
+            steps,
+            set,
+        } => {
+            let options = Bench {
+                engine: engine.into(),
+                count: count as usize,
+                steps,
+                overrides: set,
+            };
+            let report = bench(&options)?;
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&report).expect("a report serializes")
+            );
+            Ok(())
         }
         Command::Collide {
             v0,

@@ -243,6 +243,7 @@ fn deterministic_summary(dir: &Path) -> serde_json::Value {
     object.remove("wall_seconds").unwrap();
     object.remove("particle_steps_per_second").unwrap();
     object.remove("rapier_step_seconds").unwrap();
+    object.remove("phase_seconds").unwrap();
     value
 }
 

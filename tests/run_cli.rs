@@ -192,3 +192,29 @@ fn an_unstable_run_exits_3_and_leaves_its_rows_readable() {
     assert!(rows.iter().all(|r| r.len() == width));
     assert!(out.join("deformation.svg").exists());
 }
+
+#[test]
+fn bench_reports_the_rate_and_every_phase_of_both_engines() {
+    for engine in ["reference", "rapier"] {
+        let out = dem2d(&[
+            "bench", "--engine", engine, "--count", "300", "--steps", "50",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(report["engine"], engine);
+        assert_eq!(report["elements"], 300);
+        assert_eq!(report["steps"], 50);
+        assert_eq!(report["stop_reason"], "completed");
+        assert!(report["particle_steps_per_second"].as_f64().unwrap() > 0.0);
+        let phases = report["phases"].as_object().unwrap();
+        let names = ["candidates", "checks", "integration", "pairs", "walls"];
+        assert_eq!(phases.keys().collect::<Vec<_>>(), names);
+        let shares: f64 = phases.values().map(|p| p["share"].as_f64().unwrap()).sum();
+        assert!((shares - 1.0).abs() < 1e-9, "{shares}");
+    }
+    assert_bad_input(&["bench", "--count", "1"], &["--count"]);
+}

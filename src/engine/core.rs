@@ -9,7 +9,10 @@
 use super::forces::{self, WallCandidates, WALLS};
 use super::ledger::{Accounts, Ledger};
 use super::pairs::{Pair, PairStore};
+use super::phases::{lap, Phases};
 use super::state::{Elements, Piston};
+use std::time::Instant;
+
 use super::{Boundaries, Fault, Inertia, Placement, Settings};
 use crate::contact::pair::PairState;
 use crate::contact::ContactLaw;
@@ -27,6 +30,8 @@ pub struct Core {
     pub(crate) accounts: Accounts,
     /// Tangential springs of the element–plane contacts, only when the walls have friction.
     pub(crate) wall_shear: Vec<[f64; WALLS]>,
+    /// Where the time went.
+    pub(crate) phases: Phases,
 }
 
 impl Core {
@@ -56,6 +61,7 @@ impl Core {
             } else {
                 Vec::new()
             },
+            phases: Phases::default(),
         }
     }
 
@@ -179,12 +185,32 @@ impl Core {
         self.piston.reaction - self.load(time)
     }
 
+    /// Seconds spent in each phase of the steps so far.
+    pub fn phases(&self) -> Phases {
+        self.phases
+    }
+
     /// `v ← v + F/m·h` for every element and the piston, at `time`.
     pub(crate) fn kick(&mut self, h: f64, time: f64) {
+        let mut clock = Instant::now();
         self.elements.kick(&self.inertia, h);
         if let Some(b) = &self.boundaries {
             self.piston.velocity += self.piston_force(time) / b.piston_mass * h;
         }
+        lap(&mut self.phases.integration, &mut clock);
+    }
+
+    /// `x ← x + v·dt`, `θ ← θ + ω·dt` for the elements, `y ← y + V·dt` for the piston; returns
+    /// the piston's drop `−V·dt`.
+    pub(crate) fn drift(&mut self) -> f64 {
+        let mut clock = Instant::now();
+        let dt = self.settings.dt;
+        self.elements.drift(dt);
+        let drop = -self.piston.velocity * dt;
+        self.piston.y -= drop;
+        self.steps += 1;
+        lap(&mut self.phases.integration, &mut clock);
+        drop
     }
 
     /// Moves every element to a new position, velocity and spin, keeping angles and memory.
@@ -222,8 +248,11 @@ impl Core {
     }
 
     /// Fails if some element's state is not finite.
-    pub(crate) fn check_finite(&self) -> Result<(), Fault> {
-        match self.elements.first_not_finite() {
+    pub(crate) fn check_finite(&mut self) -> Result<(), Fault> {
+        let mut clock = Instant::now();
+        let bad = self.elements.first_not_finite();
+        lap(&mut self.phases.checks, &mut clock);
+        match bad {
             Some(element) => Err(Fault::NotFinite {
                 what: format!("element {element}"),
                 time: self.time(),

@@ -7,9 +7,12 @@
 //! The planes are the left wall (x = 0), the right wall (x = W), the floor (y = 0) and the
 //! piston's face, each touched by the mirror law (docs/model.md §5).
 
+use std::time::Instant;
+
 use nalgebra::Vector2;
 
 use super::core::Core;
+use super::phases::lap;
 use super::Fault;
 use crate::contact::model::{with_model, ContactModel, WithModel};
 use crate::contact::normal::Branch;
@@ -70,6 +73,7 @@ impl WithModel for ForcePass<'_, '_> {
         core.elements.clear_forces();
         let radius = core.law.radius;
         let safe_approach = core.settings.max_approach_over_r * radius;
+        let mut clock = Instant::now();
         let mut pairs = std::mem::take(&mut core.pairs.listed);
         let mut outcome = Ok(());
         for pair in pairs.iter_mut() {
@@ -115,30 +119,46 @@ impl WithModel for ForcePass<'_, '_> {
             }
         }
         core.pairs.listed = pairs;
+        lap(&mut core.phases.pairs, &mut clock);
         outcome?;
         let Some(width) = core.boundaries.as_ref().map(|b| b.width) else {
             return Ok(());
         };
         core.piston.reaction = 0.0;
-        match walls {
-            WallCandidates::All => {
-                for k in 0..core.elements.len() {
-                    for wall in 0..WALLS {
-                        wall_force(core, &model, width, k, wall, dt, safe_approach)?;
-                    }
-                }
-            }
-            WallCandidates::Listed(listed) => {
-                for &(k, wall) in listed {
-                    let (k, wall) = (k as usize, wall as usize);
-                    wall_force(core, &model, width, k, wall, dt, safe_approach)?;
-                }
-            }
-        }
-        Ok(())
+        let outcome = wall_pass(core, &model, width, walls, dt, safe_approach);
+        lap(&mut core.phases.walls, &mut clock);
+        outcome
     }
 }
 
+/// Every element–plane contact `walls` names, in (element, plane) order.
+fn wall_pass<M: ContactModel>(
+    core: &mut Core,
+    model: &M,
+    width: f64,
+    walls: WallCandidates,
+    dt: Option<f64>,
+    safe_approach: f64,
+) -> Result<(), Fault> {
+    match walls {
+        WallCandidates::All => {
+            for k in 0..core.elements.len() {
+                for wall in 0..WALLS {
+                    wall_force(core, model, width, k, wall, dt, safe_approach)?;
+                }
+            }
+        }
+        WallCandidates::Listed(listed) => {
+            for &(k, wall) in listed {
+                let (k, wall) = (k as usize, wall as usize);
+                wall_force(core, model, width, k, wall, dt, safe_approach)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+#[inline(always)]
 fn element(core: &Core, k: usize) -> Element {
     let e = &core.elements;
     Element {

@@ -14,6 +14,7 @@ pub mod core;
 pub mod forces;
 pub mod ledger;
 pub mod pairs;
+pub mod phases;
 pub mod rapier;
 pub mod reference;
 pub mod skin;

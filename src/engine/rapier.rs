@@ -44,9 +44,11 @@ use serde::{Deserialize, Serialize};
 
 use super::core::Core;
 use super::forces::{wall_distances, WallCandidates, PISTON};
+use super::phases::lap;
 use super::skin::Skin;
 use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
 use crate::contact::ContactLaw;
+use std::time::Instant;
 
 /// How the Rapier engine switches Rapier's own contact response off (`run.rapier_response`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -503,14 +505,14 @@ impl Rapier {
         let dt = self.core.settings.dt;
         let before = self.core.time();
         self.core.kick(0.5 * dt, before);
-        let core = &mut self.core;
-        core.elements.drift(dt);
-        let drop = -core.piston.velocity * dt;
-        core.piston.y -= drop;
-        core.steps += 1;
-        core.check_finite()?;
-        if self.skin.used_up(&self.core) {
+        let drop = self.core.drift();
+        self.core.check_finite()?;
+        let mut clock = Instant::now();
+        let used_up = self.skin.used_up(&self.core);
+        lap(&mut self.core.phases.checks, &mut clock);
+        if used_up {
             self.detect();
+            lap(&mut self.core.phases.candidates, &mut clock);
         }
         self.core
             .finish_step(WallCandidates::Listed(&self.wall_candidates), before, drop)
@@ -532,10 +534,11 @@ impl Rapier {
                 time: before,
             });
         }
-        let started = std::time::Instant::now();
+        let mut clock = Instant::now();
         let hooks = self.hooks();
         self.world.step_with_events(hooks, &());
-        self.rapier_seconds += started.elapsed().as_secs_f64();
+        self.rapier_seconds += clock.elapsed().as_secs_f64();
+        lap(&mut self.core.phases.candidates, &mut clock);
         self.core.steps += 1;
         self.check_quarantine()?;
         self.pull_state();
@@ -551,9 +554,11 @@ impl Rapier {
                 time: self.core.time(),
             });
         }
+        let mut clock = Instant::now();
         if self.collect_candidates() {
             self.relist();
         }
+        lap(&mut self.core.phases.candidates, &mut clock);
         self.core
             .finish_step(WallCandidates::Listed(&self.wall_candidates), before, drop)?;
         // The kick leaves the forces as they are: Rapier gets them for its next step.

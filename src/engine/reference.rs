@@ -12,10 +12,12 @@
 
 use super::core::Core;
 use super::forces::WallCandidates;
+use super::phases::lap;
 use super::skin::Skin;
 use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
 use crate::cells::close_pairs;
 use crate::contact::ContactLaw;
+use std::time::Instant;
 
 /// The reference engine.
 pub struct Reference {
@@ -63,14 +65,14 @@ impl Engine for Reference {
         let dt = self.core.settings.dt;
         let before = self.core.time();
         self.core.kick(0.5 * dt, before);
-        let core = &mut self.core;
-        core.elements.drift(dt);
-        let drop = -core.piston.velocity * dt;
-        core.piston.y -= drop;
-        core.steps += 1;
-        core.check_finite()?;
-        if self.skin.used_up(&self.core) {
+        let drop = self.core.drift();
+        self.core.check_finite()?;
+        let mut clock = Instant::now();
+        let used_up = self.skin.used_up(&self.core);
+        lap(&mut self.core.phases.checks, &mut clock);
+        if used_up {
             self.rebuild();
+            lap(&mut self.core.phases.candidates, &mut clock);
         }
         self.core.finish_step(WallCandidates::All, before, drop)
     }

@@ -116,6 +116,7 @@ fn figures(summary: &Summary) -> BTreeMap<String, f64> {
         "wall_seconds",
         "particle_steps_per_second",
         "rapier_step_seconds",
+        "phase_seconds",
         "neighbour_rebuilds",
     ];
     for (key, value) in value.as_object().expect("a summary is an object") {

@@ -5,6 +5,7 @@
 //! [`run::Summary`] and writes nothing unless it is handed observers ([`observers`]), which is
 //! how `dem2d run` writes its run folder.
 
+pub mod bench;
 pub mod collide;
 pub mod compare;
 pub mod drive;

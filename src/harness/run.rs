@@ -51,6 +51,7 @@ use super::drive::{pressure, strain, Drive};
 use super::figures::Figures;
 use super::record::Row;
 use crate::engine::ledger::Ledger;
+use crate::engine::phases::Phases;
 use crate::engine::{build, Boundaries, Core, EngineKind, Fault};
 use crate::scene::{InputError, Resolved};
 
@@ -205,6 +206,8 @@ pub struct Summary {
     pub neighbour_rebuilds: u64,
     /// Wall-clock seconds inside Rapier's own `step()` (Rapier engine only).
     pub rapier_step_seconds: Option<f64>,
+    /// Wall-clock seconds of each phase of the steps; machine-dependent.
+    pub phase_seconds: Phases,
     /// Why the run ended.
     pub stop_reason: StopReason,
 }
@@ -383,6 +386,7 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
         yield_force: law.yield_force(),
         neighbour_rebuilds: engine.neighbour_rebuilds(),
         rapier_step_seconds: engine.backend_seconds(),
+        phase_seconds: core.phases(),
         stop_reason,
     };
     for observer in observers.iter_mut() {

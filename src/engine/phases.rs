@@ -1,0 +1,37 @@
+//! Where an engine's time goes, phase by phase (wall-clock seconds, machine-dependent): what
+//! `dem2d bench` reports. The clock is read a few times a step, a cost far below a step's.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+/// Seconds spent in each phase of the steps so far.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Phases {
+    /// Finding the candidate pairs: the reference's neighbour list, Rapier's collision
+    /// detection (and, in Rapier's every-step pipeline, its whole step).
+    pub candidates: f64,
+    /// Evaluating the contact law on every candidate pair and summing the forces, torques and
+    /// energies in pair order.
+    pub pairs: f64,
+    /// The element–plane contacts.
+    pub walls: f64,
+    /// The kicks and the drift of velocity Verlet.
+    pub integration: f64,
+    /// The checks of a step: finite state, the skin, Rapier's margin and rotation limits.
+    pub checks: f64,
+}
+
+impl Phases {
+    /// The sum of the phases.
+    pub fn total(&self) -> f64 {
+        self.candidates + self.pairs + self.walls + self.integration + self.checks
+    }
+}
+
+/// Adds the time since `started` to `phase` and restarts the clock.
+pub(crate) fn lap(phase: &mut f64, started: &mut Instant) {
+    let now = Instant::now();
+    *phase += (now - *started).as_secs_f64();
+    *started = now;
+}
