@@ -6,7 +6,7 @@
 //! Between steps the velocities are synchronised; at the initial force pass (no step,
 //! `dt = None`) they are the synchronised ones and unused by the law.
 
-use super::forces::{self, WallCandidates, WALLS};
+use super::forces::{self, WALLS};
 use super::ledger::{Accounts, Ledger};
 use super::pairs::{Pair, PairStore};
 use super::phases::{lap, Phases};
@@ -222,7 +222,7 @@ impl Core {
     pub(crate) fn compute_forces(
         &mut self,
         dt: Option<f64>,
-        walls: WallCandidates,
+        walls: &[(u32, u8)],
     ) -> Result<(), Fault> {
         forces::compute_forces(self, dt, walls)
     }
@@ -232,7 +232,7 @@ impl Core {
     /// that began at `before` and moved the piston down by `drop`.
     pub(crate) fn finish_step(
         &mut self,
-        walls: WallCandidates,
+        walls: &[(u32, u8)],
         before: f64,
         drop: f64,
     ) -> Result<(), Fault> {

@@ -28,20 +28,13 @@ const INWARD: [[f64; 2]; WALLS] = [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1
 /// Index of the piston among the planes.
 pub const PISTON: usize = 3;
 
-/// Which element–plane contacts a force pass examines.
-pub enum WallCandidates<'a> {
-    /// Every element against every plane (the reference engine).
-    All,
-    /// These (element, plane) pairs, sorted (from a broad phase).
-    Listed(&'a [(u32, u8)]),
-}
-
-/// Forces and torques at the current positions: every candidate pair, then the planes.
-/// `dt` is the step just taken (`None` for the initial evaluation).
+/// Forces and torques at the current positions: every candidate pair, then the listed
+/// element–plane pairs `walls` (sorted). `dt` is the step just taken (`None` for the initial
+/// evaluation).
 pub(crate) fn compute_forces(
     core: &mut Core,
     dt: Option<f64>,
-    walls: WallCandidates,
+    walls: &[(u32, u8)],
 ) -> Result<(), Fault> {
     let law = core.law;
     with_model(&law, ForcePass { core, dt, walls })
@@ -62,7 +55,7 @@ pub(crate) fn wall_distances(core: &Core, width: f64, k: usize) -> [f64; WALLS] 
 struct ForcePass<'a, 'b> {
     core: &'a mut Core,
     dt: Option<f64>,
-    walls: WallCandidates<'b>,
+    walls: &'b [(u32, u8)],
 }
 
 impl WithModel for ForcePass<'_, '_> {
@@ -136,24 +129,20 @@ fn wall_pass<M: ContactModel>(
     core: &mut Core,
     model: &M,
     width: f64,
-    walls: WallCandidates,
+    walls: &[(u32, u8)],
     dt: Option<f64>,
     safe_approach: f64,
 ) -> Result<(), Fault> {
-    match walls {
-        WallCandidates::All => {
-            for k in 0..core.elements.len() {
-                for wall in 0..WALLS {
-                    wall_force(core, model, width, k, wall, dt, safe_approach)?;
-                }
-            }
-        }
-        WallCandidates::Listed(listed) => {
-            for &(k, wall) in listed {
-                let (k, wall) = (k as usize, wall as usize);
-                wall_force(core, model, width, k, wall, dt, safe_approach)?;
-            }
-        }
+    for &(k, wall) in walls {
+        wall_force(
+            core,
+            model,
+            width,
+            k as usize,
+            wall as usize,
+            dt,
+            safe_approach,
+        )?;
     }
     Ok(())
 }

@@ -43,7 +43,7 @@ use rapier2d_f64::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::core::Core;
-use super::forces::{wall_distances, WallCandidates, PISTON};
+use super::forces::{wall_distances, PISTON};
 use super::phases::lap;
 use super::skin::Skin;
 use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
@@ -307,16 +307,13 @@ impl Rapier {
     fn restart(&mut self) -> Result<(), Fault> {
         if self.pipeline == Pipeline::Skin {
             self.detect();
-            return self
-                .core
-                .compute_forces(None, WallCandidates::Listed(&self.wall_candidates));
+            return self.core.compute_forces(None, &self.wall_candidates);
         }
         let hooks = self.hooks();
         self.world.detect_collisions(hooks, &());
         self.collect_candidates();
         self.relist();
-        self.core
-            .compute_forces(None, WallCandidates::Listed(&self.wall_candidates))?;
+        self.core.compute_forces(None, &self.wall_candidates)?;
         let dt = self.core.settings.dt;
         let time = self.core.time();
         let synchronised = (self.core.elements.clone(), self.core.piston.velocity);
@@ -514,8 +511,7 @@ impl Rapier {
             self.detect();
             lap(&mut self.core.phases.candidates, &mut clock);
         }
-        self.core
-            .finish_step(WallCandidates::Listed(&self.wall_candidates), before, drop)
+        self.core.finish_step(&self.wall_candidates, before, drop)
     }
 
     /// One step of the every-step pipeline: Rapier's step, then our force pass.
@@ -559,8 +555,7 @@ impl Rapier {
             self.relist();
         }
         lap(&mut self.core.phases.candidates, &mut clock);
-        self.core
-            .finish_step(WallCandidates::Listed(&self.wall_candidates), before, drop)?;
+        self.core.finish_step(&self.wall_candidates, before, drop)?;
         // The kick leaves the forces as they are: Rapier gets them for its next step.
         self.push_forces();
         Ok(())

@@ -4,14 +4,15 @@
 //!
 //! One step of length `dt`:
 //! 1. half kick and drift: `v ← v + a·dt/2`, `x ← x + v·dt` (elements and piston);
-//! 2. rebuild the neighbour list if some element moved more than `margin/2` since the last
-//!    build (pairs closer than `2r + margin` are listed);
+//! 2. rebuild the neighbour list if some element, or the piston, moved more than `margin/2`
+//!    since the last build ([`super::skin`]): pairs closer than `2r + margin` are listed, and
+//!    the element–plane pairs closer than `r + margin`;
 //! 3. forces at the new positions with the half-step velocities;
 //! 4. half kick: `v ← v + a·dt/2`, so the stored velocities are synchronised again;
 //! 5. the drive's work `½(f(t_n) + f(t_{n+1}))·(−Δy_p)`, the quadrature the integrator uses.
 
 use super::core::Core;
-use super::forces::WallCandidates;
+use super::forces::{wall_distances, WALLS};
 use super::phases::lap;
 use super::skin::Skin;
 use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
@@ -23,6 +24,8 @@ use std::time::Instant;
 pub struct Reference {
     core: Core,
     skin: Skin,
+    /// The element–plane pairs within reach at the last build, sorted.
+    walls: Vec<(u32, u8)>,
     rebuilds: u64,
 }
 
@@ -37,12 +40,18 @@ impl Reference {
     ) -> Result<Self, Fault> {
         let mut engine = Reference {
             core: Core::new(law, inertia, settings, placements, boundaries),
-            skin: Skin::new(false),
+            skin: Skin::new(true),
+            walls: Vec::new(),
             rebuilds: 0,
         };
         engine.rebuild();
-        engine.core.compute_forces(None, WallCandidates::All)?;
+        engine.forces(None)?;
         Ok(engine)
+    }
+
+    /// Forces at the current positions; `dt` is the step just taken.
+    fn forces(&mut self, dt: Option<f64>) -> Result<(), Fault> {
+        self.core.compute_forces(dt, &self.walls)
     }
 
     /// Lists the pairs closer than `2r + margin`, carrying every pair's state over.
@@ -51,6 +60,18 @@ impl Reference {
         let cutoff = 2.0 * core.law.radius + core.settings.margin;
         let candidates = close_pairs(&core.elements.x, &core.elements.y, cutoff);
         core.relist(&candidates);
+        self.walls.clear();
+        if let Some(b) = &core.boundaries {
+            let reach = core.law.radius + core.settings.margin;
+            for k in 0..core.len() {
+                let distances = wall_distances(core, b.width, k);
+                for (wall, &distance) in distances.iter().enumerate().take(WALLS) {
+                    if distance < reach {
+                        self.walls.push((k as u32, wall as u8));
+                    }
+                }
+            }
+        }
         self.skin.record(core);
         self.rebuilds += 1;
     }
@@ -74,13 +95,13 @@ impl Engine for Reference {
             self.rebuild();
             lap(&mut self.core.phases.candidates, &mut clock);
         }
-        self.core.finish_step(WallCandidates::All, before, drop)
+        self.core.finish_step(&self.walls, before, drop)
     }
 
     fn relaunch(&mut self, placements: &[Placement]) -> Result<(), Fault> {
         self.core.place(placements);
         self.rebuild();
-        self.core.compute_forces(None, WallCandidates::All)
+        self.forces(None)
     }
 
     fn neighbour_rebuilds(&self) -> u64 {
