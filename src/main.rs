@@ -12,6 +12,7 @@ use dem2d::harness::collide::{CollideError, Collider, Impact};
 use dem2d::harness::compare::compare;
 use dem2d::harness::observers::run_folder;
 use dem2d::harness::run::RunError;
+use dem2d::scene::packing::write_file;
 use dem2d::scene::{experiments, InputError, Resolved, Scene};
 
 /// Exit code of bad input.
@@ -86,6 +87,19 @@ enum Command {
         scene: String,
         #[command(flatten)]
         options: RunOptions,
+    },
+    /// Writes a scene's initial packing as a CSV of centres (x, y in m), the format of
+    /// packing.kind = "file".
+    Packing {
+        /// A named experiment (see `dem2d list`) or a path to a scene file.
+        #[arg(default_value = "paper-steel")]
+        scene: String,
+        /// Override a scene key, e.g. packing.seed=7 (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// The CSV file to write.
+        #[arg(long)]
+        out: PathBuf,
     },
     /// The speed of an engine on the elastic frictional piston scene, phase by phase (JSON).
     Bench {
@@ -269,6 +283,18 @@ fn execute(command: Command) -> Result<(), Failure> {
             let comparison = compare(&resolved, &out, !quiet)?;
             let stopped = "a run stopped early";
             print_outcome(&comparison, comparison.completed(), stopped, &out)
+        }
+        Command::Packing { scene, set, out } => {
+            let (loaded, path) = Scene::load(&scene, &set)?;
+            let resolved = Resolved::new(&loaded, &path)?;
+            write_file(&out, &resolved.centres)
+                .map_err(|e| Failure::Output(format!("cannot write {}: {e}", out.display())))?;
+            eprintln!(
+                "wrote {} centres to {}",
+                resolved.centres.len(),
+                out.display()
+            );
+            Ok(())
         }
         Command::Bench {
             engine,

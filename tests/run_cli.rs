@@ -218,3 +218,40 @@ fn bench_reports_the_rate_and_every_phase_of_both_engines() {
     }
     assert_bad_input(&["bench", "--count", "1"], &["--count"]);
 }
+
+#[test]
+fn a_written_packing_reruns_the_generated_one_to_the_last_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("small.csv");
+    let out = dem2d(&["packing", "small", "--out", csv.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (generated, from_file) = (dir.path().join("a"), dir.path().join("b"));
+    let short = "run.t_end=3e-4";
+    let file = format!("packing.file=\"{}\"", csv.display());
+    for (folder, extra) in [
+        (&generated, vec![]),
+        (&from_file, vec!["packing.kind=\"file\"", &file]),
+    ] {
+        let mut args = vec![
+            "run",
+            "small",
+            "--quiet",
+            "--set",
+            short,
+            "--out",
+            folder.to_str().unwrap(),
+        ];
+        for setting in &extra {
+            args.extend(["--set", setting]);
+        }
+        assert!(dem2d(&args).status.success(), "{args:?}");
+    }
+    assert_eq!(
+        std::fs::read(generated.join("timeseries.csv")).unwrap(),
+        std::fs::read(from_file.join("timeseries.csv")).unwrap()
+    );
+}

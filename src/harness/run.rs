@@ -289,7 +289,6 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
         total_steps: resolved.total_steps(),
     };
     let record_every = resolved.record_every();
-    let started = Instant::now();
     let mut engine = build(
         resolved.engine(),
         law,
@@ -323,6 +322,7 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
     }
     let mut figures = Figures::default();
     let mut stop_reason = StopReason::Completed;
+    let started = Instant::now();
     while engine.core().steps() < context.total_steps {
         if let Err(fault) = engine.step() {
             stop_reason = StopReason::Fault(fault);

@@ -1,6 +1,7 @@
 //! `kind = "file"`: centres from a CSV whose header names at least `x` and `y` (metres, in the
 //! box frame: walls at x = 0 and x = W, bottom at y = 0, so centres need r ≤ x ≤ W − r and
-//! y ≥ r); other columns (`id`, `radius`, …) are ignored.
+//! y ≥ r); other columns (`id`, `radius`, …) are ignored. [`write`] writes such a file, every
+//! coordinate to the last bit, so that a packing can be kept, reused or handed to another code.
 
 use std::path::Path;
 
@@ -40,4 +41,15 @@ pub fn read(path: &Path) -> Result<Vec<[f64; 2]>, String> {
         return Err("the file lists no elements".into());
     }
     Ok(centres)
+}
+
+/// Writes the centres as a CSV with the header `x,y`, each number in its shortest form that reads
+/// back to the same bits.
+pub fn write(path: &Path, centres: &[[f64; 2]]) -> std::io::Result<()> {
+    let mut writer = csv::Writer::from_path(path)?;
+    writer.write_record(["x", "y"])?;
+    for [x, y] in centres {
+        writer.write_record([x.to_string(), y.to_string()])?;
+    }
+    writer.flush()
 }

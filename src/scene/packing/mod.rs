@@ -15,6 +15,8 @@ use rand_pcg::Pcg64;
 use super::{InputError, PackingKind, Scene, Setting};
 use crate::cells::close_pairs;
 
+pub use file::write as write_file;
+
 /// Relative tolerance of the overlap and box checks: touching discs made by the generators sit
 /// at d = 2r up to round-off.
 const TOLERANCE: f64 = 1e-9;
