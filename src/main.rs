@@ -12,6 +12,7 @@ use dem2d::harness::collide::{CollideError, Collider, Impact};
 use dem2d::harness::compare::compare;
 use dem2d::harness::observers::run_folder;
 use dem2d::harness::run::RunError;
+use dem2d::harness::sweep::{members, merge, sweep, Definition, MergeError, Outcome, Shard};
 use dem2d::scene::packing::write_file;
 use dem2d::scene::{experiments, InputError, Resolved, Scene};
 
@@ -87,6 +88,42 @@ enum Command {
         scene: String,
         #[command(flatten)]
         options: RunOptions,
+    },
+    /// One scene key over several values (and packings), the runs in parallel: sweep.csv,
+    /// sweep-mean.csv and a run folder per member.
+    Sweep {
+        /// A named experiment (see `dem2d list`) or a path to a scene file.
+        #[arg(default_value = "paper-steel")]
+        scene: String,
+        /// The scene key to sweep, e.g. contact.p_pl (default: the scene's [sweep] table).
+        #[arg(long)]
+        key: Option<String>,
+        /// Its values, comma-separated; inf is a value.
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        values: Vec<String>,
+        /// Packings per value (seeds packing.seed, packing.seed + 1, …).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+        seeds: Option<u32>,
+        /// The engine (same as --set run.engine=...).
+        #[arg(long, value_enum)]
+        engine: Option<EngineArg>,
+        /// Runs at a time (default: the number of cores).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+        jobs: Option<u32>,
+        /// Run only the K-th of N slices of the sweep, e.g. 2/8; join them with dem2d merge.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        #[command(flatten)]
+        options: RunOptions,
+    },
+    /// Joins the folders of sweep shards into one sweep folder.
+    Merge {
+        /// The shard folders.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// The folder of the joined sweep.
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Writes a scene's initial packing as a CSV of centres (x, y in m), the format of
     /// packing.kind = "file".
@@ -248,6 +285,20 @@ fn print_outcome(
     }
 }
 
+/// Says where a sweep went; a sweep with a run that did not complete is a failure.
+fn sweep_outcome(outcome: &Outcome, out: &Path) -> Result<(), Failure> {
+    let runs = outcome.rows.len();
+    if outcome.failed == 0 {
+        eprintln!("wrote {} ({runs} runs)", out.join("sweep.csv").display());
+        return Ok(());
+    }
+    Err(Failure::Unstable(format!(
+        "{} of {runs} runs did not complete; their rows in {} say why",
+        outcome.failed,
+        out.join("sweep.csv").display()
+    )))
+}
+
 fn execute(command: Command) -> Result<(), Failure> {
     match command {
         Command::List => {
@@ -283,6 +334,68 @@ fn execute(command: Command) -> Result<(), Failure> {
             let comparison = compare(&resolved, &out, !quiet)?;
             let stopped = "a run stopped early";
             print_outcome(&comparison, comparison.completed(), stopped, &out)
+        }
+        Command::Sweep {
+            scene,
+            key,
+            values,
+            seeds,
+            engine,
+            jobs,
+            shard,
+            options:
+                RunOptions {
+                    mut set,
+                    out,
+                    quiet,
+                },
+        } => {
+            engine_setting(engine, &mut set);
+            let (loaded, path) = Scene::load(&scene, &set)?;
+            let (key, values, scene_seeds) =
+                match (key, &loaded.sweep) {
+                    (Some(key), _) => (key, values, 1),
+                    (None, Some(spec)) if values.is_empty() => {
+                        (spec.key.clone(), spec.value_texts(), spec.seeds)
+                    }
+                    (None, _) => return Err(Failure::Input(InputError::new(
+                        path.display().to_string(),
+                        "--key",
+                        "name the key and its values (--key contact.p_pl --values inf,1e9), or \
+                         give the scene a [sweep] table",
+                    ))),
+                };
+            let definition = Definition {
+                scene: path.clone(),
+                overrides: set,
+                key,
+                values,
+                seeds: seeds.unwrap_or(scene_seeds),
+            };
+            let shard = shard.as_deref().map_or(Ok(Shard::WHOLE), Shard::parse)?;
+            let name = path
+                .file_stem()
+                .map_or("run".into(), |s| s.to_string_lossy());
+            let default_out = if shard == Shard::WHOLE {
+                format!("{name}-sweep")
+            } else {
+                format!("{name}-sweep-shard-{}-of-{}", shard.index, shard.count)
+            };
+            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(default_out));
+            let members = members(&definition)?;
+            let jobs = jobs.map_or_else(
+                || std::thread::available_parallelism().map_or(1, |n| n.get()),
+                |n| n as usize,
+            );
+            let outcome = sweep(&definition, &members, shard, jobs, &out, !quiet)?;
+            sweep_outcome(&outcome, &out)
+        }
+        Command::Merge { shards, out } => {
+            let outcome = merge(&shards, &out).map_err(|e| match e {
+                MergeError::Input(e) => Failure::Input(e),
+                MergeError::Output(e) => Failure::Output(e.to_string()),
+            })?;
+            sweep_outcome(&outcome, &out)
         }
         Command::Packing { scene, set, out } => {
             let (loaded, path) = Scene::load(&scene, &set)?;

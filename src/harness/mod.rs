@@ -5,6 +5,7 @@
 //! [`run::Summary`] and writes nothing unless it is handed observers ([`observers`]), which is
 //! how `dem2d run` writes its run folder.
 
+pub mod average;
 pub mod bench;
 pub mod collide;
 pub mod compare;
@@ -13,3 +14,5 @@ pub mod figures;
 pub mod observers;
 pub mod record;
 pub mod run;
+pub mod sweep;
+pub mod trends;

@@ -157,6 +157,28 @@ const ENERGY_COLOURS: [(&str, [u8; 3]); 8] = [
     ("E_pis", [140, 86, 75]),
 ];
 
+/// The lines of an energy plot against time (ms), W_ext first and wide, E total over it (where
+/// the balance holds only E total shows), then every other column; `points` gives a column's
+/// points by its name.
+pub fn energy_lines(points: &dyn Fn(&str) -> Vec<(f64, f64)>) -> Vec<Series> {
+    ENERGY_COLOURS
+        .iter()
+        .enumerate()
+        .map(|(k, &(name, colour))| {
+            let column = COLUMNS
+                .iter()
+                .find(|c| c.name == name)
+                .expect("a ledger column");
+            Series {
+                label: format!("{} {}", column.name, column.meaning),
+                colour,
+                width: if k == 0 { 6 } else { 2 },
+                points: points(name),
+            }
+        })
+        .collect()
+}
+
 impl Observer for SvgFigures {
     fn row(&mut self, row: &Row) -> Result<(), OutputError> {
         self.rows.push(*row);
@@ -170,41 +192,43 @@ impl Observer for SvgFigures {
             summary.elements, scene.material.youngs_modulus, scene.contact.p_pl, summary.engine
         );
         let rows = &self.rows;
-        let mpa = |f: fn(&Row) -> f64| rows.iter().map(|r| (r.strain, f(r) * 1e-6)).collect();
+        let mpa = |f: fn(&Row) -> (f64, f64)| {
+            rows.iter()
+                .map(|r| {
+                    let (strain, pressure) = f(r);
+                    (strain, pressure * 1e-6)
+                })
+                .collect()
+        };
         let deformation = [
             Series {
                 label: "P: elements on the piston".into(),
+                colour: [174, 199, 232],
+                width: 1,
+                points: mpa(|r| (r.strain, r.pressure)),
+            },
+            Series {
+                label: "P averaged over run.pressure_window".into(),
                 colour: [31, 119, 180],
-                width: 2,
-                points: mpa(|r| r.pressure),
+                width: 3,
+                points: mpa(|r| (r.strain_avg, r.pressure_avg)),
             },
             Series {
                 label: "applied f(t)/(W·2r)".into(),
                 colour: [214, 39, 40],
                 width: 2,
-                points: mpa(|r| r.applied_pressure),
+                points: mpa(|r| (r.strain, r.applied_pressure)),
             },
         ];
-        // W_ext first and wide, E total over it: where the balance holds only E total shows.
-        let energies: Vec<Series> = ENERGY_COLOURS
-            .iter()
-            .enumerate()
-            .map(|(k, &(name, colour))| {
-                let column = COLUMNS
-                    .iter()
-                    .find(|c| c.name == name)
-                    .expect("a ledger column");
-                Series {
-                    label: format!("{} {}", column.name, column.meaning),
-                    colour,
-                    width: if k == 0 { 6 } else { 2 },
-                    points: rows
-                        .iter()
-                        .map(|r| (r.t * 1e3, (column.value)(&r.ledger)))
-                        .collect(),
-                }
-            })
-            .collect();
+        let energies = energy_lines(&|name| {
+            let column = COLUMNS
+                .iter()
+                .find(|c| c.name == name)
+                .expect("a ledger column");
+            rows.iter()
+                .map(|r| (r.t * 1e3, (column.value)(&r.ledger)))
+                .collect()
+        });
         let figures = [
             (
                 "deformation.svg",

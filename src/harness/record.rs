@@ -3,7 +3,9 @@
 //!
 //! Columns (SI units), in [`FIRST`], then the ledger's [`COLUMNS`], then [`LAST`]: `t` (s);
 //! `strain` ε = (y_p(0) − y_p)/y_p(0); `pressure` (Pa), the force of the elements on the piston
-//! over W·2r; `applied_pressure` (Pa), f(t)/(W·2r); `piston_y` (m); `piston_velocity` (m/s, up
+//! over W·2r; `applied_pressure` (Pa), f(t)/(W·2r); `pressure_avg` (Pa) and `strain_avg`, the
+//! trailing means of the pressure and the strain over the steps of `run.pressure_window`;
+//! `piston_y` (m); `piston_velocity` (m/s, up
 //! positive); `E_k`, `E_r`, `E_p`, `E_pl`, `E_d`, `E_pis`, `E_total`, `W_ext` (J);
 //! `energy_error` = (E_0 + W_ext − E_total)/max W_ext so far (0 before any work); `contacts`,
 //! pairs pressing on each other; `plastic_contacts`, those on the plastic branch (eq. 3) at
@@ -28,6 +30,10 @@ pub struct Row {
     pub pressure: f64,
     /// Pressure of the drive (Pa).
     pub applied_pressure: f64,
+    /// Pressure of the elements on the piston averaged over `run.pressure_window` (Pa).
+    pub pressure_avg: f64,
+    /// Strain averaged over the same window.
+    pub strain_avg: f64,
     /// Height of the piston's face (m).
     pub piston_y: f64,
     /// Piston velocity (m/s).
@@ -45,11 +51,13 @@ pub struct Row {
 }
 
 /// The columns before the ledger's.
-pub const FIRST: [&str; 6] = [
+pub const FIRST: [&str; 8] = [
     "t",
     "strain",
     "pressure",
     "applied_pressure",
+    "pressure_avg",
+    "strain_avg",
     "piston_y",
     "piston_velocity",
 ];
@@ -71,6 +79,8 @@ impl Serialize for Row {
             self.strain,
             self.pressure,
             self.applied_pressure,
+            self.pressure_avg,
+            self.strain_avg,
             self.piston_y,
             self.piston_velocity,
         ];
@@ -141,4 +151,33 @@ impl Observer for Rows {
         self.0.push(*row);
         Ok(())
     }
+}
+
+/// Reads the columns `names` of a `timeseries.csv`, one vector each.
+pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, OutputError> {
+    let fail = |e: csv::Error| OutputError::new(path, std::io::Error::other(e));
+    let mut reader = csv::Reader::from_path(path).map_err(fail)?;
+    let header = reader.headers().map_err(fail)?.clone();
+    let positions: Vec<usize> = names
+        .iter()
+        .map(|name| {
+            header.iter().position(|h| h == *name).ok_or_else(|| {
+                let message = format!("no column {name}");
+                OutputError::new(path, std::io::Error::other(message))
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let mut columns = vec![Vec::new(); names.len()];
+    for record in reader.records() {
+        let record = record.map_err(fail)?;
+        for (column, &k) in columns.iter_mut().zip(&positions) {
+            column.push(
+                record
+                    .get(k)
+                    .and_then(|v| v.parse().ok())
+                    .unwrap_or(f64::NAN),
+            );
+        }
+    }
+    Ok(columns)
 }

@@ -47,6 +47,7 @@ use std::time::Instant;
 
 use serde::{Serialize, Serializer};
 
+use super::average::TrailingMean;
 use super::drive::{pressure, strain, Drive};
 use super::figures::Figures;
 use super::record::Row;
@@ -177,10 +178,15 @@ pub struct Summary {
     pub wall_seconds: f64,
     /// elements × steps / wall_seconds; machine-dependent.
     pub particle_steps_per_second: f64,
-    /// Figures of P(ε).
+    /// Figures of P(ε), of the raw pressure.
     #[serde(flatten)]
     pub figures: Figures,
-    /// `residual_strain` (see [`Figures::residual_strain`]).
+    /// Largest averaged pressure (`pressure_avg`, Pa).
+    pub peak_pressure_avg: f64,
+    /// `strain_avg` at that moment.
+    pub strain_at_peak_avg: f64,
+    /// `strain_avg` where the averaged pressure first returns to 0 after its peak (the piston
+    /// off the packing for a whole window), else at the end (see [`Figures::residual_strain`]).
     pub residual_strain: f64,
     /// The ledger at the end, under the names of [`crate::engine::ledger::COLUMNS`].
     #[serde(rename = "energies")]
@@ -215,6 +221,8 @@ pub struct Summary {
 /// Turns the engine's state into rows.
 struct Gauge {
     drive: Drive,
+    pressure_avg: TrailingMean,
+    strain_avg: TrailingMean,
     initial_piston_y: f64,
     initial_energy: f64,
     width: f64,
@@ -232,6 +240,16 @@ impl Gauge {
         pressure(force, self.width, self.radius)
     }
 
+    /// Takes the pressure and strain of a step into the averages; returns them averaged.
+    fn average(&mut self, core: &Core) -> (f64, f64) {
+        let pressure = self.pressure(core.piston_reaction());
+        let strain = self.strain(core);
+        (
+            self.pressure_avg.push(pressure),
+            self.strain_avg.push(strain),
+        )
+    }
+
     /// The row of the current state; books the work and the imbalance.
     fn row(&mut self, core: &Core) -> Row {
         let ledger = core.ledger();
@@ -246,6 +264,8 @@ impl Gauge {
             strain: self.strain(core),
             pressure: self.pressure(core.piston_reaction()),
             applied_pressure: self.pressure(self.drive.force(time)),
+            pressure_avg: self.pressure_avg.mean(),
+            strain_avg: self.strain_avg.mean(),
             piston_y,
             piston_velocity,
             ledger,
@@ -309,6 +329,8 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
     }
     let mut gauge = Gauge {
         drive,
+        pressure_avg: TrailingMean::new(resolved.window_steps()),
+        strain_avg: TrailingMean::new(resolved.window_steps()),
         initial_piston_y: resolved.initial_piston_y(),
         initial_energy: engine.core().ledger().total(),
         width: scene.packing.width,
@@ -316,11 +338,12 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
         max_work: 0.0,
         max_imbalance: 0.0,
     };
+    gauge.average(engine.core());
     let first = gauge.row(engine.core());
     for observer in observers.iter_mut() {
         observer.row(&first)?;
     }
-    let mut figures = Figures::default();
+    let (mut figures, mut averaged) = (Figures::default(), Figures::default());
     let mut stop_reason = StopReason::Completed;
     let started = Instant::now();
     while engine.core().steps() < context.total_steps {
@@ -335,6 +358,8 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
             gauge.strain(core),
             gauge.pressure(core.piston_reaction()),
         );
+        let (pressure_avg, strain_avg) = gauge.average(core);
+        averaged.observe(time, strain_avg, pressure_avg);
         for observer in observers.iter_mut() {
             observer.step(core)?;
         }
@@ -371,7 +396,9 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
         wall_seconds,
         particle_steps_per_second: core.len() as f64 * core.steps() as f64 / wall_seconds,
         figures,
-        residual_strain: figures.residual_strain(),
+        peak_pressure_avg: averaged.peak_pressure,
+        strain_at_peak_avg: averaged.strain_at_peak,
+        residual_strain: averaged.residual_strain(),
         ledger,
         total: ledger.total(),
         max_energy_error: gauge.max_energy_error(),

@@ -48,41 +48,51 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
-/// Draws `lines` on common axes into the SVG file `path`, the legend in the upper left.
-pub fn line_chart(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    lines: &[Series],
-) -> Result<(), PlotError> {
-    let fail = |e: &dyn std::fmt::Display| PlotError {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    };
-    let root = SVGBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| fail(&e))?;
-    let xs = lines.iter().flat_map(|l| l.points.iter().map(|p| p.0));
-    let ys = lines.iter().flat_map(|l| l.points.iter().map(|p| p.1));
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 22))
+/// A palette for series that have no colour of their own, by position.
+pub const PALETTE: [[u8; 3]; 8] = [
+    [31, 119, 180],
+    [255, 127, 14],
+    [44, 160, 44],
+    [214, 39, 40],
+    [148, 103, 189],
+    [140, 86, 75],
+    [227, 119, 194],
+    [23, 190, 207],
+];
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+/// The axes and labels of one chart.
+struct Axes<'a> {
+    caption: &'a str,
+    caption_size: u32,
+    x_label: &'a str,
+    y_label: &'a str,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+}
+
+fn draw_on(area: &Area, axes: &Axes, lines: &[Series]) -> Result<(), String> {
+    let text = |e: &dyn std::fmt::Display| e.to_string();
+    let mut chart = ChartBuilder::on(area)
+        .caption(axes.caption, ("sans-serif", axes.caption_size))
         .margin(16)
         .x_label_area_size(48)
         .y_label_area_size(80)
-        .build_cartesian_2d(range(xs), range(ys))
-        .map_err(|e| fail(&e))?;
+        .build_cartesian_2d(axes.x.clone(), axes.y.clone())
+        .map_err(|e| text(&e))?;
     chart
         .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
+        .x_desc(axes.x_label)
+        .y_desc(axes.y_label)
         .draw()
-        .map_err(|e| fail(&e))?;
+        .map_err(|e| text(&e))?;
     for line in lines {
         let [red, green, blue] = line.colour;
         let style = RGBColor(red, green, blue).stroke_width(line.width);
         chart
             .draw_series(LineSeries::new(line.points.iter().copied(), style))
-            .map_err(|e| fail(&e))?
+            .map_err(|e| text(&e))?
             .label(line.label.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
     }
@@ -92,6 +102,78 @@ pub fn line_chart(
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()
-        .map_err(|e| fail(&e))?;
-    root.present().map_err(|e| fail(&e))
+        .map_err(|e| text(&e))?;
+    Ok(())
+}
+
+fn ranges(lines: &[&Series]) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+    let xs = lines.iter().flat_map(|l| l.points.iter().map(|p| p.0));
+    let ys = lines.iter().flat_map(|l| l.points.iter().map(|p| p.1));
+    (range(xs), range(ys))
+}
+
+/// Draws `lines` on common axes into the SVG file `path`, the legend in the upper left.
+pub fn line_chart(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    lines: &[Series],
+) -> Result<(), PlotError> {
+    let fail = |message: String| PlotError {
+        path: path.display().to_string(),
+        message,
+    };
+    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    let (x, y) = ranges(&lines.iter().collect::<Vec<_>>());
+    let axes = Axes {
+        caption: title,
+        caption_size: 22,
+        x_label,
+        y_label,
+        x,
+        y,
+    };
+    draw_on(&root, &axes, lines).map_err(fail)?;
+    root.present().map_err(|e| fail(e.to_string()))
+}
+
+/// Draws one chart per panel, all on the same axes, in a grid under `title`.
+pub fn panels(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    panels: &[(String, Vec<Series>)],
+) -> Result<(), PlotError> {
+    let fail = |message: String| PlotError {
+        path: path.display().to_string(),
+        message,
+    };
+    let columns = (panels.len() as f64).sqrt().ceil().max(1.0) as usize;
+    let rows = panels.len().div_ceil(columns).max(1);
+    let size = (
+        SIZE.0 * columns as u32 * 3 / 4,
+        SIZE.1 * rows as u32 * 3 / 4 + 40,
+    );
+    let root = SVGBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    let root = root
+        .titled(title, ("sans-serif", 24))
+        .map_err(|e| fail(e.to_string()))?;
+    let all: Vec<&Series> = panels.iter().flat_map(|(_, lines)| lines).collect();
+    let (x, y) = ranges(&all);
+    for (area, (caption, lines)) in root.split_evenly((rows, columns)).iter().zip(panels) {
+        let axes = Axes {
+            caption,
+            caption_size: 18,
+            x_label,
+            y_label,
+            x: x.clone(),
+            y: y.clone(),
+        };
+        draw_on(area, &axes, lines).map_err(fail)?;
+    }
+    root.present().map_err(|e| fail(e.to_string()))
 }

@@ -69,6 +69,40 @@ pub struct Scene {
     /// Integration and stopping.
     #[serde(default)]
     pub run: Run,
+    /// The sweep `dem2d sweep` runs when no `--key` is given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepSpec>,
+}
+
+/// `[sweep]`: a scene key, its values and the seeds of each.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// The dotted scene key, e.g. `"contact.p_pl"`.
+    pub key: String,
+    /// Its values, each as `--set` would take it.
+    pub values: Vec<toml::Value>,
+    /// Packings per value: seeds `packing.seed`, `packing.seed + 1`, …
+    #[serde(default = "one")]
+    pub seeds: u32,
+}
+
+fn one() -> u32 {
+    1
+}
+
+impl SweepSpec {
+    /// The values as `--set` takes them: a TOML string by its text (`"4e9"`, `"lattice"`), any
+    /// other value as TOML writes it (`inf`, `0.5`, `true`).
+    pub fn value_texts(&self) -> Vec<String> {
+        self.values
+            .iter()
+            .map(|value| match value {
+                toml::Value::String(text) => text.clone(),
+                other => other.to_string(),
+            })
+            .collect()
+    }
 }
 
 impl Default for Scene {
@@ -82,6 +116,7 @@ impl Default for Scene {
             piston: Piston::default(),
             packing: Packing::default(),
             run: Run::default(),
+            sweep: None,
         }
     }
 }
@@ -267,6 +302,10 @@ pub struct Run {
     pub max_energy_error: f64,
     /// Time between rows of `timeseries.csv` (s); `"auto"`: t_end/1000.
     pub record_interval: Setting,
+    /// Window (s) of the averaged pressure and strain (`pressure_avg`, `strain_avg`), the trailing
+    /// mean over the steps of the last window; `"auto"`: t_max/20 (110 µs for the paper's load),
+    /// several periods of the piston's bouncing on the top of the packing.
+    pub pressure_window: Setting,
 }
 
 impl Default for Run {
@@ -280,6 +319,7 @@ impl Default for Run {
             max_approach_over_r: 0.5,
             max_energy_error: 0.05,
             record_interval: Setting::Auto,
+            pressure_window: Setting::Auto,
         }
     }
 }

@@ -6,6 +6,7 @@
 //!   ([`crate::engine::timestep`], docs/model.md §6); a given `run.dt` above the estimate is
 //!   refused;
 //! * `run.record_interval = "auto"`: `t_end/1000`;
+//! * `run.pressure_window = "auto"`: `t_max/20`;
 //! * `material.thickness = "auto"` of a disc: one diameter.
 
 use std::path::Path;
@@ -29,6 +30,8 @@ pub struct Resolved {
     pub dt: f64,
     /// Time between recorded rows (s).
     pub record_interval: f64,
+    /// Window of the averaged pressure and strain (s).
+    pub pressure_window: f64,
     /// Piston mass M (kg).
     pub piston_mass: f64,
 }
@@ -79,12 +82,15 @@ impl Resolved {
         scene.run.dt = Setting::Value(dt);
         let record_interval = scene.run.record_interval.or(scene.run.t_end / 1000.0);
         scene.run.record_interval = Setting::Value(record_interval);
+        let pressure_window = scene.run.pressure_window.or(scene.piston.t_max / 20.0);
+        scene.run.pressure_window = Setting::Value(pressure_window);
         Ok(Resolved {
             scene,
             centres,
             origin,
             dt,
             record_interval,
+            pressure_window,
             piston_mass,
         })
     }
@@ -142,6 +148,11 @@ impl Resolved {
     /// Steps to `t_end`.
     pub fn total_steps(&self) -> u64 {
         (self.scene.run.t_end / self.dt).round() as u64
+    }
+
+    /// Steps in the window of the averaged pressure (at least 1).
+    pub fn window_steps(&self) -> usize {
+        ((self.pressure_window / self.dt).round() as usize).max(1)
     }
 
     /// Steps between recorded rows.

@@ -57,6 +57,7 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         | "piston.mass"
         | "packing.height"
         | "run.record_interval"
+        | "run.pressure_window"
         | "run.dt" => "\"auto\" or a finite number > 0",
         "contact.p_pl" => "a pressure > 0 in Pa, or inf",
         "contact.hertz_constant" => "\"paper\" or \"textbook\"",
@@ -173,6 +174,7 @@ pub fn check(scene: &Scene) -> Check {
         ));
     }
     positive_or_auto("run.record_interval", r.record_interval)?;
+    positive_or_auto("run.pressure_window", r.pressure_window)?;
     Ok(())
 }
 

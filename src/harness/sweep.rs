@@ -1,0 +1,561 @@
+//! `dem2d sweep`: one scene key over a list of values, each on one or more packings (seeds), the
+//! runs in parallel, and the table of their figures.
+//!
+//! Every member of the sweep (value × seed) is resolved before the first run starts, so a bad
+//! value is refused with nothing written. Each member runs into its own folder of the sweep
+//! folder with the observers of a run folder; `sweep.csv` gets one row per member in the sweep's
+//! order (values as given, then seeds), whatever order the runs finished in:
+//!
+//! `KEY, packing.seed, stop_reason, peak_pressure, strain_at_peak, max_strain,
+//! residual_strain, E_k, E_r, E_p, E_pl, E_d, E_pis, W_ext, plastic_pair_fraction,
+//! max_energy_error, wall_seconds, particle_steps_per_second, folder`.
+//!
+//! A granular run is chaotic, so a single run is one sample: with several seeds
+//! `sweep-mean.csv` gives, per value, the mean and the sample standard deviation of every figure
+//! over the completed runs. A run that stops keeps its row, with its reason. A shard (`K/N`) runs
+//! the members whose position in the sweep is K − 1 modulo N; [`merge`] joins shards into the
+//! table the whole sweep would have written (timing columns aside, which measure the machine).
+//! `sweep.toml` records what was swept, so that only shards of one sweep are joined.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::{Deserialize, Serialize};
+
+use super::observers::{energy_lines, run_folder};
+use super::record::read_columns;
+use super::run::{Context, Observer, OutputError, RunError, Summary};
+use super::trends::{markdown, trends};
+use crate::engine::ledger::COLUMNS;
+use crate::engine::Core;
+use crate::report::plots::{line_chart, panels, PlotError, Series, PALETTE};
+use crate::scene::{InputError, Resolved, Scene};
+
+/// The figures of a row after the key and the seed, in the order of `sweep.csv`.
+pub const FIGURES: [&str; 13] = [
+    "peak_pressure",
+    "strain_at_peak",
+    "max_strain",
+    "residual_strain",
+    "E_k",
+    "E_r",
+    "E_p",
+    "E_pl",
+    "E_d",
+    "E_pis",
+    "W_ext",
+    "plastic_pair_fraction",
+    "max_energy_error",
+];
+
+/// What a sweep runs: recorded in `sweep.toml`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Definition {
+    /// The scene file.
+    pub scene: PathBuf,
+    /// The `--set` overrides applied to every member.
+    pub overrides: Vec<String>,
+    /// The swept key.
+    pub key: String,
+    /// Its values, as `--set` takes them.
+    pub values: Vec<String>,
+    /// Packings per value.
+    pub seeds: u32,
+}
+
+/// One run of the sweep.
+pub struct Member {
+    /// Position in the sweep.
+    pub index: usize,
+    /// The value of the key.
+    pub value: String,
+    /// The packing's seed.
+    pub seed: u64,
+    /// The scene, resolved.
+    pub resolved: Resolved,
+    /// Its folder, relative to the sweep folder.
+    pub folder: String,
+}
+
+/// Which slice of a sweep to run: the K-th of N (1 ≤ K ≤ N).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// K.
+    pub index: usize,
+    /// N.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole sweep.
+    pub const WHOLE: Shard = Shard { index: 1, count: 1 };
+
+    /// Reads `K/N`.
+    pub fn parse(text: &str) -> Result<Self, InputError> {
+        let bad = || {
+            InputError::new(
+                "command line",
+                "--shard",
+                format!("expected K/N with 1 ≤ K ≤ N, found \"{text}\""),
+            )
+        };
+        let (k, n) = text.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if index == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+
+    fn takes(&self, position: usize) -> bool {
+        position % self.count == self.index - 1
+    }
+}
+
+/// The members of `definition`, every one resolved (so that every value is checked) before any
+/// runs.
+pub fn members(definition: &Definition) -> Result<Vec<Member>, InputError> {
+    if definition.key == "packing.seed" {
+        return Err(InputError::new(
+            "command line",
+            "--key",
+            "packing.seed is swept with --seeds N (seeds packing.seed, packing.seed + 1, …)",
+        ));
+    }
+    if definition.values.is_empty() {
+        return Err(InputError::new(
+            "command line",
+            "--values",
+            "give at least one value",
+        ));
+    }
+    let scene_text = definition.scene.display().to_string();
+    let (base, _) = Scene::load(&scene_text, &definition.overrides)?;
+    let mut members = Vec::new();
+    for value in &definition.values {
+        for offset in 0..u64::from(definition.seeds) {
+            let seed = base.packing.seed + offset;
+            let mut settings = definition.overrides.clone();
+            settings.push(format!("{}={value}", definition.key));
+            settings.push(format!("packing.seed={seed}"));
+            let (mut scene, path) =
+                Scene::load(&scene_text, &settings).map_err(|e| InputError {
+                    message: format!("{} (the sweep's value {value})", e.message),
+                    ..e
+                })?;
+            scene.sweep = None;
+            let resolved = Resolved::new(&scene, &path)?;
+            let leaf = definition.key.rsplit('.').next().unwrap_or(&definition.key);
+            members.push(Member {
+                index: members.len(),
+                value: value.clone(),
+                seed,
+                resolved,
+                folder: folder_name(&format!("{leaf}={value}-seed{seed}")),
+            });
+        }
+    }
+    Ok(members)
+}
+
+/// A folder name made of the characters that are safe everywhere.
+fn folder_name(text: &str) -> String {
+    text.chars()
+        .filter(|c| *c != '"')
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "._=+-".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// One row of `sweep.csv`, as text.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// The value, the seed, the stop reason, the figures, the timing and the folder.
+    pub fields: Vec<String>,
+}
+
+impl Row {
+    fn of(member: &Member, outcome: &Result<Summary, RunError>) -> Self {
+        let mut fields = vec![member.value.clone(), member.seed.to_string()];
+        match outcome {
+            Ok(s) => {
+                fields.push(s.stop_reason.to_string());
+                let l = &s.ledger;
+                let figures = [
+                    s.figures.peak_pressure,
+                    s.figures.strain_at_peak,
+                    s.figures.max_strain,
+                    s.residual_strain,
+                    l.kinetic,
+                    l.rotational,
+                    l.potential,
+                    l.plastic,
+                    l.friction,
+                    l.piston,
+                    l.external_work,
+                    s.plastic_pair_fraction,
+                    s.max_energy_error,
+                    s.wall_seconds,
+                    s.particle_steps_per_second,
+                ];
+                fields.extend(figures.iter().map(f64::to_string));
+            }
+            Err(e) => {
+                fields.push(format!("error: {e}"));
+                fields.extend((0..FIGURES.len() + 2).map(|_| String::new()));
+            }
+        }
+        fields.push(member.folder.clone());
+        Row { fields }
+    }
+
+    /// True when the run reached its end.
+    pub fn completed(&self) -> bool {
+        self.fields[2] == "completed"
+    }
+
+    /// Figure `k` of [`FIGURES`], if the run produced it.
+    pub fn figure(&self, k: usize) -> Option<f64> {
+        self.fields[3 + k].parse().ok()
+    }
+
+    /// The run's folder, relative to the sweep folder.
+    pub fn folder(&self) -> &str {
+        self.fields.last().map_or("", String::as_str)
+    }
+}
+
+/// The header of `sweep.csv` for `key`.
+pub fn header(key: &str) -> Vec<String> {
+    let mut header = vec![key.to_string(), "packing.seed".into(), "stop_reason".into()];
+    header.extend(FIGURES.iter().map(|f| f.to_string()));
+    header.extend(["wall_seconds", "particle_steps_per_second", "folder"].map(String::from));
+    header
+}
+
+/// What a sweep did.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// The rows of `sweep.csv`.
+    pub rows: Vec<Row>,
+    /// Rows whose run did not complete.
+    pub failed: usize,
+}
+
+/// Counts the steps of every run for one progress bar.
+struct SharedProgress<'a> {
+    bar: &'a ProgressBar,
+}
+
+impl Observer for SharedProgress<'_> {
+    fn step(&mut self, core: &Core) -> Result<(), OutputError> {
+        if core.steps().is_multiple_of(64) {
+            self.bar.inc(64);
+        }
+        Ok(())
+    }
+
+    fn finish(&mut self, _run: &Context, summary: &Summary) -> Result<(), OutputError> {
+        self.bar.inc(summary.steps % 64);
+        Ok(())
+    }
+}
+
+/// Runs the members `shard` takes, `jobs` at a time, into `out`, and writes `sweep.toml`,
+/// `sweep.csv`, `sweep-mean.csv` and the figures.
+pub fn sweep(
+    definition: &Definition,
+    members: &[Member],
+    shard: Shard,
+    jobs: usize,
+    out: &Path,
+    show_progress: bool,
+) -> Result<Outcome, RunError> {
+    let mine: Vec<&Member> = members.iter().filter(|m| shard.takes(m.index)).collect();
+    std::fs::create_dir_all(out).map_err(|e| OutputError::new(out, e))?;
+    write_definition(definition, out)?;
+    let total: u64 = mine.iter().map(|m| m.resolved.total_steps()).sum();
+    let bar = if show_progress && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        ProgressBar::new(total).with_style(
+            ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} steps of {msg}, {elapsed} elapsed, {eta} left",
+            )
+            .expect("a valid template"),
+        )
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_message(format!("{} runs", mine.len()));
+    let next = AtomicUsize::new(0);
+    let outcomes: Mutex<Vec<Option<Result<Summary, RunError>>>> =
+        Mutex::new((0..mine.len()).map(|_| None).collect());
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.clamp(1, mine.len().max(1)) {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                let Some(member) = mine.get(k) else { break };
+                let mut progress = SharedProgress { bar: &bar };
+                let folder = out.join(&member.folder);
+                let outcome = run_folder(&member.resolved, &folder, false, &mut [&mut progress]);
+                outcomes.lock().expect("no run panicked")[k] = Some(outcome);
+            });
+        }
+    });
+    bar.finish_and_clear();
+    let outcomes = outcomes.into_inner().expect("no run panicked");
+    let rows: Vec<Row> = mine
+        .iter()
+        .zip(&outcomes)
+        .map(|(member, outcome)| Row::of(member, outcome.as_ref().expect("every member ran")))
+        .collect();
+    write_tables(definition, &rows, out)?;
+    draw_figures(definition, &rows, out)?;
+    let failed = rows.iter().filter(|r| !r.completed()).count();
+    Ok(Outcome { rows, failed })
+}
+
+/// `fig1-deformation.svg`: the averaged P(ε) of every value overlaid, with the applied
+/// pressure; `fig2-energies.svg`: one panel per value, on the same axes, with every ledger
+/// column. Each value is drawn from its first packing that ran.
+fn draw_figures(definition: &Definition, rows: &[Row], out: &Path) -> Result<(), OutputError> {
+    let mut deformation = Vec::new();
+    let mut applied = None;
+    let mut energies = Vec::new();
+    let mut names = vec![
+        "t",
+        "strain",
+        "strain_avg",
+        "pressure_avg",
+        "applied_pressure",
+    ];
+    names.extend(COLUMNS.iter().map(|c| c.name));
+    for (k, value) in definition.values.iter().enumerate() {
+        let readable = rows
+            .iter()
+            .filter(|r| &r.fields[0] == value)
+            .find_map(|r| read_columns(&out.join(r.folder()).join("timeseries.csv"), &names).ok());
+        let Some(columns) = readable else {
+            continue;
+        };
+        let pairs = |x: usize, y: usize, scale: f64| -> Vec<(f64, f64)> {
+            columns[x]
+                .iter()
+                .zip(&columns[y])
+                .map(|(&a, &b)| (a * scale, b * 1e-6))
+                .collect()
+        };
+        let label = format!("{} = {value}", definition.key);
+        deformation.push(Series {
+            label: label.clone(),
+            colour: PALETTE[k % PALETTE.len()],
+            width: 2,
+            points: pairs(2, 3, 1.0),
+        });
+        applied.get_or_insert_with(|| Series {
+            label: "applied f(t)/(W·2r)".into(),
+            colour: [120, 120, 120],
+            width: 1,
+            points: pairs(1, 4, 1.0),
+        });
+        let lines = energy_lines(&|name| {
+            let y = names
+                .iter()
+                .position(|n| *n == name)
+                .expect("a ledger column");
+            columns[0]
+                .iter()
+                .zip(&columns[y])
+                .map(|(&t, &e)| (t * 1e3, e))
+                .collect()
+        });
+        energies.push((label, lines));
+    }
+    deformation.extend(applied);
+    let title = format!("{} sweep of {}", definition.scene.display(), definition.key);
+    let path = out.join("fig1-deformation.svg");
+    let fail = |path: &Path| {
+        let path = path.to_path_buf();
+        move |e: PlotError| OutputError::new(&path, std::io::Error::other(e.message))
+    };
+    line_chart(
+        &path,
+        &format!("{title}: P(ε) averaged over run.pressure_window"),
+        "strain ε (averaged)",
+        "pressure (MPa)",
+        &deformation,
+    )
+    .map_err(fail(&path))?;
+    let path = out.join("fig2-energies.svg");
+    panels(&path, &title, "time (ms)", "energy (J)", &energies).map_err(fail(&path))
+}
+
+fn write_definition(definition: &Definition, out: &Path) -> Result<(), OutputError> {
+    let path = out.join("sweep.toml");
+    let text = toml::to_string(definition).expect("a sweep definition serializes");
+    std::fs::write(&path, text).map_err(|e| OutputError::new(&path, e))
+}
+
+fn csv_error(path: &Path) -> impl Fn(csv::Error) -> OutputError + '_ {
+    move |e| OutputError::new(path, std::io::Error::other(e))
+}
+
+/// Writes `sweep.csv` and `sweep-mean.csv`, and for a sweep of `contact.p_pl` the paper's
+/// trends (`trends.json`, `trends.md`, see [`super::trends`]).
+fn write_tables(definition: &Definition, rows: &[Row], out: &Path) -> Result<(), OutputError> {
+    let path = out.join("sweep.csv");
+    let mut writer = csv::Writer::from_path(&path).map_err(csv_error(&path))?;
+    writer
+        .write_record(header(&definition.key))
+        .map_err(csv_error(&path))?;
+    for row in rows {
+        writer.write_record(&row.fields).map_err(csv_error(&path))?;
+    }
+    writer.flush().map_err(|e| OutputError::new(&path, e))?;
+
+    let path = out.join("sweep-mean.csv");
+    let mut writer = csv::Writer::from_path(&path).map_err(csv_error(&path))?;
+    let mut header = vec![definition.key.clone(), "runs".into(), "completed".into()];
+    for figure in FIGURES {
+        header.push(format!("{figure}_mean"));
+        header.push(format!("{figure}_std"));
+    }
+    writer.write_record(&header).map_err(csv_error(&path))?;
+    for value in &definition.values {
+        let of_value: Vec<&Row> = rows.iter().filter(|r| &r.fields[0] == value).collect();
+        if of_value.is_empty() {
+            continue;
+        }
+        let completed: Vec<&Row> = of_value.iter().copied().filter(|r| r.completed()).collect();
+        let mut record = vec![
+            value.clone(),
+            of_value.len().to_string(),
+            completed.len().to_string(),
+        ];
+        for k in 0..FIGURES.len() {
+            let samples: Vec<f64> = completed.iter().filter_map(|r| r.figure(k)).collect();
+            let (mean, std) = mean_and_std(&samples);
+            record.push(mean.to_string());
+            record.push(std.to_string());
+        }
+        writer.write_record(&record).map_err(csv_error(&path))?;
+    }
+    writer.flush().map_err(|e| OutputError::new(&path, e))?;
+    if definition.key == "contact.p_pl" {
+        if let Some(trends) = trends(&definition.values, rows, definition.seeds) {
+            let path = out.join("trends.json");
+            let text = serde_json::to_string_pretty(&trends).expect("trends serialize");
+            std::fs::write(&path, text + "\n").map_err(|e| OutputError::new(&path, e))?;
+            let path = out.join("trends.md");
+            std::fs::write(&path, markdown(&trends)).map_err(|e| OutputError::new(&path, e))?;
+        }
+    }
+    Ok(())
+}
+
+/// Mean and sample standard deviation (n − 1; 0 for one sample, NaN for none).
+pub fn mean_and_std(samples: &[f64]) -> (f64, f64) {
+    let n = samples.len() as f64;
+    if samples.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let mean = samples.iter().sum::<f64>() / n;
+    if samples.len() == 1 {
+        return (mean, 0.0);
+    }
+    let squares: f64 = samples.iter().map(|x| (x - mean) * (x - mean)).sum();
+    (mean, (squares / (n - 1.0)).sqrt())
+}
+
+/// Why shards cannot be joined.
+#[derive(Debug, thiserror::Error)]
+pub enum MergeError {
+    /// A shard is missing, unreadable, or of another sweep.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The joined sweep could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// Joins the shard folders `shards` into `out`: the run folders are copied, `sweep.csv` gets
+/// the rows in the sweep's order, and `sweep-mean.csv` and the figures are made again.
+pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
+    let mut definition: Option<Definition> = None;
+    let mut rows: Vec<Row> = Vec::new();
+    for shard in shards {
+        let path = shard.join("sweep.toml");
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| InputError::new(origin.as_str(), "sweep.toml", e))?;
+        let this: Definition = toml::from_str(&text)
+            .map_err(|e| InputError::new(origin.as_str(), "sweep.toml", e.message()))?;
+        match &definition {
+            Some(first) if *first != this => {
+                return Err(InputError::new(
+                    origin.as_str(),
+                    "sweep.toml",
+                    "is another sweep than the first shard's (scene, overrides, key, values \
+                     or seeds differ)",
+                )
+                .into())
+            }
+            _ => definition = Some(this),
+        }
+        let path = shard.join("sweep.csv");
+        let origin = path.display().to_string();
+        let mut reader = csv::Reader::from_path(&path)
+            .map_err(|e| InputError::new(origin.as_str(), "sweep.csv", e))?;
+        for record in reader.records() {
+            let record = record.map_err(|e| InputError::new(origin.as_str(), "sweep.csv", e))?;
+            let row = Row {
+                fields: record.iter().map(String::from).collect(),
+            };
+            copy_folder(&shard.join(row.folder()), &out.join(row.folder()))?;
+            rows.push(row);
+        }
+    }
+    let Some(definition) = definition else {
+        return Err(
+            InputError::new("command line", "merge", "name at least one shard folder").into(),
+        );
+    };
+    let position = |row: &Row| {
+        let value = definition.values.iter().position(|v| *v == row.fields[0]);
+        let seed: u64 = row.fields[1].parse().unwrap_or(u64::MAX);
+        (value.unwrap_or(usize::MAX), seed)
+    };
+    rows.sort_by_key(position);
+    std::fs::create_dir_all(out).map_err(|e| OutputError::new(out, e))?;
+    write_definition(&definition, out)?;
+    write_tables(&definition, &rows, out)?;
+    draw_figures(&definition, &rows, out)?;
+    let failed = rows.iter().filter(|r| !r.completed()).count();
+    Ok(Outcome { rows, failed })
+}
+
+/// Copies the files of folder `from` into `to` (one level: a run folder has no subfolders).
+fn copy_folder(from: &Path, to: &Path) -> Result<(), OutputError> {
+    if from == to {
+        return Ok(());
+    }
+    std::fs::create_dir_all(to).map_err(|e| OutputError::new(to, e))?;
+    let entries = std::fs::read_dir(from).map_err(|e| OutputError::new(from, e))?;
+    for entry in entries {
+        let entry = entry.map_err(|e| OutputError::new(from, e))?;
+        if entry.path().is_file() {
+            let target = to.join(entry.file_name());
+            std::fs::copy(entry.path(), &target).map_err(|e| OutputError::new(&target, e))?;
+        }
+    }
+    Ok(())
+}

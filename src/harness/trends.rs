@@ -1,0 +1,187 @@
+//! The paper's trends, checked on a sweep of `contact.p_pl`: as P_pl falls,
+//!
+//! 1. the residual strain grows;
+//! 2. the maximum of P(ε) shifts to larger strain;
+//! 3. E_pl grows and E_d falls;
+//! 4. E_k hardly changes (by less than a tenth from the largest P_pl to the smallest);
+//! 5. the total energy grows (E_total = E_0 + W_ext, the packing starting at rest: W_ext).
+//!
+//! Each figure is taken as its mean over the completed runs of a value, the values ordered by
+//! falling P_pl. A monotone trend "holds" when the whole change, first value to last, goes the
+//! stated way and no step from one value to the next goes against it by more than the step's
+//! spread (the sum of the two values' standard deviations; 0 with one seed, when any step
+//! against it breaks the trend). With several seeds the report also says whether the whole
+//! change exceeds the spread of its ends, i.e. whether it is larger than what chaos alone moves
+//! between packings.
+
+use serde::Serialize;
+
+use super::sweep::{mean_and_std, Row, FIGURES};
+
+/// One figure at one value.
+#[derive(Clone, Debug, Serialize)]
+pub struct Point {
+    /// The value of P_pl, as given.
+    pub value: String,
+    /// Mean over the completed runs.
+    pub mean: f64,
+    /// Sample standard deviation (0 for one run).
+    pub std: f64,
+}
+
+/// One trend and its verdict: it holds when it holds on each of its figures.
+#[derive(Clone, Debug, Serialize)]
+pub struct Trend {
+    /// What the paper says.
+    pub trend: String,
+    /// Whether it holds.
+    pub holds: bool,
+    /// The figures it is read on.
+    pub figures: Vec<Reading>,
+}
+
+/// One figure of a trend.
+#[derive(Clone, Debug, Serialize)]
+pub struct Reading {
+    /// The figure (a column of `sweep.csv`).
+    pub figure: String,
+    /// Whether the figure moves the stated way.
+    pub holds: bool,
+    /// The figure at every value, by falling P_pl.
+    pub points: Vec<Point>,
+    /// Last mean minus first (relative to the first, for "hardly changes").
+    pub change: f64,
+    /// With several seeds: whether |change| exceeds the spread; `None` with one seed.
+    pub exceeds_spread: Option<bool>,
+}
+
+#[derive(Clone, Copy)]
+enum Direction {
+    Grows,
+    Falls,
+    Steady,
+}
+
+/// The trends of the rows of a `contact.p_pl` sweep over `values`; `None` when fewer than two
+/// values completed.
+pub fn trends(values: &[String], rows: &[Row], seeds: u32) -> Option<Vec<Trend>> {
+    let mut order: Vec<(f64, &String)> = values
+        .iter()
+        .filter_map(|v| v.trim_matches('"').parse::<f64>().ok().map(|p| (p, v)))
+        .collect();
+    order.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let points = |figure: &str| -> Vec<Point> {
+        let k = FIGURES
+            .iter()
+            .position(|f| *f == figure)
+            .expect("a sweep figure");
+        order
+            .iter()
+            .filter_map(|(_, value)| {
+                let samples: Vec<f64> = rows
+                    .iter()
+                    .filter(|r| &r.fields[0] == *value && r.completed())
+                    .filter_map(|r| r.figure(k))
+                    .collect();
+                let (mean, std) = mean_and_std(&samples);
+                (!samples.is_empty()).then(|| Point {
+                    value: (*value).clone(),
+                    mean,
+                    std,
+                })
+            })
+            .collect()
+    };
+    let judge = |figure: &str, direction: Direction| -> Option<Reading> {
+        let points = points(figure);
+        let (first, last) = (points.first()?, points.last()?);
+        if points.len() < 2 {
+            return None;
+        }
+        // How far each step goes against the stated direction, beyond its spread.
+        let against = |sign: f64| {
+            points
+                .windows(2)
+                .any(|w| sign * (w[0].mean - w[1].mean) > w[0].std + w[1].std)
+        };
+        let whole = last.mean - first.mean;
+        let (holds, change) = match direction {
+            Direction::Grows => (whole > 0.0 && !against(1.0), whole),
+            Direction::Falls => (whole < 0.0 && !against(-1.0), whole),
+            Direction::Steady => {
+                let change = (last.mean - first.mean) / first.mean;
+                (change.abs() < 0.1, change)
+            }
+        };
+        Some(Reading {
+            figure: figure.to_string(),
+            holds,
+            exceeds_spread: (seeds > 1).then(|| whole.abs() > first.std + last.std),
+            points,
+            change,
+        })
+    };
+    let trend = |trend: &str, figures: Vec<Option<Reading>>| -> Option<Trend> {
+        let figures: Vec<Reading> = figures.into_iter().collect::<Option<_>>()?;
+        Some(Trend {
+            trend: trend.to_string(),
+            holds: figures.iter().all(|f| f.holds),
+            figures,
+        })
+    };
+    [
+        trend(
+            "the residual strain grows",
+            vec![judge("residual_strain", Direction::Grows)],
+        ),
+        trend(
+            "the maximum of P(ε) shifts to larger strain",
+            vec![judge("strain_at_peak", Direction::Grows)],
+        ),
+        trend(
+            "E_pl grows and E_d falls",
+            vec![
+                judge("E_pl", Direction::Grows),
+                judge("E_d", Direction::Falls),
+            ],
+        ),
+        trend("E_k hardly changes", vec![judge("E_k", Direction::Steady)]),
+        trend(
+            "the total energy grows",
+            vec![judge("W_ext", Direction::Grows)],
+        ),
+    ]
+    .into_iter()
+    .collect()
+}
+
+/// `trends.md`: one line per trend with its numbers.
+pub fn markdown(trends: &[Trend]) -> String {
+    let mut text = String::from(
+        "# The paper's trends as P_pl falls\n\n| trend | figure | holds | values (mean ± std) | change | exceeds the seed spread |\n|---|---|---|---|---|---|\n",
+    );
+    for t in trends {
+        for f in &t.figures {
+            let values: Vec<String> = f
+                .points
+                .iter()
+                .map(|p| format!("{}: {:.4e} ± {:.1e}", p.value, p.mean, p.std))
+                .collect();
+            let spread = match f.exceeds_spread {
+                Some(true) => "yes",
+                Some(false) => "no",
+                None => "one seed",
+            };
+            text.push_str(&format!(
+                "| {} | `{}` | {} | {} | {:.4e} | {} |\n",
+                t.trend,
+                f.figure,
+                if f.holds { "holds" } else { "does not hold" },
+                values.join("; "),
+                f.change,
+                spread
+            ));
+        }
+    }
+    text
+}

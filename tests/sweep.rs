@@ -1,0 +1,257 @@
+//! `dem2d sweep` and `dem2d merge` as a user meets them: the table, the seeds, the shards, the
+//! failures and the figures.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn dem2d(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dem2d"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+/// A short sweep of `small` into `out`, with `extra` arguments.
+fn small_sweep(out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "sweep",
+        "small",
+        "--key",
+        "contact.p_pl",
+        "--values",
+        "inf,1e9",
+        "--seeds",
+        "2",
+        "--engine",
+        "reference",
+        "--set",
+        "run.t_end=6e-4",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    dem2d(&args)
+}
+
+fn records(path: &Path) -> Vec<Vec<String>> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_path(path)
+        .unwrap();
+    reader
+        .records()
+        .map(|r| r.unwrap().iter().map(String::from).collect())
+        .collect()
+}
+
+#[test]
+fn a_sweep_writes_one_row_per_value_and_seed_in_order_and_their_means() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep");
+    let run = small_sweep(&out, &["--jobs", "2"]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let rows = records(&out.join("sweep.csv"));
+    let header = [
+        "contact.p_pl",
+        "packing.seed",
+        "stop_reason",
+        "peak_pressure",
+        "strain_at_peak",
+        "max_strain",
+        "residual_strain",
+        "E_k",
+        "E_r",
+        "E_p",
+        "E_pl",
+        "E_d",
+        "E_pis",
+        "W_ext",
+        "plastic_pair_fraction",
+        "max_energy_error",
+        "wall_seconds",
+        "particle_steps_per_second",
+        "folder",
+    ];
+    assert_eq!(rows[0], header);
+    let keys: Vec<(&str, &str)> = rows[1..]
+        .iter()
+        .map(|r| (r[0].as_str(), r[1].as_str()))
+        .collect();
+    assert_eq!(
+        keys,
+        [("inf", "1"), ("inf", "2"), ("1e9", "1"), ("1e9", "2")]
+    );
+    for row in &rows[1..] {
+        assert_eq!(row[2], "completed");
+        let summary = out.join(&row[18]).join("summary.json");
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(summary).unwrap()).unwrap();
+        let peak: f64 = row[3].parse().unwrap();
+        assert_eq!(summary["peak_pressure"].as_f64().unwrap(), peak);
+        assert_eq!(
+            summary["energies"]["E_pl"].as_f64().unwrap(),
+            row[10].parse::<f64>().unwrap()
+        );
+    }
+    // The elastic law dissipates nothing plastically.
+    assert_eq!(rows[1][10], "0");
+    let means = records(&out.join("sweep-mean.csv"));
+    assert_eq!(
+        &means[0][..5],
+        [
+            "contact.p_pl",
+            "runs",
+            "completed",
+            "peak_pressure_mean",
+            "peak_pressure_std"
+        ]
+    );
+    assert_eq!((means[1][0].as_str(), means[1][1].as_str()), ("inf", "2"));
+    let (a, b): (f64, f64) = (rows[3][10].parse().unwrap(), rows[4][10].parse().unwrap());
+    let mean: f64 = means[2][3 + 2 * 7].parse().unwrap();
+    assert!(
+        (mean - 0.5 * (a + b)).abs() <= 1e-12 * mean,
+        "{mean} vs {a}, {b}"
+    );
+    let trends: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("trends.json")).unwrap()).unwrap();
+    let names: Vec<&str> = trends
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["trend"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "the residual strain grows",
+            "the maximum of P(ε) shifts to larger strain",
+            "E_pl grows and E_d falls",
+            "E_k hardly changes",
+            "the total energy grows"
+        ]
+    );
+    // Yielding dissipates: E_pl grows as P_pl falls from inf to 1e9, on every packing.
+    assert_eq!(trends[2]["figures"][0]["holds"], true);
+    assert!(trends[2]["figures"][0]["exceeds_spread"].is_boolean());
+    assert!(std::fs::read_to_string(out.join("trends.md"))
+        .unwrap()
+        .contains("| E_pl grows and E_d falls | `E_pl` | holds |"));
+    for figure in ["fig1-deformation.svg", "fig2-energies.svg"] {
+        let svg = std::fs::read_to_string(out.join(figure)).unwrap();
+        assert!(
+            svg.contains("contact.p_pl = inf") && svg.contains("contact.p_pl = 1e9"),
+            "{figure}"
+        );
+    }
+}
+
+#[test]
+fn shards_merged_equal_the_whole_sweep_timing_aside() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole");
+    assert!(small_sweep(&whole, &["--jobs", "1"]).status.success());
+    let mut shards = Vec::new();
+    for k in 1..=3 {
+        let shard = dir.path().join(format!("shard{k}"));
+        let run = small_sweep(&shard, &["--shard", &format!("{k}/3")]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        shards.push(shard.to_str().unwrap().to_string());
+    }
+    let merged = dir.path().join("merged");
+    let mut args = vec!["merge"];
+    args.extend(shards.iter().map(String::as_str));
+    args.extend(["--out", merged.to_str().unwrap()]);
+    assert!(dem2d(&args).status.success());
+    let untimed = |path: &Path| -> Vec<Vec<String>> {
+        records(path)
+            .into_iter()
+            .map(|mut r| {
+                r.drain(16..18);
+                r
+            })
+            .collect()
+    };
+    assert_eq!(
+        untimed(&whole.join("sweep.csv")),
+        untimed(&merged.join("sweep.csv"))
+    );
+    let mean = |p: &Path| std::fs::read(p.join("sweep-mean.csv")).unwrap();
+    assert_eq!(mean(&whole), mean(&merged));
+    let other = dir.path().join("other");
+    let run = dem2d(&[
+        "sweep",
+        "small",
+        "--key",
+        "contact.p_pl",
+        "--values",
+        "inf",
+        "--set",
+        "run.t_end=1e-4",
+        "--quiet",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
+    assert!(run.status.success());
+    let refused = dem2d(&[
+        "merge",
+        &shards[0],
+        other.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_eq!(refused.status.code(), Some(2));
+}
+
+#[test]
+fn every_value_is_checked_before_any_run_and_a_failed_run_keeps_its_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("bad");
+    let bad = dem2d(&[
+        "sweep",
+        "small",
+        "--key",
+        "contact.p_pl",
+        "--values",
+        "1e9,-3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert_eq!(bad.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("contact.p_pl") && stderr.contains("-3"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+    let out = dir.path().join("failing");
+    let failing = dem2d(&[
+        "sweep",
+        "small",
+        "--key",
+        "run.max_approach_over_r",
+        "--values",
+        "0.5,1e-4",
+        "--engine",
+        "reference",
+        "--set",
+        "run.t_end=6e-4",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(failing.status.code(), Some(3));
+    let rows = records(&out.join("sweep.csv"));
+    assert_eq!(rows[1][2], "completed");
+    assert!(rows[2][2].starts_with("unstable"), "{:?}", rows[2]);
+}
