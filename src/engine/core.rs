@@ -145,6 +145,11 @@ impl Core {
         self.pairs.counts()
     }
 
+    /// Pairs that have ever carried a real load (F_n above [`Settings::loaded_force`]).
+    pub fn loaded_pairs(&self) -> usize {
+        self.pairs.loaded_count()
+    }
+
     /// Pairs pressing now, and those of them on the plastic branch.
     pub fn contacts(&self) -> (usize, usize) {
         self.pairs.contacts()

@@ -66,6 +66,7 @@ impl WithModel for ForcePass<'_, '_> {
         core.elements.clear_forces();
         let radius = core.law.radius;
         let safe_approach = core.settings.max_approach_over_r * radius;
+        let loaded_force = core.settings.loaded_force;
         let mut clock = Instant::now();
         let mut pairs = std::mem::take(&mut core.pairs.listed);
         let mut outcome = Ok(());
@@ -94,6 +95,10 @@ impl WithModel for ForcePass<'_, '_> {
             store.max_approach = store.max_approach.max(out.approach);
             if !was_touching && pair.state.touching {
                 store.touched.insert((pair.i, pair.j));
+            }
+            if !pair.loaded && out.normal_force > loaded_force {
+                pair.loaded = true;
+                store.loaded.insert((pair.i, pair.j));
             }
             if M::PLASTIC {
                 if out.branch == Branch::Plastic {

@@ -64,6 +64,8 @@ pub struct Settings {
     pub margin: f64,
     /// Largest approach δ/r tolerated before the run stops.
     pub max_approach_over_r: f64,
+    /// The normal force (N) above which a pair counts as loaded, not merely touching.
+    pub loaded_force: f64,
 }
 
 /// Which engine to build, with the settings only that engine reads.

@@ -27,6 +27,9 @@ pub struct Pair {
     pub normal_force: f64,
     /// Branch of the normal law at the last evaluation.
     pub branch: Branch,
+    /// Whether the pair has carried a real load (F_n above [`super::Settings::loaded_force`])
+    /// since it was listed.
+    pub loaded: bool,
 }
 
 /// Candidate pairs, dormant memories and history.
@@ -35,6 +38,7 @@ pub struct PairStore {
     pub(super) listed: Vec<Pair>,
     dormant: BTreeMap<(u32, u32), PairState>,
     pub(super) touched: HashSet<(u32, u32)>,
+    pub(super) loaded: HashSet<(u32, u32)>,
     pub(super) yielded: HashSet<(u32, u32)>,
     pub(super) max_approach: f64,
 }
@@ -63,6 +67,11 @@ impl PairStore {
     /// Pairs that have ever touched, and those of them that went past `δ_pl`.
     pub fn counts(&self) -> (usize, usize) {
         (self.touched.len(), self.yielded.len())
+    }
+
+    /// Pairs that have ever carried a real load.
+    pub fn loaded_count(&self) -> usize {
+        self.loaded.len()
     }
 
     /// Pairs pressing now, and those of them on the plastic branch.
@@ -109,6 +118,7 @@ impl PairStore {
                 approach: 0.0,
                 normal_force: 0.0,
                 branch: Branch::Apart,
+                loaded: false,
             }));
         }
         for p in old {

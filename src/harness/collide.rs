@@ -337,6 +337,7 @@ impl Collider {
                 approach: self.radius - 0.5 * (xi - xj).hypot(yi - yj),
                 normal_force: 0.0,
                 branch: Branch::Apart,
+                loaded: false,
             }
         })
     }

@@ -7,11 +7,13 @@
 
 pub mod average;
 pub mod bench;
+pub mod chains;
 pub mod collide;
 pub mod compare;
 pub mod drive;
 pub mod figures;
 pub mod observers;
+pub mod pair_history;
 pub mod record;
 pub mod run;
 pub mod sweep;

@@ -5,20 +5,27 @@
 //! | [`SceneFile`] | `scene.toml`, the resolved scene | at the start |
 //! | [`CsvRecorder`] | `timeseries.csv` | a row per recording interval, flushed |
 //! | [`Progress`] | a progress bar on a terminal | every 64 steps |
+//! | [`PairRecorder`] | `pairs.csv`, `pair-I-J.svg` for `record.pairs` | every step, figures at the end |
+//! | [`ForceChains`] | `forces.svg` with `record.force_chains` | at the end |
 //! | [`SvgFigures`] | `deformation.svg`, `energies.svg` | at the end, stopped or not |
 //! | [`SummaryFile`] | `summary.json` | at the end |
+//!
+//! With `record.pairs = "auto"` the scene runs once first, to find the pair (see
+//! [`super::pair_history`]); the resolved `scene.toml` names it.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use super::chains::ForceChains;
+use super::pair_history::{choose_pairs, PairRecorder};
 use super::record::{CsvRecorder, Row};
 use super::run::{run, Context, Observer, OutputError, RunError, Summary};
 use crate::engine::ledger::COLUMNS;
 use crate::engine::Core;
 use crate::report::plots::{self, Series};
-use crate::scene::Resolved;
+use crate::scene::{PairSelection, Resolved};
 
 /// Runs `resolved` into the run folder `out` (with a progress bar if `show_progress` and
 /// stderr is a terminal), then tells `extra` observers too.
@@ -28,18 +35,24 @@ pub fn run_folder(
     show_progress: bool,
     extra: &mut [&mut dyn Observer],
 ) -> Result<Summary, RunError> {
+    let resolved = &choose_pairs(resolved)?;
     let mut scene = SceneFile::new(out);
     let mut csv = CsvRecorder::new(out);
     let mut progress = Progress::new(show_progress);
     let mut figures = SvgFigures::new(out);
     let mut summary = SummaryFile::new(out);
-    let mut observers: Vec<&mut dyn Observer> = vec![
-        &mut scene,
-        &mut csv,
-        &mut progress,
-        &mut figures,
-        &mut summary,
-    ];
+    let mut chains = ForceChains::new(out);
+    let listed = match &resolved.scene.record.pairs {
+        PairSelection::Listed(pairs) => pairs.clone(),
+        PairSelection::Auto => Vec::new(),
+    };
+    let mut pairs = PairRecorder::new(out, &listed);
+    let mut observers: Vec<&mut dyn Observer> =
+        vec![&mut scene, &mut csv, &mut progress, &mut pairs];
+    if resolved.scene.record.force_chains {
+        observers.push(&mut chains);
+    }
+    observers.extend([&mut figures as &mut dyn Observer, &mut summary]);
     observers.extend(extra.iter_mut().map(|o| &mut **o as &mut dyn Observer));
     run(resolved, &mut observers)
 }
@@ -180,7 +193,7 @@ pub fn energy_lines(points: &dyn Fn(&str) -> Vec<(f64, f64)>) -> Vec<Series> {
 }
 
 impl Observer for SvgFigures {
-    fn row(&mut self, row: &Row) -> Result<(), OutputError> {
+    fn row(&mut self, row: &Row, _core: &Core) -> Result<(), OutputError> {
         self.rows.push(*row);
         Ok(())
     }

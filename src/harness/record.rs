@@ -18,6 +18,7 @@ use serde::ser::{Serialize, SerializeStruct, Serializer};
 
 use super::run::{Context, Observer, OutputError, Summary};
 use crate::engine::ledger::{Ledger, COLUMNS};
+use crate::engine::Core;
 
 /// One row of the time series.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -126,7 +127,7 @@ impl Observer for CsvRecorder {
         Ok(())
     }
 
-    fn row(&mut self, row: &Row) -> Result<(), OutputError> {
+    fn row(&mut self, row: &Row, _core: &Core) -> Result<(), OutputError> {
         let path = &self.path;
         let writer = self.writer.as_mut().expect("rows come after the start");
         writer
@@ -147,7 +148,7 @@ impl Observer for CsvRecorder {
 pub struct Rows(pub Vec<Row>);
 
 impl Observer for Rows {
-    fn row(&mut self, row: &Row) -> Result<(), OutputError> {
+    fn row(&mut self, row: &Row, _core: &Core) -> Result<(), OutputError> {
         self.0.push(*row);
         Ok(())
     }

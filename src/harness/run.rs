@@ -75,8 +75,8 @@ pub trait Observer {
     fn step(&mut self, _core: &Core) -> Result<(), OutputError> {
         Ok(())
     }
-    /// At every recorded row, the initial state's first.
-    fn row(&mut self, _row: &Row) -> Result<(), OutputError> {
+    /// At every recorded row, the initial state's first, with the state it was read from.
+    fn row(&mut self, _row: &Row, _core: &Core) -> Result<(), OutputError> {
         Ok(())
     }
     /// When the run ends, completed or stopped.
@@ -197,11 +197,13 @@ pub struct Summary {
     /// Largest |W_ext − E_total + E_0| over the recorded rows divided by the largest W_ext of
     /// the run.
     pub max_energy_error: f64,
-    /// Pairs that ever touched.
+    /// Pairs that ever touched (F_n > 0).
     pub touched_pairs: usize,
+    /// Pairs that ever carried a real load (F_n > 10⁻⁶·f0).
+    pub loaded_pairs: usize,
     /// Pairs that ever went past δ_pl.
     pub plastic_pairs: usize,
-    /// plastic_pairs / touched_pairs (0 when none touched).
+    /// plastic_pairs / loaded_pairs (0 when none was loaded).
     pub plastic_pair_fraction: f64,
     /// Largest δ/r of any pair.
     pub max_approach_over_r: f64,
@@ -341,7 +343,7 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
     gauge.average(engine.core());
     let first = gauge.row(engine.core());
     for observer in observers.iter_mut() {
-        observer.row(&first)?;
+        observer.row(&first, engine.core())?;
     }
     let (mut figures, mut averaged) = (Figures::default(), Figures::default());
     let mut stop_reason = StopReason::Completed;
@@ -366,7 +368,7 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
         if steps % record_every == 0 || steps == context.total_steps {
             let row = gauge.row(core);
             for observer in observers.iter_mut() {
-                observer.row(&row)?;
+                observer.row(&row, core)?;
             }
             // Written so that a NaN energy stops the run too.
             let balanced = row.energy_error.abs() <= scene.run.max_energy_error;
@@ -403,9 +405,10 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
         total: ledger.total(),
         max_energy_error: gauge.max_energy_error(),
         touched_pairs: touched,
+        loaded_pairs: core.loaded_pairs(),
         plastic_pairs: yielded,
-        plastic_pair_fraction: if touched > 0 {
-            yielded as f64 / touched as f64
+        plastic_pair_fraction: if core.loaded_pairs() > 0 {
+            yielded as f64 / core.loaded_pairs() as f64
         } else {
             0.0
         },

@@ -30,7 +30,7 @@ use super::run::{Context, Observer, OutputError, RunError, Summary};
 use super::trends::{markdown, trends};
 use crate::engine::ledger::COLUMNS;
 use crate::engine::Core;
-use crate::report::plots::{line_chart, panels, PlotError, Series, PALETTE};
+use crate::report::plots::{grid, line_chart, Panel, PlotError, Series, PALETTE};
 use crate::scene::{InputError, Resolved, Scene};
 
 /// The figures of a row after the key and the seed, in the order of `sweep.csv`.
@@ -378,7 +378,12 @@ fn draw_figures(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
                 .map(|(&t, &e)| (t * 1e3, e))
                 .collect()
         });
-        energies.push((label, lines));
+        energies.push(Panel {
+            caption: label,
+            x_label: "time (ms)".into(),
+            y_label: "energy (J)".into(),
+            lines,
+        });
     }
     deformation.extend(applied);
     let title = format!("{} sweep of {}", definition.scene.display(), definition.key);
@@ -396,7 +401,7 @@ fn draw_figures(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
     )
     .map_err(fail(&path))?;
     let path = out.join("fig2-energies.svg");
-    panels(&path, &title, "time (ms)", "energy (J)", &energies).map_err(fail(&path))
+    grid(&path, &title, &energies, true).map_err(fail(&path))
 }
 
 fn write_definition(definition: &Definition, out: &Path) -> Result<(), OutputError> {

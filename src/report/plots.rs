@@ -139,14 +139,22 @@ pub fn line_chart(
     root.present().map_err(|e| fail(e.to_string()))
 }
 
-/// Draws one chart per panel, all on the same axes, in a grid under `title`.
-pub fn panels(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    panels: &[(String, Vec<Series>)],
-) -> Result<(), PlotError> {
+/// One chart of a grid: a caption, axis labels and its lines.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Panel {
+    /// Above the chart.
+    pub caption: String,
+    /// Under the x axis.
+    pub x_label: String,
+    /// Beside the y axis.
+    pub y_label: String,
+    /// The lines.
+    pub lines: Vec<Series>,
+}
+
+/// Draws the panels in a grid under `title`; with `same_axes` every panel gets the ranges of all
+/// their lines together, else each its own.
+pub fn grid(path: &Path, title: &str, panels: &[Panel], same_axes: bool) -> Result<(), PlotError> {
     let fail = |message: String| PlotError {
         path: path.display().to_string(),
         message,
@@ -162,18 +170,96 @@ pub fn panels(
     let root = root
         .titled(title, ("sans-serif", 24))
         .map_err(|e| fail(e.to_string()))?;
-    let all: Vec<&Series> = panels.iter().flat_map(|(_, lines)| lines).collect();
-    let (x, y) = ranges(&all);
-    for (area, (caption, lines)) in root.split_evenly((rows, columns)).iter().zip(panels) {
-        let axes = Axes {
-            caption,
-            caption_size: 18,
-            x_label,
-            y_label,
-            x: x.clone(),
-            y: y.clone(),
+    let all: Vec<&Series> = panels.iter().flat_map(|p| &p.lines).collect();
+    let shared = ranges(&all);
+    for (area, panel) in root.split_evenly((rows, columns)).iter().zip(panels) {
+        let (x, y) = if same_axes {
+            shared.clone()
+        } else {
+            ranges(&panel.lines.iter().collect::<Vec<_>>())
         };
-        draw_on(area, &axes, lines).map_err(fail)?;
+        let axes = Axes {
+            caption: &panel.caption,
+            caption_size: 18,
+            x_label: &panel.x_label,
+            y_label: &panel.y_label,
+            x,
+            y,
+        };
+        draw_on(area, &axes, &panel.lines).map_err(fail)?;
     }
     root.present().map_err(|e| fail(e.to_string()))
+}
+
+/// A straight segment from `from` to `to`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment {
+    /// One end (m).
+    pub from: (f64, f64),
+    /// The other end (m).
+    pub to: (f64, f64),
+    /// Line width (px).
+    pub width: u32,
+    /// Red, green, blue.
+    pub colour: [u8; 3],
+}
+
+/// Draws segments in the region `x` × `y` (m) at equal scales, with `legend` entries (label,
+/// colour) under the title.
+pub fn segments(
+    path: &Path,
+    title: &str,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    segments: &[Segment],
+    legend: &[(&str, [u8; 3])],
+) -> Result<(), PlotError> {
+    let fail = |e: &dyn std::fmt::Display| PlotError {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let aspect = (y.end - y.start) / (x.end - x.start);
+    let width = 1000u32;
+    let height = ((f64::from(width) * aspect) as u32 + 100).clamp(200, 4000);
+    let root = SVGBackend::new(path, (width, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(&e))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(16)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x, y)
+        .map_err(|e| fail(&e))?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x (m)")
+        .y_desc("y (m)")
+        .draw()
+        .map_err(|e| fail(&e))?;
+    for s in segments {
+        let [red, green, blue] = s.colour;
+        let style = RGBColor(red, green, blue).stroke_width(s.width);
+        chart
+            .draw_series(std::iter::once(PathElement::new(vec![s.from, s.to], style)))
+            .map_err(|e| fail(&e))?;
+    }
+    for &(label, [red, green, blue]) in legend {
+        let style = RGBColor(red, green, blue).stroke_width(3);
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+            .map_err(|e| fail(&e))?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+    }
+    if !legend.is_empty() {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| fail(&e))?;
+    }
+    root.present().map_err(|e| fail(&e))
 }

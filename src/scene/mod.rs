@@ -69,9 +69,65 @@ pub struct Scene {
     /// Integration and stopping.
     #[serde(default)]
     pub run: Run,
+    /// What a run records beyond its time series.
+    #[serde(default)]
+    pub record: Record,
     /// The sweep `dem2d sweep` runs when no `--key` is given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepSpec>,
+}
+
+/// `[record]`: what a run records beyond its time series.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Record {
+    /// `forces.svg`: the force chains at the peak of the averaged pressure.
+    pub force_chains: bool,
+    /// Pairs whose history goes to `pairs.csv` and `pair-I-J.svg`: a list of `[i, j]`, or
+    /// `"auto"`: the pair that went plastic in the most separate contacts, found by a first run.
+    pub pairs: PairSelection,
+}
+
+/// `record.pairs`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PairSelection {
+    /// These pairs (element indices).
+    Listed(Vec<[u32; 2]>),
+    /// The pair that went plastic in the most separate contacts.
+    Auto,
+}
+
+impl Default for PairSelection {
+    fn default() -> Self {
+        PairSelection::Listed(Vec::new())
+    }
+}
+
+impl Serialize for PairSelection {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            PairSelection::Auto => serializer.serialize_str("auto"),
+            PairSelection::Listed(pairs) => pairs.serialize(serializer),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for PairSelection {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Text {
+            Pairs(Vec<[u32; 2]>),
+            Word(String),
+        }
+        match Text::deserialize(deserializer)? {
+            Text::Pairs(pairs) => Ok(PairSelection::Listed(pairs)),
+            Text::Word(w) if w == "auto" => Ok(PairSelection::Auto),
+            Text::Word(w) => Err(serde::de::Error::custom(format!(
+                "expected a list of [i, j] or \"auto\", found \"{w}\""
+            ))),
+        }
+    }
 }
 
 /// `[sweep]`: a scene key, its values and the seeds of each.
@@ -116,6 +172,7 @@ impl Default for Scene {
             piston: Piston::default(),
             packing: Packing::default(),
             run: Run::default(),
+            record: Record::default(),
             sweep: None,
         }
     }
@@ -475,12 +532,15 @@ impl Scene {
     }
 
     /// The engine settings for time step `dt`. The candidate margin (Verlet skin of the
-    /// reference engine, prediction distance of Rapier's) is 0.2·r.
+    /// reference engine, prediction distance of Rapier's) is 0.2·r; a pair counts as loaded once
+    /// its F_n exceeds 10⁻⁶·f0 (the deposition leaves about as many pairs touching at forces of
+    /// 10⁻¹³ N as there are elements).
     pub fn engine_settings(&self, dt: f64) -> Settings {
         Settings {
             dt,
             margin: 0.2 * self.material.radius,
             max_approach_over_r: self.run.max_approach_over_r,
+            loaded_force: 1e-6 * self.piston.f0,
         }
     }
 

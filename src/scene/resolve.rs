@@ -12,7 +12,7 @@
 use std::path::Path;
 
 use super::packing::{generate, top_of};
-use super::{InputError, Scene, Setting, Shape};
+use super::{InputError, PairSelection, Scene, Setting, Shape};
 use crate::contact::ContactLaw;
 use crate::engine::{timestep, Choice, Inertia, Placement, Settings};
 
@@ -43,6 +43,21 @@ impl Resolved {
         let origin = scene_file.display().to_string();
         scene.validate(&origin)?;
         let centres = generate(scene, scene_file)?;
+        if let PairSelection::Listed(pairs) = &scene.record.pairs {
+            for &[i, j] in pairs {
+                if i == j || i.max(j) as usize >= centres.len() {
+                    return Err(InputError::new(
+                        origin,
+                        "record.pairs",
+                        format!(
+                            "[{i}, {j}] is not a pair of two of the {} elements (indices 0 to {})",
+                            centres.len(),
+                            centres.len().saturating_sub(1)
+                        ),
+                    ));
+                }
+            }
+        }
         let mut scene = scene.clone();
         if let Some(file) = &scene.packing.file {
             // The resolved scene lives in the run folder: its packing file must not move with it.

@@ -74,6 +74,8 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "packing.file" => "a path to a CSV file",
         "run.engine" => "\"rapier\" or \"reference\"",
         "run.rapier_response" => "\"sensors\", \"solver_groups\" or \"hook\"",
+        "record.force_chains" => "true or false",
+        "record.pairs" => "a list of [i, j] element indices, i ≠ j, or \"auto\"",
         "run.rapier_pipeline" => "\"skin\" or \"every_step\"",
         "run.max_approach_over_r" => "a number in (0, 1)",
         "run.max_energy_error" => "a number in (0, 1]",
@@ -175,6 +177,7 @@ pub fn check(scene: &Scene) -> Check {
     }
     positive_or_auto("run.record_interval", r.record_interval)?;
     positive_or_auto("run.pressure_window", r.pressure_window)?;
+
     Ok(())
 }
 

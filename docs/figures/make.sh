@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Regenerates the figures of the README's "Reproducing the paper" from the commands it shows.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+cargo build --release --quiet
+dem2d=target/release/dem2d
+$dem2d sweep paper-fig1 --engine reference --quiet --out runs/paper-fig1-sweep
+$dem2d run paper-fig3 --engine reference --quiet --out runs/paper-fig3 > /dev/null
+cp runs/paper-fig1-sweep/fig1-deformation.svg runs/paper-fig1-sweep/fig2-energies.svg docs/figures/
+cp runs/paper-fig1-sweep/trends.md docs/figures/paper-fig1-trends.md
+cp runs/paper-fig3/forces.svg docs/figures/fig3-forces.svg
+cp runs/paper-fig3/pair-*.svg docs/figures/fig3-pair.svg
