@@ -188,6 +188,8 @@ enum Failure {
     Input(InputError),
     Unstable(String),
     Output(String),
+    /// stdout was closed by its reader.
+    ClosedOutput,
 }
 
 impl From<InputError> for Failure {
@@ -221,12 +223,12 @@ fn main() -> ExitCode {
             let _ = e.print();
             return ExitCode::SUCCESS;
         }
+        Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            let _ = e.print();
+            return ExitCode::from(BAD_INPUT);
+        }
         Err(e) => {
-            let message = e.to_string();
-            eprintln!(
-                "{}",
-                message.lines().next().unwrap_or("error: bad arguments")
-            );
+            eprintln!("{}", one_line(&e.to_string()));
             return ExitCode::from(BAD_INPUT);
         }
     };
@@ -244,7 +246,29 @@ fn main() -> ExitCode {
             eprintln!("error: {message}");
             ExitCode::FAILURE
         }
+        Err(Failure::ClosedOutput) => ExitCode::SUCCESS,
     }
+}
+
+/// A clap message on one line: its lines joined, without the usage and the pointer to --help.
+fn one_line(message: &str) -> String {
+    message
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("Usage:") && !l.starts_with("For more"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Writes a line to stdout. A reader that went away (`| head`) ends the command quietly; any
+/// other write error is a failure naming stdout.
+fn emit(line: &str) -> Result<(), Failure> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{line}").map_err(|e| match e.kind() {
+        std::io::ErrorKind::BrokenPipe => Failure::ClosedOutput,
+        _ => Failure::Output(format!("cannot write to stdout: {e}")),
+    })
 }
 
 /// Loads a scene with its overrides and prepares it; the output folder defaults to
@@ -270,10 +294,7 @@ fn print_outcome(
     reason: &str,
     out: &Path,
 ) -> Result<(), Failure> {
-    println!(
-        "{}",
-        serde_json::to_string_pretty(report).expect("a report serializes")
-    );
+    emit(&serde_json::to_string_pretty(report).expect("a report serializes"))?;
     if completed {
         eprintln!("wrote {}", out.display());
         Ok(())
@@ -304,8 +325,8 @@ fn execute(command: Command) -> Result<(), Failure> {
         Command::List => {
             for (name, description) in experiments() {
                 match description {
-                    Ok(description) => println!("{name:<16} {description}"),
-                    Err(e) => println!("{name:<16} (does not load: {e})"),
+                    Ok(description) => emit(&format!("{name:<16} {description}"))?,
+                    Err(e) => emit(&format!("{name:<16} (does not load: {e})"))?,
                 }
             }
             Ok(())
@@ -422,10 +443,7 @@ fn execute(command: Command) -> Result<(), Failure> {
                 overrides: set,
             };
             let report = bench(&options)?;
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&report).expect("a report serializes")
-            );
+            emit(&serde_json::to_string_pretty(&report).expect("a report serializes"))?;
             Ok(())
         }
         Command::Collide {
@@ -447,10 +465,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             let mut collider = Collider::new(&scene, impact)?;
             for _ in 0..repeat {
                 let report = collider.collide(None)?;
-                println!(
-                    "{}",
-                    serde_json::to_string(&report).expect("a report serializes")
-                );
+                emit(&serde_json::to_string(&report).expect("a report serializes"))?;
             }
             Ok(())
         }

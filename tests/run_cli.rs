@@ -255,3 +255,153 @@ fn a_written_packing_reruns_the_generated_one_to_the_last_bit() {
         std::fs::read(from_file.join("timeseries.csv")).unwrap()
     );
 }
+
+#[test]
+fn degenerate_time_steps_are_refused_naming_the_key_instead_of_hanging() {
+    let cases: [&[&str]; 6] = [
+        &["run.dt=1e-300"],
+        &["contact.shear_stiffness=1e300"],
+        &["material.shape=\"disc\"", "material.thickness=1e-300"],
+        &["piston.mass=1e-300"],
+        &["run.t_end=1e300", "run.dt=1e-7"],
+        &["material.density=1e-300"],
+    ];
+    for settings in cases {
+        let mut args = vec![
+            "run",
+            "small",
+            "--quiet",
+            "--out",
+            "/nonexistent/never-written",
+        ];
+        for s in settings {
+            args.extend(["--set", s]);
+        }
+        assert_bad_input(&args, &["run.dt"]);
+    }
+    assert_bad_input(
+        &[
+            "run",
+            "small",
+            "--set",
+            "run.record_interval=1e-300",
+            "--out",
+            "/nonexistent/x",
+        ],
+        &["run.record_interval"],
+    );
+}
+
+#[test]
+fn a_closed_or_full_stdout_ends_the_command_without_a_panic() {
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_dem2d"))
+        .args(["collide", "--v0", "1", "--repeat", "100000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    if let Ok(full) = std::fs::File::create("/dev/full") {
+        let out = Command::new(env!("CARGO_BIN_EXE_dem2d"))
+            .arg("list")
+            .stdout(full)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1));
+        assert!(String::from_utf8_lossy(&out.stderr).contains("stdout"));
+    }
+}
+
+#[test]
+fn a_local_experiments_folder_adds_to_the_built_in_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("experiments")).unwrap();
+    let small = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/small.toml"),
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("experiments/mine.toml"), small).unwrap();
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_dem2d"))
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap()
+    };
+    let list = String::from_utf8(run(&["list"]).stdout).unwrap();
+    assert!(
+        list.contains("mine ") && list.contains("paper-steel "),
+        "{list}"
+    );
+    let out = dir.path().join("o");
+    let ran = run(&[
+        "run",
+        "small",
+        "--quiet",
+        "--set",
+        "run.t_end=1e-4",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        ran.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ran.stderr)
+    );
+}
+
+#[test]
+fn an_overlap_stop_and_the_summary_agree() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = out_dir(&dir);
+    let ran = dem2d(&[
+        "run",
+        "small",
+        "--quiet",
+        "--engine",
+        "reference",
+        "--set",
+        "piston.f0=1e9",
+        "--out",
+        &out,
+    ]);
+    assert_eq!(ran.status.code(), Some(3));
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(Path::new(&out).join("summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert!(
+        summary["max_approach_over_r"].as_f64().unwrap() > 0.5,
+        "{summary}"
+    );
+    let elastic = dir.path().join("elastic");
+    let ran = dem2d(&[
+        "run",
+        "small",
+        "--quiet",
+        "--set",
+        "contact.p_pl=inf",
+        "--set",
+        "run.t_end=1e-4",
+        "--out",
+        elastic.to_str().unwrap(),
+    ]);
+    assert!(ran.status.success());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(elastic.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["yield_force"], "inf");
+}

@@ -87,12 +87,13 @@ impl WithModel for ForcePass<'_, '_> {
             if out.normal_force == 0.0 && out.force_on_i == Vector2::zeros() {
                 continue;
             }
+            let store = &mut core.pairs;
+            store.max_approach = store.max_approach.max(out.approach);
             if out.approach > safe_approach {
                 outcome = Err(core.overlap(format!("elements {i} and {j}"), out.approach));
                 break;
             }
             let store = &mut core.pairs;
-            store.max_approach = store.max_approach.max(out.approach);
             if !was_touching && pair.state.touching {
                 store.touched.insert((pair.i, pair.j));
             }

@@ -207,7 +207,9 @@ pub struct Summary {
     pub plastic_pair_fraction: f64,
     /// Largest δ/r of any pair.
     pub max_approach_over_r: f64,
-    /// Yield force F_pl = (2π r P_pl)³/C² (N), for comparison with f0 (docs/model.md §8).
+    /// Yield force F_pl = (2π r P_pl)³/C² (N), for comparison with f0 (docs/model.md §8);
+    /// `"inf"` for the elastic law.
+    #[serde(serialize_with = "number_or_inf")]
     pub yield_force: f64,
     /// Reference: neighbour-list builds; Rapier: times the element pair list changed; the
     /// first list included in both.
@@ -218,6 +220,15 @@ pub struct Summary {
     pub phase_seconds: Phases,
     /// Why the run ended.
     pub stop_reason: StopReason,
+}
+
+/// A finite number as itself, an infinite one as the string `"inf"` (JSON has no infinity).
+fn number_or_inf<S: Serializer>(value: &f64, serializer: S) -> Result<S::Ok, S::Error> {
+    if value.is_finite() {
+        serializer.serialize_f64(*value)
+    } else {
+        serializer.serialize_str(if *value > 0.0 { "inf" } else { "-inf" })
+    }
 }
 
 /// Turns the engine's state into rows.

@@ -584,36 +584,45 @@ impl Scene {
     }
 }
 
-/// `NAME` → `experiments/NAME.toml` (in the working directory, else in the source tree the
-/// binary was built from) unless it is a path to a TOML file.
+/// `NAME` → `experiments/NAME.toml` in the working directory if there is one, else the built-in
+/// experiment of the source tree the binary was built from; a path to a TOML file as it is.
 fn resolve(name_or_path: &str) -> PathBuf {
     let path = Path::new(name_or_path);
     if path.extension().is_some_and(|e| e == "toml") || path.components().count() > 1 {
         return path.to_path_buf();
     }
     let file = format!("{name_or_path}.toml");
-    let local = Path::new("experiments").join(&file);
-    if local.exists() {
-        local
-    } else {
-        experiments_dir().join(file)
-    }
-}
-
-/// The folder of the named experiments.
-pub fn experiments_dir() -> PathBuf {
-    let local = Path::new("experiments");
-    if local.is_dir() {
-        local.to_path_buf()
-    } else {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments")
-    }
-}
-
-/// The named experiments, sorted, with their descriptions (or the error that stops one loading).
-pub fn experiments() -> Vec<(String, Result<String, InputError>)> {
-    let mut names: Vec<String> = std::fs::read_dir(experiments_dir())
+    experiment_dirs()
         .into_iter()
+        .map(|dir| dir.join(&file))
+        .find(|candidate| candidate.exists())
+        .unwrap_or_else(|| builtin_experiments().join(file))
+}
+
+/// The built-in experiments.
+fn builtin_experiments() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments")
+}
+
+/// Where named experiments are looked for, first to last: the working directory's
+/// `experiments/`, then the built-in ones.
+pub fn experiment_dirs() -> Vec<PathBuf> {
+    let local = PathBuf::from("experiments");
+    let builtin = builtin_experiments();
+    let same = std::fs::canonicalize(&local).ok() == std::fs::canonicalize(&builtin).ok();
+    if local.is_dir() && !same {
+        vec![local, builtin]
+    } else {
+        vec![builtin]
+    }
+}
+
+/// The named experiments, sorted, with their descriptions (or the error that stops one loading);
+/// a local experiment hides the built-in one of the same name.
+pub fn experiments() -> Vec<(String, Result<String, InputError>)> {
+    let mut names: Vec<String> = experiment_dirs()
+        .iter()
+        .filter_map(|dir| std::fs::read_dir(dir).ok())
         .flatten()
         .flatten()
         .filter_map(|entry| {
@@ -622,6 +631,7 @@ pub fn experiments() -> Vec<(String, Result<String, InputError>)> {
         })
         .collect();
     names.sort();
+    names.dedup();
     names
         .into_iter()
         .map(|name| {

@@ -16,6 +16,40 @@ use super::{InputError, PairSelection, Scene, Setting, Shape};
 use crate::contact::ContactLaw;
 use crate::engine::{timestep, Choice, Inertia, Placement, Settings};
 
+/// The most steps a run may take: more is a scene whose time step is degenerate.
+pub const MAX_STEPS: f64 = 1e10;
+/// The most rows a time series may have.
+pub const MAX_ROWS: f64 = 1e7;
+
+/// Refuses a time step that is not a positive number or that makes `run.t_end` take more than
+/// [`MAX_STEPS`] steps, naming the key to change.
+fn check_step_count(origin: &str, scene: &Scene, dt: f64) -> Result<(), InputError> {
+    let steps = scene.run.t_end / dt;
+    if dt > 0.0 && dt.is_finite() && steps <= MAX_STEPS {
+        return Ok(());
+    }
+    let (key, why) = match scene.run.dt {
+        Setting::Value(_) => (
+            "run.dt",
+            format!(
+                "{dt:e} s makes run.t_end = {:e} s take {steps:.3e} steps; at most {MAX_STEPS:e}",
+                scene.run.t_end
+            ),
+        ),
+        Setting::Auto => (
+            "run.dt",
+            format!(
+                "the automatic step is {dt:.3e} s ({steps:.3e} steps for run.t_end = {:e} s; at \
+                 most {MAX_STEPS:e}): the stiffness and mass keys (material.density, \
+                 material.thickness, contact.shear_stiffness, piston.mass, piston.f0) make the \
+                 stability estimate degenerate",
+                scene.run.t_end
+            ),
+        ),
+    };
+    Err(InputError::new(origin, key, why))
+}
+
 /// A scene with concrete values and its initial packing.
 #[derive(Clone, Debug)]
 pub struct Resolved {
@@ -94,8 +128,22 @@ impl Resolved {
             }
             Setting::Value(dt) => dt,
         };
+        check_step_count(&origin, &scene, dt)?;
         scene.run.dt = Setting::Value(dt);
         let record_interval = scene.run.record_interval.or(scene.run.t_end / 1000.0);
+        if scene.run.t_end / record_interval > MAX_ROWS {
+            return Err(InputError::new(
+                origin,
+                "run.record_interval",
+                format!(
+                    "{record_interval:e} s would record {:.3e} rows over run.t_end = {:e} s; \
+                     at most {MAX_ROWS:e} rows: use at least {:e} s",
+                    scene.run.t_end / record_interval,
+                    scene.run.t_end,
+                    scene.run.t_end / MAX_ROWS
+                ),
+            ));
+        }
         scene.run.record_interval = Setting::Value(record_interval);
         let pressure_window = scene.run.pressure_window.or(scene.piston.t_max / 20.0);
         scene.run.pressure_window = Setting::Value(pressure_window);
