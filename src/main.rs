@@ -10,6 +10,7 @@ use dem2d::engine::EngineKind;
 use dem2d::harness::bench::{bench, Bench};
 use dem2d::harness::collide::{CollideError, Collider, Impact};
 use dem2d::harness::compare::compare;
+use dem2d::harness::interrupt;
 use dem2d::harness::observers::run_folder;
 use dem2d::harness::run::RunError;
 use dem2d::harness::sweep::{members, merge, sweep, Definition, MergeError, Outcome, Shard};
@@ -232,7 +233,17 @@ fn main() -> ExitCode {
             return ExitCode::from(BAD_INPUT);
         }
     };
-    match execute(cli.command) {
+    if let Err(e) = interrupt::install() {
+        eprintln!("warning: SIGINT and SIGTERM will kill runs without their summary: {e}");
+    }
+    let outcome = execute(cli.command);
+    if let Some(signal) = interrupt::requested() {
+        eprintln!(
+            "interrupted (signal {signal}): every run wrote its last row, figures and summary"
+        );
+        return ExitCode::from(interrupt::exit_code(signal));
+    }
+    match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Input(e)) => {
             eprintln!("error: {e}");

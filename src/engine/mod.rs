@@ -166,6 +166,15 @@ pub struct Placement {
     pub spin: f64,
 }
 
+/// A number in a message: as written for ordinary magnitudes, in scientific notation else.
+pub fn short(value: f64) -> String {
+    if value == 0.0 || (1e-3..1e6).contains(&value.abs()) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
+}
+
 /// Why a run cannot continue.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum Fault {
@@ -206,7 +215,8 @@ pub enum Fault {
     /// Two elements (or an element and a wall) overlap past the safe limit.
     #[error(
         "{what} overlap with approach δ/r = {approach_over_r:.4} at t = {time:e} s, past the safe \
-         limit {limit} (run.max_approach_over_r): the time step is too large or the medium too soft"
+         limit {} (run.max_approach_over_r): the time step is too large or the medium too soft",
+        short(*.limit)
     )]
     Overlap {
         /// What overlap, e.g. "elements 3 and 17".

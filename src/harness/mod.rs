@@ -12,6 +12,8 @@ pub mod collide;
 pub mod compare;
 pub mod drive;
 pub mod figures;
+pub mod folder;
+pub mod interrupt;
 pub mod observers;
 pub mod pair_history;
 pub mod record;

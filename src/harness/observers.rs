@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::chains::ForceChains;
+use super::folder;
 use super::pair_history::{choose_pairs, PairRecorder};
 use super::record::{CsvRecorder, Row};
 use super::run::{run, Context, Observer, OutputError, RunError, Summary};
@@ -28,13 +29,15 @@ use crate::report::plots::{self, Series};
 use crate::scene::{PairSelection, Resolved};
 
 /// Runs `resolved` into the run folder `out` (with a progress bar if `show_progress` and
-/// stderr is a terminal), then tells `extra` observers too.
+/// stderr is a terminal), then tells `extra` observers too. The folder is checked first and an
+/// earlier run's outputs in it are replaced whole ([`folder`]).
 pub fn run_folder(
     resolved: &Resolved,
     out: &Path,
     show_progress: bool,
     extra: &mut [&mut dyn Observer],
 ) -> Result<Summary, RunError> {
+    folder::check(resolved, out)?;
     let resolved = &choose_pairs(resolved)?;
     let mut scene = SceneFile::new(out);
     let mut csv = CsvRecorder::new(out);
@@ -73,9 +76,8 @@ impl SceneFile {
 
 impl Observer for SceneFile {
     fn start(&mut self, run: &Context) -> Result<(), OutputError> {
-        std::fs::create_dir_all(&self.dir).map_err(|e| OutputError::new(&self.dir, e))?;
-        let path = self.dir.join("scene.toml");
-        std::fs::write(&path, run.resolved.scene.to_toml()).map_err(|e| OutputError::new(&path, e))
+        folder::prepare(&self.dir)?;
+        folder::write_atomically(&self.dir.join("scene.toml"), &run.resolved.scene.to_toml())
     }
 }
 
@@ -96,7 +98,7 @@ impl SummaryFile {
 impl Observer for SummaryFile {
     fn finish(&mut self, _run: &Context, summary: &Summary) -> Result<(), OutputError> {
         let text = serde_json::to_string_pretty(summary).expect("a summary serializes");
-        std::fs::write(&self.path, text + "\n").map_err(|e| OutputError::new(&self.path, e))
+        folder::write_atomically(&self.path, &(text + "\n"))
     }
 }
 

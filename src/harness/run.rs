@@ -50,6 +50,7 @@ use serde::{Serialize, Serializer};
 use super::average::TrailingMean;
 use super::drive::{pressure, strain, Drive};
 use super::figures::Figures;
+use super::interrupt;
 use super::record::Row;
 use crate::engine::ledger::Ledger;
 use crate::engine::phases::Phases;
@@ -123,6 +124,8 @@ pub enum StopReason {
     Completed,
     /// The engine could not go on.
     Fault(Fault),
+    /// SIGINT or SIGTERM asked the run to stop ([`super::interrupt`]).
+    Interrupted,
     /// The energy balance failed past `run.max_energy_error`.
     EnergyError {
         /// `energy_error` of the row that failed.
@@ -145,6 +148,7 @@ impl std::fmt::Display for StopReason {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             StopReason::Completed => f.write_str("completed"),
+            StopReason::Interrupted => f.write_str("interrupted"),
             StopReason::Fault(fault) => write!(f, "unstable: {fault}"),
             StopReason::EnergyError { error, limit, time } => write!(
                 f,
@@ -331,9 +335,15 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
         Some(boundaries),
     )
     .map_err(|fault| {
+        // The packing passed its own checks (inside the box, no overlap): an overlap now is one
+        // the limit calls unsafe.
+        let key = match fault {
+            Fault::Overlap { .. } => "run.max_approach_over_r",
+            _ => "packing",
+        };
         InputError::new(
             resolved.origin.as_str(),
-            "packing",
+            key,
             format!("the initial state is unusable: {fault}"),
         )
     })?;
@@ -376,7 +386,8 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
         for observer in observers.iter_mut() {
             observer.step(core)?;
         }
-        if steps % record_every == 0 || steps == context.total_steps {
+        let interrupted = interrupt::requested().is_some();
+        if steps % record_every == 0 || steps == context.total_steps || interrupted {
             let row = gauge.row(core);
             for observer in observers.iter_mut() {
                 observer.row(&row, core)?;
@@ -393,6 +404,10 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
                 };
                 break;
             }
+        }
+        if interrupted {
+            stop_reason = StopReason::Interrupted;
+            break;
         }
     }
     let wall_seconds = started.elapsed().as_secs_f64();

@@ -219,6 +219,18 @@ impl Row {
         Row { fields }
     }
 
+    /// The row of a member that never started (the sweep was interrupted first).
+    fn not_run(member: &Member) -> Self {
+        let mut fields = vec![
+            member.value.clone(),
+            member.seed.to_string(),
+            "interrupted".into(),
+        ];
+        fields.extend((0..FIGURES.len() + 2).map(|_| String::new()));
+        fields.push(member.folder.clone());
+        Row { fields }
+    }
+
     /// True when the run reached its end.
     pub fn completed(&self) -> bool {
         self.fields[2] == "completed"
@@ -302,6 +314,9 @@ pub fn sweep(
     std::thread::scope(|scope| {
         for _ in 0..jobs.clamp(1, mine.len().max(1)) {
             scope.spawn(|| loop {
+                if super::interrupt::requested().is_some() {
+                    break;
+                }
                 let k = next.fetch_add(1, Ordering::Relaxed);
                 let Some(member) = mine.get(k) else { break };
                 let mut progress = SharedProgress { bar: &bar };
@@ -316,7 +331,10 @@ pub fn sweep(
     let rows: Vec<Row> = mine
         .iter()
         .zip(&outcomes)
-        .map(|(member, outcome)| Row::of(member, outcome.as_ref().expect("every member ran")))
+        .map(|(member, outcome)| match outcome {
+            Some(outcome) => Row::of(member, outcome),
+            None => Row::not_run(member),
+        })
         .collect();
     write_tables(definition, &rows, out)?;
     draw_figures(definition, &rows, out)?;
