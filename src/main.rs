@@ -14,6 +14,7 @@ use dem2d::harness::interrupt;
 use dem2d::harness::observers::run_folder;
 use dem2d::harness::run::RunError;
 use dem2d::harness::sweep::{members, merge, sweep, Definition, MergeError, Outcome, Shard};
+use dem2d::harness::tradeoff::{tradeoff, Plan};
 use dem2d::scene::packing::write_file;
 use dem2d::scene::{experiments, InputError, Resolved, Scene};
 
@@ -114,6 +115,27 @@ enum Command {
         /// Run only the K-th of N slices of the sweep, e.g. 2/8; join them with dem2d merge.
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
+        #[command(flatten)]
+        options: RunOptions,
+    },
+    /// The scene at several multiples of its automatic time step, on each engine: deviation,
+    /// energy error and cost (tradeoff.csv, tradeoff.svg).
+    Tradeoff {
+        /// A named experiment (see `dem2d list`) or a path to a scene file.
+        #[arg(default_value = "small")]
+        scene: String,
+        /// Multiples of the automatic step, comma-separated; the finest is the reference.
+        #[arg(long, value_delimiter = ',', required = true)]
+        dt_factors: Vec<f64>,
+        /// An engine (repeatable; default both).
+        #[arg(long, value_enum)]
+        engine: Vec<EngineArg>,
+        /// Packings per factor.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+        seeds: u32,
+        /// Runs at a time (default: the number of cores).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+        jobs: Option<u32>,
         #[command(flatten)]
         options: RunOptions,
     },
@@ -421,6 +443,40 @@ fn execute(command: Command) -> Result<(), Failure> {
             );
             let outcome = sweep(&definition, &members, shard, jobs, &out, !quiet)?;
             sweep_outcome(&outcome, &out)
+        }
+        Command::Tradeoff {
+            scene,
+            dt_factors,
+            engine,
+            seeds,
+            jobs,
+            options: RunOptions { set, out, quiet },
+        } => {
+            let (_, path) = Scene::load(&scene, &set)?;
+            let engines = if engine.is_empty() {
+                vec![EngineKind::Reference, EngineKind::Rapier]
+            } else {
+                engine.into_iter().map(EngineKind::from).collect()
+            };
+            let name = path
+                .file_stem()
+                .map_or("run".into(), |s| s.to_string_lossy());
+            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{name}-tradeoff")));
+            let plan = Plan {
+                scene: path.clone(),
+                overrides: set,
+                engines,
+                factors: dt_factors,
+                seeds,
+            };
+            let jobs = jobs.map_or_else(
+                || std::thread::available_parallelism().map_or(1, |n| n.get()),
+                |n| n as usize,
+            );
+            let (_, convergence) = tradeoff(&plan, jobs, &out, !quiet)?;
+            emit(&serde_json::to_string_pretty(&convergence).expect("a report serializes"))?;
+            eprintln!("wrote {}", out.join("tradeoff.csv").display());
+            Ok(())
         }
         Command::Merge { shards, out } => {
             let outcome = merge(&shards, &out).map_err(|e| match e {

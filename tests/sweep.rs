@@ -255,3 +255,54 @@ fn every_value_is_checked_before_any_run_and_a_failed_run_keeps_its_row() {
     assert_eq!(rows[1][2], "completed");
     assert!(rows[2][2].starts_with("unstable"), "{:?}", rows[2]);
 }
+
+#[test]
+fn a_tradeoff_compares_every_factor_with_the_finest_and_measures_the_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tradeoff");
+    let run = dem2d(&[
+        "tradeoff",
+        "small",
+        "--dt-factors",
+        "4,1,2",
+        "--engine",
+        "reference",
+        "--seeds",
+        "2",
+        "--set",
+        "run.t_end=6e-4",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let rows = records(&out.join("tradeoff.csv"));
+    assert_eq!(
+        &rows[0][..7],
+        [
+            "engine",
+            "dt_factor",
+            "dt",
+            "steps",
+            "wall_seconds",
+            "particle_steps_per_second",
+            "max_energy_error"
+        ]
+    );
+    assert_eq!(rows[0][13], "dev_pressure_curve");
+    assert_eq!(rows[0][14], "spread_max_strain");
+    let factors: Vec<&str> = rows[1..].iter().map(|r| r[1].as_str()).collect();
+    assert_eq!(factors, ["1", "2", "4"]);
+    // The finest run is its own reference; coarser steps deviate and balance energy worse.
+    assert!(rows[1][7..14].iter().all(|d| d == "0"), "{:?}", rows[1]);
+    let error = |k: usize| rows[k][6].parse::<f64>().unwrap();
+    assert!(error(1) < error(2) && error(2) < error(3));
+    let report: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let order = report[0]["energy_error_order"].as_f64().unwrap();
+    assert!((1.8..2.2).contains(&order), "{order}");
+    assert!(out.join("tradeoff.svg").exists());
+}

@@ -19,4 +19,5 @@ pub mod pair_history;
 pub mod record;
 pub mod run;
 pub mod sweep;
+pub mod tradeoff;
 pub mod trends;

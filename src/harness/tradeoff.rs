@@ -1,0 +1,354 @@
+//! `dem2d tradeoff`: what each step size buys. The scene runs at several multiples of its
+//! automatic time step (`--dt-factors`), on each engine and, with `--seeds`, on several
+//! packings; the finest run of each engine and packing is the reference of the others.
+//!
+//! Each engine's runs are a sweep of `run.dt` ([`super::sweep`]) in `DIR/ENGINE/`. `tradeoff.csv`
+//! has one row per engine and factor:
+//!
+//! `engine, dt_factor, dt, steps, wall_seconds, particle_steps_per_second, max_energy_error,
+//! dev_max_strain, dev_residual_strain, dev_peak_pressure, dev_E_pl, dev_E_d, dev_W_ext,
+//! dev_pressure_curve`, and with seeds `spread_…` of the same figures,
+//!
+//! where `dev_F = |F − F_ref|/|F_ref|` (0 when both are 0) averaged over the packings,
+//! `dev_pressure_curve` is the largest difference of the averaged pressure from the
+//! reference's over the reference's rows (the other run interpolated linearly in time) over the
+//! reference's peak, and `spread_F` is the standard deviation of F between packings at that factor
+//! over its mean: a deviation smaller than the spread is chaos, not the step size. Timing and
+//! energy error are means over the packings. `tradeoff.json` adds the convergence order of the
+//! energy error (the least-squares slope of log max_energy_error against log dt), and
+//! `tradeoff.svg` draws the deviation of the pressure curve and the energy error against the
+//! wall time, one series per engine: the front to choose a step from.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use super::record::read_columns;
+use super::run::{OutputError, RunError};
+use super::sweep::{mean_and_std, members, sweep, Definition, Row, Shard};
+use crate::engine::EngineKind;
+use crate::report::plots::{grid, Panel, Series, PALETTE};
+use crate::scene::{InputError, Resolved, Scene};
+
+/// The figures compared with the reference run, as `summary.json` names them.
+const FIGURES: [(&str, &str); 6] = [
+    ("max_strain", "/max_strain"),
+    ("residual_strain", "/residual_strain"),
+    ("peak_pressure", "/peak_pressure"),
+    ("E_pl", "/energies/E_pl"),
+    ("E_d", "/energies/E_d"),
+    ("W_ext", "/energies/W_ext"),
+];
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// The scene file.
+    pub scene: PathBuf,
+    /// `--set` overrides.
+    pub overrides: Vec<String>,
+    /// Engines, in order.
+    pub engines: Vec<EngineKind>,
+    /// Multiples of the automatic step.
+    pub factors: Vec<f64>,
+    /// Packings per factor.
+    pub seeds: u32,
+}
+
+/// One engine's convergence.
+#[derive(Clone, Debug, Serialize)]
+pub struct Convergence {
+    /// The engine.
+    pub engine: EngineKind,
+    /// Least-squares slope of log(max_energy_error) against log(dt).
+    pub energy_error_order: f64,
+}
+
+/// One row of `tradeoff.csv`.
+#[derive(Clone, Debug)]
+pub struct Line {
+    /// The engine.
+    pub engine: EngineKind,
+    /// The factor.
+    pub factor: f64,
+    /// Its values, after `engine` and `dt_factor`.
+    pub values: Vec<f64>,
+}
+
+/// The header of `tradeoff.csv`.
+pub fn header(seeds: u32) -> Vec<String> {
+    let mut header: Vec<String> = [
+        "engine",
+        "dt_factor",
+        "dt",
+        "steps",
+        "wall_seconds",
+        "particle_steps_per_second",
+        "max_energy_error",
+    ]
+    .map(String::from)
+    .to_vec();
+    header.extend(FIGURES.iter().map(|(name, _)| format!("dev_{name}")));
+    header.push("dev_pressure_curve".into());
+    if seeds > 1 {
+        header.extend(FIGURES.iter().map(|(name, _)| format!("spread_{name}")));
+    }
+    header
+}
+
+/// Reads a member's summary.
+fn summary(folder: &Path) -> Option<serde_json::Value> {
+    serde_json::from_str(&std::fs::read_to_string(folder.join("summary.json")).ok()?).ok()
+}
+
+fn relative(a: f64, reference: f64) -> f64 {
+    if a == reference {
+        0.0
+    } else {
+        (a - reference).abs() / reference.abs()
+    }
+}
+
+/// Largest |P_avg − P_avg,ref| over the reference's rows, over the reference's peak.
+fn curve_deviation(run: &Path, reference: &Path) -> Option<f64> {
+    let names = ["t", "pressure_avg"];
+    let a = read_columns(&run.join("timeseries.csv"), &names).ok()?;
+    let r = read_columns(&reference.join("timeseries.csv"), &names).ok()?;
+    let peak = r[1].iter().fold(0.0f64, |m, &p| m.max(p.abs()));
+    let at = |t: f64| -> Option<f64> {
+        let k = a[0].partition_point(|&x| x < t);
+        if k == 0 || k >= a[0].len() {
+            return (k < a[0].len() && a[0][k] == t).then(|| a[1][k]);
+        }
+        let (t0, t1) = (a[0][k - 1], a[0][k]);
+        let w = (t - t0) / (t1 - t0);
+        Some(a[1][k - 1] * (1.0 - w) + a[1][k] * w)
+    };
+    let largest = r[0]
+        .iter()
+        .zip(&r[1])
+        .filter_map(|(&t, &p)| at(t).map(|q| (q - p).abs()))
+        .fold(0.0, f64::max);
+    (peak > 0.0).then(|| largest / peak)
+}
+
+/// Runs the plan into `out` and writes `tradeoff.csv`, `tradeoff.json` and `tradeoff.svg`.
+pub fn tradeoff(
+    plan: &Plan,
+    jobs: usize,
+    out: &Path,
+    show_progress: bool,
+) -> Result<(Vec<Line>, Vec<Convergence>), RunError> {
+    if plan.factors.iter().any(|f| !(*f > 0.0 && f.is_finite())) || plan.factors.is_empty() {
+        return Err(InputError::new(
+            "command line",
+            "--dt-factors",
+            "give one or more finite factors > 0, e.g. 1,2,4,8",
+        )
+        .into());
+    }
+    let text = plan.scene.display().to_string();
+    let (scene, path) = Scene::load(&text, &plan.overrides)?;
+    let mut auto = scene.clone();
+    auto.run.dt = crate::scene::Setting::Auto;
+    let auto_dt = Resolved::new(&auto, &path)?.dt;
+    let mut factors = plan.factors.clone();
+    factors.sort_by(f64::total_cmp);
+    factors.dedup();
+    let mut lines = Vec::new();
+    let mut convergence = Vec::new();
+    for &engine in &plan.engines {
+        let mut overrides = plan.overrides.clone();
+        overrides.push(format!("run.engine=\"{engine}\""));
+        let definition = Definition {
+            scene: path.clone(),
+            overrides,
+            key: "run.dt".into(),
+            values: factors.iter().map(|f| (f * auto_dt).to_string()).collect(),
+            seeds: plan.seeds,
+        };
+        let folder = out.join(engine.name());
+        let all = members(&definition)?;
+        let outcome = sweep(
+            &definition,
+            &all,
+            Shard::WHOLE,
+            jobs,
+            &folder,
+            show_progress,
+        )?;
+        let engine_lines = compare(
+            &definition,
+            &outcome.rows,
+            &folder,
+            engine,
+            &factors,
+            auto_dt,
+        );
+        let points: Vec<(f64, f64)> = engine_lines
+            .iter()
+            .filter(|l| l.values[4] > 0.0)
+            .map(|l| (l.values[0].ln(), l.values[4].ln()))
+            .collect();
+        convergence.push(Convergence {
+            engine,
+            energy_error_order: slope(&points),
+        });
+        lines.extend(engine_lines);
+    }
+    write(plan, &lines, &convergence, out)?;
+    Ok((lines, convergence))
+}
+
+/// The rows of one engine, the finest factor its reference.
+fn compare(
+    definition: &Definition,
+    rows: &[Row],
+    folder: &Path,
+    engine: EngineKind,
+    factors: &[f64],
+    auto_dt: f64,
+) -> Vec<Line> {
+    let by_seed =
+        |value: &str| -> Vec<&Row> { rows.iter().filter(|r| r.fields[0] == value).collect() };
+    let reference = by_seed(&definition.values[0]);
+    factors
+        .iter()
+        .zip(&definition.values)
+        .map(|(&factor, value)| {
+            let runs = by_seed(value);
+            let mut deviations = vec![Vec::new(); FIGURES.len() + 1];
+            let mut samples = vec![Vec::new(); FIGURES.len()];
+            let (mut wall, mut rate, mut error, mut steps) =
+                (Vec::new(), Vec::new(), Vec::new(), 0.0);
+            for (run, base) in runs.iter().zip(&reference) {
+                let (Some(s), Some(b)) = (
+                    summary(&folder.join(run.folder())),
+                    summary(&folder.join(base.folder())),
+                ) else {
+                    continue;
+                };
+                let number = |v: &serde_json::Value, p: &str| v.pointer(p).and_then(|x| x.as_f64());
+                for (k, (_, pointer)) in FIGURES.iter().enumerate() {
+                    if let (Some(a), Some(r)) = (number(&s, pointer), number(&b, pointer)) {
+                        deviations[k].push(relative(a, r));
+                        samples[k].push(a);
+                    }
+                }
+                if let Some(d) =
+                    curve_deviation(&folder.join(run.folder()), &folder.join(base.folder()))
+                {
+                    deviations[FIGURES.len()].push(d);
+                }
+                wall.extend(number(&s, "/wall_seconds"));
+                rate.extend(number(&s, "/particle_steps_per_second"));
+                error.extend(number(&s, "/max_energy_error"));
+                steps = number(&s, "/steps").unwrap_or(f64::NAN);
+            }
+            let mean = |v: &[f64]| mean_and_std(v).0;
+            let mut values = vec![
+                factor * auto_dt,
+                steps,
+                mean(&wall),
+                mean(&rate),
+                mean(&error),
+            ];
+            values.extend(deviations.iter().map(|d| mean(d)));
+            if definition.seeds > 1 {
+                values.extend(samples.iter().map(|s| {
+                    let (m, sd) = mean_and_std(s);
+                    if m == 0.0 {
+                        0.0
+                    } else {
+                        sd / m.abs()
+                    }
+                }));
+            }
+            Line {
+                engine,
+                factor,
+                values,
+            }
+        })
+        .collect()
+}
+
+/// Least-squares slope of y against x (NaN for fewer than two points).
+fn slope(points: &[(f64, f64)]) -> f64 {
+    let n = points.len() as f64;
+    if points.len() < 2 {
+        return f64::NAN;
+    }
+    let (mx, my) = (
+        points.iter().map(|p| p.0).sum::<f64>() / n,
+        points.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = points.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+    sxy / sxx
+}
+
+fn write(
+    plan: &Plan,
+    lines: &[Line],
+    convergence: &[Convergence],
+    out: &Path,
+) -> Result<(), OutputError> {
+    let path = out.join("tradeoff.csv");
+    let fail = |path: &Path| {
+        let path = path.to_path_buf();
+        move |e: csv::Error| OutputError::new(&path, std::io::Error::other(e))
+    };
+    let mut writer = csv::Writer::from_path(&path).map_err(fail(&path))?;
+    writer
+        .write_record(header(plan.seeds))
+        .map_err(fail(&path))?;
+    for line in lines {
+        let mut record = vec![line.engine.to_string(), line.factor.to_string()];
+        record.extend(line.values.iter().map(f64::to_string));
+        writer.write_record(&record).map_err(fail(&path))?;
+    }
+    writer.flush().map_err(|e| OutputError::new(&path, e))?;
+    let path = out.join("tradeoff.json");
+    let text = serde_json::to_string_pretty(convergence).expect("convergence serializes");
+    std::fs::write(&path, text + "\n").map_err(|e| OutputError::new(&path, e))?;
+    let series = |column: usize, label: &str| -> Vec<Series> {
+        plan.engines
+            .iter()
+            .enumerate()
+            .map(|(k, engine)| Series {
+                label: format!("{engine}: {label}"),
+                colour: PALETTE[k % PALETTE.len()],
+                width: 2,
+                points: lines
+                    .iter()
+                    .filter(|l| l.engine == *engine && l.values[column] > 0.0)
+                    .map(|l| (l.values[2].log10(), l.values[column].log10()))
+                    .collect(),
+            })
+            .collect()
+    };
+    let curve = 5 + FIGURES.len();
+    let panels = [
+        Panel {
+            caption: "deviation of the averaged pressure curve from the finest run".into(),
+            x_label: "log10 wall time (s)".into(),
+            y_label: "log10 deviation".into(),
+            lines: series(curve, "dev_pressure_curve"),
+        },
+        Panel {
+            caption: "energy error".into(),
+            x_label: "log10 wall time (s)".into(),
+            y_label: "log10 max_energy_error".into(),
+            lines: series(4, "max_energy_error"),
+        },
+    ];
+    let path = out.join("tradeoff.svg");
+    grid(
+        &path,
+        &format!("{}: speed against accuracy", plan.scene.display()),
+        &panels,
+        false,
+    )
+    .map_err(|e| OutputError::new(&path, std::io::Error::other(e.message)))
+}
