@@ -45,7 +45,7 @@ use serde::{Deserialize, Serialize};
 use super::core::Core;
 use super::forces::{wall_distances, PISTON};
 use super::phases::lap;
-use super::skin::Skin;
+use super::skin::{Skin, SkinStep};
 use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
 use crate::contact::ContactLaw;
 use std::time::Instant;
@@ -465,6 +465,18 @@ impl Rapier {
     }
 }
 
+/// The skin pipeline: the reference engine's velocity Verlet, with Rapier's detection when the
+/// skin is used up.
+impl SkinStep for Rapier {
+    fn parts(&mut self) -> (&mut Core, &Skin, &[(u32, u8)]) {
+        (&mut self.core, &self.skin, &self.wall_candidates)
+    }
+
+    fn rebuild(&mut self) {
+        self.detect();
+    }
+}
+
 impl Engine for Rapier {
     fn core(&self) -> &Core {
         &self.core
@@ -472,7 +484,7 @@ impl Engine for Rapier {
 
     fn step(&mut self) -> Result<(), Fault> {
         match self.pipeline {
-            Pipeline::Skin => self.skin_step(),
+            Pipeline::Skin => SkinStep::skin_step(self),
             Pipeline::EveryStep => self.rapier_step(),
         }
     }
@@ -496,24 +508,6 @@ impl Engine for Rapier {
 }
 
 impl Rapier {
-    /// One step of the skin pipeline: the reference engine's velocity Verlet, with Rapier's
-    /// detection when the skin is used up.
-    fn skin_step(&mut self) -> Result<(), Fault> {
-        let dt = self.core.settings.dt;
-        let before = self.core.time();
-        self.core.kick(0.5 * dt, before);
-        let drop = self.core.drift();
-        self.core.check_finite()?;
-        let mut clock = Instant::now();
-        let used_up = self.skin.used_up(&self.core);
-        lap(&mut self.core.phases.checks, &mut clock);
-        if used_up {
-            self.detect();
-            lap(&mut self.core.phases.candidates, &mut clock);
-        }
-        self.core.finish_step(&self.wall_candidates, before, drop)
-    }
-
     /// One step of the every-step pipeline: Rapier's step, then our force pass.
     fn rapier_step(&mut self) -> Result<(), Fault> {
         let dt = self.core.settings.dt;

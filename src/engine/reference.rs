@@ -13,12 +13,10 @@
 
 use super::core::Core;
 use super::forces::{wall_distances, WALLS};
-use super::phases::lap;
-use super::skin::Skin;
+use super::skin::{Skin, SkinStep};
 use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
 use crate::cells::close_pairs;
 use crate::contact::ContactLaw;
-use std::time::Instant;
 
 /// The reference engine.
 pub struct Reference {
@@ -77,25 +75,23 @@ impl Reference {
     }
 }
 
+impl SkinStep for Reference {
+    fn parts(&mut self) -> (&mut Core, &Skin, &[(u32, u8)]) {
+        (&mut self.core, &self.skin, &self.walls)
+    }
+
+    fn rebuild(&mut self) {
+        Reference::rebuild(self);
+    }
+}
+
 impl Engine for Reference {
     fn core(&self) -> &Core {
         &self.core
     }
 
     fn step(&mut self) -> Result<(), Fault> {
-        let dt = self.core.settings.dt;
-        let before = self.core.time();
-        self.core.kick(0.5 * dt, before);
-        let drop = self.core.drift();
-        self.core.check_finite()?;
-        let mut clock = Instant::now();
-        let used_up = self.skin.used_up(&self.core);
-        lap(&mut self.core.phases.checks, &mut clock);
-        if used_up {
-            self.rebuild();
-            lap(&mut self.core.phases.candidates, &mut clock);
-        }
-        self.core.finish_step(&self.walls, before, drop)
+        self.skin_step()
     }
 
     fn relaunch(&mut self, placements: &[Placement]) -> Result<(), Fault> {

@@ -6,7 +6,11 @@
 //! so the list still holds every pair in contact. The same holds for an element and the piston
 //! when the piston's own displacement is counted too.
 
+use std::time::Instant;
+
 use super::core::Core;
+use super::phases::lap;
+use super::Fault;
 
 /// The positions at the last build.
 #[derive(Clone, Debug, Default)]
@@ -50,5 +54,35 @@ impl Skin {
                 let dy = e.y[k] - self.listed_y[k];
                 dx * dx + dy * dy > limit
             })
+    }
+}
+
+/// An engine that steps by velocity Verlet on the shared state and rebuilds its candidates when
+/// the skin is used up: the reference engine, and the Rapier engine's skin pipeline.
+pub(crate) trait SkinStep {
+    /// The state, the skin and the element–plane candidates.
+    fn parts(&mut self) -> (&mut Core, &Skin, &[(u32, u8)]);
+
+    /// Finds the candidates at the current positions and records them in the skin.
+    fn rebuild(&mut self);
+
+    /// One step: half kick and drift, a rebuild if the skin is used up, then the forces at the
+    /// new positions, the second half kick and the drive's work.
+    fn skin_step(&mut self) -> Result<(), Fault> {
+        let (core, skin, _) = self.parts();
+        let dt = core.settings.dt;
+        let before = core.time();
+        core.kick(0.5 * dt, before);
+        let drop = core.drift();
+        core.check_finite()?;
+        let mut clock = Instant::now();
+        let used_up = skin.used_up(core);
+        lap(&mut core.phases.checks, &mut clock);
+        if used_up {
+            self.rebuild();
+            lap(&mut self.parts().0.phases.candidates, &mut clock);
+        }
+        let (core, _, walls) = self.parts();
+        core.finish_step(walls, before, drop)
     }
 }
