@@ -15,7 +15,7 @@ use super::run::OutputError;
 use crate::scene::{InputError, Resolved};
 
 /// The files a run writes into its folder (and `pair-I-J.svg`).
-pub const OUTPUTS: [&str; 7] = [
+pub const OUTPUTS: [&str; 8] = [
     "scene.toml",
     "timeseries.csv",
     "summary.json",
@@ -23,6 +23,7 @@ pub const OUTPUTS: [&str; 7] = [
     "energies.svg",
     "forces.svg",
     "pairs.csv",
+    "run.pvd",
 ];
 
 /// True when `name` is a file a run writes.
@@ -75,9 +76,13 @@ pub fn check(resolved: &Resolved, out: &Path) -> Result<(), InputError> {
     Ok(())
 }
 
-/// Creates `out` and removes an earlier run's outputs from it.
+/// Creates `out` and removes an earlier run's outputs from it (its files and its `vtk/` frames).
 pub fn prepare(out: &Path) -> Result<(), OutputError> {
     std::fs::create_dir_all(out).map_err(|e| OutputError::new(out, e))?;
+    let frames = out.join("vtk");
+    if frames.is_dir() {
+        std::fs::remove_dir_all(&frames).map_err(|e| OutputError::new(&frames, e))?;
+    }
     let entries = std::fs::read_dir(out).map_err(|e| OutputError::new(out, e))?;
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();

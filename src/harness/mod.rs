@@ -21,3 +21,4 @@ pub mod run;
 pub mod sweep;
 pub mod tradeoff;
 pub mod trends;
+pub mod vtk;

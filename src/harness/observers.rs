@@ -7,6 +7,7 @@
 //! | [`Progress`] | a progress bar on a terminal | every 64 steps |
 //! | [`PairRecorder`] | `pairs.csv`, `pair-I-J.svg` for `record.pairs` | every step, figures at the end |
 //! | [`ForceChains`] | `forces.svg` with `record.force_chains` | at the end |
+//! | [`VtkFrames`] | `vtk/frame_NNNNN.vtp`, `run.pvd` with `record.vtk_interval` | every interval |
 //! | [`SvgFigures`] | `deformation.svg`, `energies.svg` | at the end, stopped or not |
 //! | [`SummaryFile`] | `summary.json` | at the end |
 //!
@@ -23,6 +24,7 @@ use super::folder;
 use super::pair_history::{choose_pairs, PairRecorder};
 use super::record::{CsvRecorder, Row};
 use super::run::{run, Context, Observer, OutputError, RunError, Summary};
+use super::vtk::VtkFrames;
 use crate::engine::ledger::COLUMNS;
 use crate::engine::Core;
 use crate::report::plots::{self, Series};
@@ -54,6 +56,10 @@ pub fn run_folder(
         vec![&mut scene, &mut csv, &mut progress, &mut pairs];
     if resolved.scene.record.force_chains {
         observers.push(&mut chains);
+    }
+    let mut vtk = VtkFrames::new(out, resolved.scene.record.vtk_interval, resolved.dt);
+    if resolved.scene.record.vtk_interval > 0.0 {
+        observers.push(&mut vtk);
     }
     observers.extend([&mut figures as &mut dyn Observer, &mut summary]);
     observers.extend(extra.iter_mut().map(|o| &mut **o as &mut dyn Observer));

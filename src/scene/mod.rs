@@ -86,6 +86,8 @@ pub struct Record {
     /// Pairs whose history goes to `pairs.csv` and `pair-I-J.svg`: a list of `[i, j]`, or
     /// `"auto"`: the pair that went plastic in the most separate contacts, found by a first run.
     pub pairs: PairSelection,
+    /// Time between VTK frames (`vtk/frame_NNNNN.vtp`, indexed by `run.pvd`) in s; 0: none.
+    pub vtk_interval: f64,
 }
 
 /// `record.pairs`.

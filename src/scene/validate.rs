@@ -75,6 +75,7 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "run.engine" => "\"rapier\" or \"reference\"",
         "run.rapier_response" => "\"sensors\", \"solver_groups\" or \"hook\"",
         "record.force_chains" => "true or false",
+        "record.vtk_interval" => "0 (no frames) or a time in s ≥ run.dt, at most 10⁵ frames",
         "record.pairs" => "a list of [i, j] element indices, i ≠ j, or \"auto\"",
         "run.rapier_pipeline" => "\"skin\" or \"every_step\"",
         "run.max_approach_over_r" => "a number in (0, 1)",
@@ -177,6 +178,15 @@ pub fn check(scene: &Scene) -> Check {
     }
     positive_or_auto("run.record_interval", r.record_interval)?;
     positive_or_auto("run.pressure_window", r.pressure_window)?;
+    let vtk = scene.record.vtk_interval;
+    if !(vtk == 0.0 || (vtk > 0.0 && vtk.is_finite() && r.t_end / vtk <= 1e5)) {
+        return Err((
+            "record.vtk_interval",
+            format!(
+                "must be 0 or a time in s giving at most 1e5 frames over run.t_end, found {vtk}"
+            ),
+        ));
+    }
 
     Ok(())
 }
