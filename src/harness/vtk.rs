@@ -116,11 +116,11 @@ fn frame(core: &Core) -> String {
     );
     let verts = joined((0..n).map(|k| k.to_string()));
     let vert_offsets = joined((1..=n).map(|k| k.to_string()));
-    let _ = write!(
+    let _ = writeln!(
         xml,
         "<Verts><DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">{verts}\
          </DataArray><DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">{vert_offsets}\
-         </DataArray></Verts>\n"
+         </DataArray></Verts>"
     );
     let lines = joined(contacts.iter().map(|p| format!("{} {}", p.i, p.j)));
     let line_offsets = joined((1..=contacts.len()).map(|k| (2 * k).to_string()));
