@@ -345,3 +345,60 @@ fn energy_balance_converges_at_second_order_in_dt() {
         assert!(order >= 1.8, "order {order}, errors {errors:?}");
     }
 }
+
+#[test]
+fn grazing_impacts_resolve_their_short_contact_and_keep_restitution_at_one() {
+    // The automatic step is also bounded by the free flight through overlap, 4 r v_n/V². (The
+    // normal restitution, measured along the lines of centres at touch and at separation, is
+    // then within 8e-4 of 1 at 89.9°, where the line turns by a tenth of a degree while in
+    // contact; it was 1.0046 with the step from the normal speed alone, and 1.077 at 89.99°.)
+    for angle_degrees in [89.5, 89.9, 89.99, 89.999] {
+        let impact = Impact {
+            speed: 1.0,
+            angle_degrees,
+            spin: 0.0,
+        };
+        let report = collide_once(&scene(&[]), impact);
+        assert!(
+            report.steps >= 1000,
+            "{angle_degrees}: {} steps",
+            report.steps
+        );
+        assert!(
+            (report.restitution - 1.0).abs() < 1e-3,
+            "{angle_degrees}: e = {}",
+            report.restitution
+        );
+        assert!(
+            report.energy_error.abs() < 1e-9,
+            "{angle_degrees}: {}",
+            report.energy_error
+        );
+    }
+}
+
+#[test]
+fn a_collision_stops_on_its_energy_criterion_and_refuses_unresolvable_overlaps() {
+    let spinning = Impact {
+        speed: 1.0,
+        angle_degrees: 0.0,
+        spin: 1e300,
+    };
+    let stopped = Collider::new(&scene(&[]), spinning).unwrap().collide(None);
+    assert!(
+        matches!(
+            stopped,
+            Err(dem2d::harness::collide::CollideError::Energy { .. })
+        ),
+        "{stopped:?}"
+    );
+    let crawling = Impact {
+        speed: 1e-12,
+        angle_degrees: 0.0,
+        spin: 0.0,
+    };
+    assert!(matches!(
+        Collider::new(&scene(&[]), crawling),
+        Err(dem2d::harness::collide::CollideError::Input(_))
+    ));
+}

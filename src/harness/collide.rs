@@ -18,7 +18,7 @@ use serde::Serialize;
 
 use crate::contact::normal::Branch;
 use crate::contact::tangential::slip_velocity;
-use crate::engine::{build, timestep, Engine, Fault, Pair, Placement};
+use crate::engine::{build, short, timestep, Engine, Fault, Pair, Placement};
 use crate::scene::{InputError, Scene};
 
 /// `∫_0^1 dx/√(1 − x^{5/2}) = (2/5)·B(2/5, 1/2)`: the Hertz contact time is
@@ -143,6 +143,21 @@ pub enum CollideError {
     /// The engine stopped.
     #[error(transparent)]
     Fault(#[from] Fault),
+    /// The energy balance failed during the collision.
+    #[error(
+        "the energy error {error:.3e} exceeds run.max_energy_error = {limit} after {steps} \
+         steps (dt = {dt:e} s): lower run.dt"
+    )]
+    Energy {
+        /// |E − E_before|/E_before (NaN when the energy is not finite).
+        error: f64,
+        /// `run.max_energy_error`.
+        limit: f64,
+        /// Steps taken in the collision.
+        steps: u64,
+        /// The step.
+        dt: f64,
+    },
     /// The pair was still in contact after the step budget.
     #[error("the pair did not separate within {steps} steps (dt = {dt:e} s)")]
     NoSeparation {
@@ -170,6 +185,7 @@ pub struct Collider {
     impact: Impact,
     radius: f64,
     dt: f64,
+    max_energy_error: f64,
     count: usize,
 }
 
@@ -179,8 +195,27 @@ impl Collider {
         let law = scene.contact_law();
         let inertia = scene.inertia();
         let normal_speed = impact.speed * impact.angle_degrees.to_radians().cos();
-        let auto = elastic_contact_time(law.hertz, inertia.mass, normal_speed) / STEPS_PER_CONTACT;
-        let dt = scene.run.dt.or(auto);
+        let max_approach = elastic_max_approach(law.hertz, inertia.mass, normal_speed);
+        if max_approach.is_nan() || max_approach < 1e-9 * law.radius {
+            return Err(InputError::new(
+                "command line",
+                "--v0",
+                format!(
+                    "a normal speed of {} m/s presses the pair only δ_m = {} m = {}·r, below \
+                     the 1e-9·r that the positions' round-off resolves; give a faster or less \
+                     grazing impact",
+                    short(normal_speed),
+                    short(max_approach),
+                    short(max_approach / law.radius)
+                ),
+            )
+            .into());
+        }
+        // The contact lasts at most as long as the free flight through overlap, 4 r v_n/V²
+        // (|x_i − x_j| < 2r), and at most the Hertz time: a grazing impact is short.
+        let transit = 4.0 * law.radius * normal_speed / (impact.speed * impact.speed);
+        let contact = elastic_contact_time(law.hertz, inertia.mass, normal_speed).min(transit);
+        let dt = scene.run.dt.or(contact / STEPS_PER_CONTACT);
         let peak =
             law.hertz * elastic_max_approach(law.hertz, inertia.mass, normal_speed).powf(1.5);
         let limit = timestep::stability_limit(&law, &inertia, peak);
@@ -211,6 +246,7 @@ impl Collider {
             impact,
             radius: law.radius,
             dt,
+            max_energy_error: scene.run.max_energy_error,
             count: 0,
         })
     }
@@ -267,7 +303,16 @@ impl Collider {
             max_force = max_force.max(pair.normal_force);
             yielded |= pair.branch == Branch::Plastic;
             let energy = self.engine.core().ledger().total();
-            max_energy_error = max_energy_error.max((energy / start.total() - 1.0).abs());
+            let error = (energy / start.total() - 1.0).abs();
+            max_energy_error = max_energy_error.max(error);
+            if error.is_nan() || error > self.max_energy_error {
+                return Err(CollideError::Energy {
+                    error,
+                    limit: self.max_energy_error,
+                    steps: self.engine.core().steps() - start_steps,
+                    dt: self.dt,
+                });
+            }
             impulse += 0.5 * (previous.0 + pair.normal_force) * self.dt;
             let time = self.engine.core().time() - start_time;
             if let Some(samples) = trace.as_deref_mut() {
