@@ -7,8 +7,9 @@
 //! 3 plastic; eqs. 2–5). Vertices come first among the cells, so a cell array holds a value for
 //! them too (0). In ParaView: open `run.pvd`, colour by `normal_force`, and apply "Tube" or
 //! raise the line width to see the force chains; "Glyph" (sphere, scaled by `radius`) shows the
-//! elements. Written by hand: the format is a few lines of XML, and the crates checked (`vtkio`,
-//! unmaintained since 2023) would add more than they save.
+//! elements. Written by hand: the format is a few lines of XML. The one crate checked, `vtkio`,
+//! has had no stable release since 0.6.3 (March 2021; 0.7.0-rc1 in July 2024, per lib.rs) and
+//! would bring a parser and a document model for what is written here in one function.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
