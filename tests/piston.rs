@@ -273,3 +273,31 @@ fn same_scene_and_seed_give_identical_files() {
         std::fs::read(c.join("timeseries.csv")).unwrap()
     );
 }
+
+#[test]
+fn the_accuracy_knob_scales_the_automatic_step_and_says_why() {
+    let dt = |accuracy: &str| {
+        let scene = load("small", &[&format!("run.accuracy={accuracy}")]);
+        Resolved::new(&scene, Path::new("small.toml")).unwrap()
+    };
+    let (fast, default, fine) = (dt("fast"), dt("default"), dt("fine"));
+    assert!((fast.dt / default.dt - 8.0).abs() < 1e-12);
+    assert!((default.dt / fine.dt - 2.0).abs() < 1e-12);
+    assert!(
+        fast.dt_reason.contains("run.accuracy = \"fast\""),
+        "{}",
+        fast.dt_reason
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let summary = run_in(
+        &load("small", &["run.accuracy=fast", "run.engine=reference"]),
+        dir.path(),
+    );
+    assert!(summary.stop_reason.completed());
+    assert!(
+        summary.max_energy_error < 1e-3,
+        "{}",
+        summary.max_energy_error
+    );
+    assert_eq!(summary.dt_reason, fast.dt_reason);
+}

@@ -176,6 +176,8 @@ pub struct Summary {
     pub steps: u64,
     /// Time step (s).
     pub dt: f64,
+    /// Why the time step is what it is (`run.dt`, or `run.accuracy` under the estimate).
+    pub dt_reason: String,
     /// Simulated time reached (s).
     pub time: f64,
     /// Wall-clock time of the stepping (s); machine-dependent.
@@ -420,6 +422,7 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
         elements: core.len(),
         steps: core.steps(),
         dt: resolved.dt,
+        dt_reason: resolved.dt_reason.clone(),
         time: core.time(),
         wall_seconds,
         particle_steps_per_second: core.len() as f64 * core.steps() as f64 / wall_seconds,

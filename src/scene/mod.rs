@@ -20,6 +20,7 @@ pub use resolve::Resolved;
 
 use crate::contact::{ContactLaw, HertzConstant};
 use crate::engine::rapier::{Options, Pipeline, Response};
+use crate::engine::timestep::Accuracy;
 use crate::engine::{Choice, EngineKind, Inertia, Settings};
 
 /// A bad input: which file (or command line), which key, what is allowed.
@@ -353,6 +354,9 @@ pub struct Run {
     /// Time step (s); `"auto"`: 1/20 of the velocity-Verlet stability estimate, at most
     /// t_end/100 (see `engine::timestep`).
     pub dt: Setting,
+    /// How far under the stability estimate `"auto"` keeps the step: `"fast"` (0.4 of it),
+    /// `"default"` (1/20) or `"fine"` (1/40); see `engine::timestep::Accuracy`.
+    pub accuracy: Accuracy,
     /// End time (s); the paper's load lasts 2.2 ms, 3 ms shows the unloading.
     pub t_end: f64,
     /// Stop when some δ/r exceeds this (centres nearly crossing beyond it), in (0, 1).
@@ -374,6 +378,7 @@ impl Default for Run {
             rapier_response: Response::default(),
             rapier_pipeline: Pipeline::default(),
             dt: Setting::Auto,
+            accuracy: Accuracy::Default,
             t_end: 3.0e-3,
             max_approach_over_r: 0.5,
             max_energy_error: 0.05,

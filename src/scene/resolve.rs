@@ -62,6 +62,8 @@ pub struct Resolved {
     pub origin: String,
     /// Time step (s).
     pub dt: f64,
+    /// Why the time step is what it is.
+    pub dt_reason: String,
     /// Time between recorded rows (s).
     pub record_interval: f64,
     /// Window of the averaged pressure and strain (s).
@@ -113,8 +115,8 @@ impl Resolved {
         };
         let limit =
             timestep::stability_limit(&law, &inertia, load).min(piston.stability_limit(&law, load));
-        let dt = match scene.run.dt {
-            Setting::Auto => timestep::automatic(limit, scene.run.t_end),
+        let (dt, dt_reason) = match scene.run.dt {
+            Setting::Auto => timestep::automatic(limit, scene.run.t_end, scene.run.accuracy),
             Setting::Value(dt) if dt > limit => {
                 return Err(InputError::new(
                     origin,
@@ -126,7 +128,10 @@ impl Resolved {
                     ),
                 ));
             }
-            Setting::Value(dt) => dt,
+            Setting::Value(dt) => (
+                dt,
+                format!("given (run.dt), under the stability estimate {limit:e} s"),
+            ),
         };
         check_step_count(&origin, &scene, dt)?;
         scene.run.dt = Setting::Value(dt);
@@ -152,6 +157,7 @@ impl Resolved {
             centres,
             origin,
             dt,
+            dt_reason,
             record_interval,
             pressure_window,
             piston_mass,

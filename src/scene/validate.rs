@@ -77,6 +77,7 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "record.force_chains" => "true or false",
         "record.vtk_interval" => "0 (no frames) or a time in s ≥ run.dt, at most 10⁵ frames",
         "record.pairs" => "a list of [i, j] element indices, i ≠ j, or \"auto\"",
+        "run.accuracy" => "\"fast\", \"default\" or \"fine\"",
         "run.rapier_pipeline" => "\"skin\" or \"every_step\"",
         "run.max_approach_over_r" => "a number in (0, 1)",
         "run.max_energy_error" => "a number in (0, 1]",
