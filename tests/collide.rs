@@ -402,3 +402,24 @@ fn a_collision_stops_on_its_energy_criterion_and_refuses_unresolvable_overlaps()
         Err(dem2d::harness::collide::CollideError::Input(_))
     ));
 }
+
+#[test]
+fn without_memory_every_repeated_collision_is_a_first_one() {
+    let settings = ["material.youngs_modulus=2e11", "contact.p_pl=1e9"];
+    let impact = head_on(5.0);
+    let repeat = |memory: &str| -> Vec<CollisionReport> {
+        let scene = scene(&[settings[0], settings[1], memory]);
+        let mut collider = Collider::new(&scene, impact).unwrap();
+        (0..3).map(|_| collider.collide(None).unwrap()).collect()
+    };
+    let forgetting = repeat("contact.memory=false");
+    assert!(forgetting.iter().all(|r| !r.memory_reused && r.yielded));
+    assert_eq!(forgetting[1].restitution, forgetting[0].restitution);
+    assert_eq!(
+        forgetting[2].residual_approach,
+        forgetting[0].residual_approach
+    );
+    let remembering = repeat("contact.memory=true");
+    assert!(remembering[1].memory_reused);
+    assert!(remembering[1].restitution > remembering[0].restitution);
+}

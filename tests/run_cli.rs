@@ -511,3 +511,35 @@ fn a_run_folder_holds_one_run_and_never_an_input() {
     );
     assert_eq!(std::fs::read(folder.join("summary.json")).unwrap(), summary);
 }
+
+#[test]
+fn nonsense_is_refused_and_command_line_values_are_blamed_on_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let duplicated = dir.path().join("dup.csv");
+    std::fs::write(&duplicated, "x,y,x\n0.1,0.1,0.2\n").unwrap();
+    let file = format!("packing.file=\"{}\"", duplicated.display());
+    let cases: [(&[&str], &[&str]); 6] = [
+        (
+            &["material.thickness=0.01"],
+            &["--set", "material.thickness", "disc"],
+        ),
+        (
+            &["packing.kind=loose", "packing.fraction=1e-9"],
+            &["--set", "packing.fraction", "0.001"],
+        ),
+        (&["material={radius=0.02}"], &["--set", "material", "table"]),
+        (&["contact.poisson=1"], &["--set", "poisson"]),
+        (
+            &["material.poisson_ratio=0.7"],
+            &["--set", "material.poisson_ratio", "(-1, 0.5)"],
+        ),
+        (&["packing.kind=\"file\"", &file], &["dup.csv", "twice"]),
+    ];
+    for (settings, names) in cases {
+        let mut args = vec!["run", "small", "--out", "/nonexistent/never"];
+        for s in settings {
+            args.extend(["--set", s]);
+        }
+        assert_bad_input(&args, names);
+    }
+}

@@ -266,11 +266,16 @@ impl Collider {
         &mut self,
         mut trace: Option<&mut Vec<Sample>>,
     ) -> Result<CollisionReport, CollideError> {
-        let remembered = self
-            .engine
-            .core()
-            .pair_state(0, 1)
-            .map_or(0.0, |s| s.normal.residual_approach);
+        // Without eq. (6) (`contact.memory = false`) the pair is sent in again from just apart
+        // (d = 2r), where it forgets its flat; with it, from where its flat begins.
+        let remembered = if self.engine.core().law().memory {
+            self.engine
+                .core()
+                .pair_state(0, 1)
+                .map_or(0.0, |s| s.normal.residual_approach)
+        } else {
+            0.0
+        };
         if self.count > 0 {
             let placements = launch(self.radius, remembered, self.normal(), &self.impact);
             self.engine.relaunch(&placements)?;

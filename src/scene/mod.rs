@@ -492,15 +492,37 @@ impl Scene {
                 .rsplit_once("in `")
                 .and_then(|(_, rest)| rest.split_once('`'))
                 .and_then(|(key, _)| validate::allowed(key));
+            // A key or value that came from the command line is the command line's fault.
+            let from_command_line = overrides.iter().any(|o| {
+                o.split_once('=').is_some_and(|(key, _)| {
+                    let key = key.trim();
+                    let last = key.rsplit('.').next().unwrap_or(key);
+                    message.contains(&format!("`{key}`")) || message.contains(&format!("`{last}`"))
+                })
+            });
             InputError {
-                origin: source.to_string(),
+                origin: if from_command_line { "--set" } else { source }.to_string(),
                 message: match allowed {
                     Some(allowed) => format!("{message}; allowed: {allowed}"),
                     None => message,
                 },
             }
         })?;
-        scene.validate(source)?;
+        // A value out of range that came from the command line is the command line's fault.
+        scene.validate(source).map_err(|e| {
+            let key = e.message.split(':').next().unwrap_or("");
+            let overridden = overrides
+                .iter()
+                .any(|o| o.split_once('=').is_some_and(|(k, _)| k.trim() == key));
+            if overridden {
+                InputError {
+                    origin: "--set".into(),
+                    ..e
+                }
+            } else {
+                e
+            }
+        })?;
         Ok(scene)
     }
 

@@ -25,6 +25,13 @@ pub fn apply_override(table: &mut toml::Table, setting: &str) -> Result<(), Inpu
         ));
     }
     let value = parse_value(text.trim());
+    if value.is_table() {
+        return Err(InputError::new(
+            "--set",
+            key,
+            "takes one value, not a table: set each key on its own (--set material.radius=0.02)",
+        ));
+    }
     let (last, sections) = path.split_last().expect("split yields one part at least");
     let mut here = table;
     for section in sections {

@@ -69,7 +69,7 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "packing.kind" => "\"deposition\", \"loose\", \"lattice\" or \"file\"",
         "packing.count" => "a whole number in [1, 10000000]",
         "packing.seed" => "a whole number ≥ 0",
-        "packing.fraction" => "a number in (0, 0.5]",
+        "packing.fraction" => "a number in [0.001, 0.5]",
         "packing.jitter" => "a number in [0, 0.5)",
         "packing.file" => "a path to a CSV file",
         "run.engine" => "\"rapier\" or \"reference\"",
@@ -96,6 +96,13 @@ pub fn check(scene: &Scene) -> Check {
     positive("material.density", m.density)?;
     positive("material.radius", m.radius)?;
     positive_or_auto("material.thickness", m.thickness)?;
+    if m.shape == super::Shape::Sphere && m.thickness != Setting::Auto {
+        return Err((
+            "material.thickness",
+            "applies to discs only (material.shape = \"disc\"); leave it \"auto\" for spheres"
+                .to_string(),
+        ));
+    }
 
     let c = &scene.contact;
     if c.p_pl.is_nan() || c.p_pl <= 0.0 {
@@ -141,10 +148,14 @@ pub fn check(scene: &Scene) -> Check {
             ),
         ));
     }
-    if !(k.fraction > 0.0 && k.fraction <= 0.5) {
+    if !(k.fraction >= 1e-3 && k.fraction <= 0.5) {
         return Err((
             "packing.fraction",
-            format!("must lie in (0, 0.5], found {}", k.fraction),
+            format!(
+                "must lie in [0.001, 0.5] (a sparser packing spreads the elements over a box \
+                 too tall to grid), found {}",
+                crate::engine::short(k.fraction)
+            ),
         ));
     }
     positive_or_auto("packing.height", k.height)?;

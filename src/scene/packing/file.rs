@@ -16,6 +16,9 @@ pub fn read(path: &Path) -> Result<Vec<[f64; 2]>, String> {
         .map_err(|e| format!("line 1: {e}"))?
         .clone();
     let column = |name: &str| {
+        if headers.iter().filter(|h| *h == name).count() > 1 {
+            return Err(format!("line 1: the header names `{name}` twice"));
+        }
         headers.iter().position(|h| h == name).ok_or_else(|| {
             format!(
                 "line 1: the header has no `{name}` column (found: {})",
