@@ -301,3 +301,21 @@ fn the_accuracy_knob_scales_the_automatic_step_and_says_why() {
     );
     assert_eq!(summary.dt_reason, fast.dt_reason);
 }
+
+#[test]
+fn deposition_fills_boxes_one_or_two_elements_wide() {
+    // A box exactly one diameter wide stacks the elements; slightly wider ones let them roll
+    // onto a wall, which must stop them, not let them roll past it.
+    for width in ["0.02", "0.021", "0.0396", "0.03999", "0.04"] {
+        let scene = load(
+            "small",
+            &[&format!("packing.width={width}"), "packing.count=6"],
+        );
+        let centres = generate(&scene, Path::new("small.toml")).unwrap();
+        assert_eq!(centres.len(), 6, "width {width}");
+        check(&centres, scene.packing.width, scene.material.radius, |k| {
+            format!("{k}")
+        })
+        .unwrap();
+    }
+}

@@ -127,7 +127,7 @@ fn settle(
                 let heading = [side * start.cos(), -start.sin()];
                 let wall_x = if side > 0.0 { width - radius } else { radius };
                 let reach = side * (wall_x - px) / diameter;
-                if (0.0..=1.0).contains(&reach) && reach.asin() > start {
+                if (0.0..=1.0).contains(&reach) && reach.asin() >= start {
                     consider(reach.asin(), None);
                 }
                 for k in grid.near(px, py, 2.0 * diameter) {
