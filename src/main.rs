@@ -386,8 +386,20 @@ fn execute(command: Command) -> Result<(), Failure> {
         } => {
             let (resolved, out) = load_and_prepare(&scene, &set, out, "-compare")?;
             let comparison = compare(&resolved, &out, !quiet)?;
-            let stopped = "a run stopped early";
-            print_outcome(&comparison, comparison.completed(), stopped, &out)
+            let stopped: Vec<String> = [
+                ("reference", &comparison.reference),
+                ("rapier", &comparison.rapier),
+            ]
+            .iter()
+            .filter(|(_, run)| !run.stop_reason.completed())
+            .map(|(engine, run)| format!("the {engine} engine stopped: {}", run.stop_reason))
+            .collect();
+            print_outcome(
+                &comparison,
+                comparison.completed(),
+                &stopped.join("; "),
+                &out,
+            )
         }
         Command::Sweep {
             scene,

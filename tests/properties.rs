@@ -131,3 +131,80 @@ proptest! {
         prop_assert!(state.shear_force.is_finite());
     }
 }
+
+/// A value for a scene key, as a user might type it: numbers of every size and sign, the
+/// special floats, words, and TOML of the wrong kind.
+fn typed_value() -> impl Strategy<Value = String> {
+    prop_oneof![
+        (-1e3f64..1e3).prop_map(|v| v.to_string()),
+        prop::sample::select(vec![
+            "0",
+            "-0",
+            "1e-300",
+            "1e300",
+            "-1e300",
+            "inf",
+            "-inf",
+            "nan",
+            "\"auto\"",
+            "\"inf\"",
+            "true",
+            "\"\"",
+            "[1, 2]",
+            "{a = 1}",
+            "\"sphere\"",
+            "\"disc\"",
+            "\"lattice\"",
+            "\"loose\"",
+            "\"file\"",
+            "\"hook\"",
+            "\"every_step\"",
+            "\"fast\"",
+            "3",
+            "200",
+            "0.5",
+        ])
+        .prop_map(String::from),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    #[test]
+    fn no_scene_text_or_override_makes_the_program_panic(
+        settings in prop::collection::vec(
+            (prop::sample::select(vec![
+                "material.youngs_modulus", "material.poisson_ratio", "material.density",
+                "material.radius", "material.shape", "material.thickness", "contact.p_pl",
+                "contact.hertz_constant", "contact.shear_stiffness", "contact.friction",
+                "contact.memory", "walls.friction", "piston.f0", "piston.t_max", "piston.mass",
+                "packing.kind", "packing.width", "packing.seed", "packing.fraction",
+                "packing.jitter", "packing.height", "run.engine", "run.rapier_response",
+                "run.rapier_pipeline", "run.accuracy", "run.dt", "run.t_end",
+                "run.max_approach_over_r", "run.max_energy_error", "run.record_interval",
+                "run.pressure_window", "record.pairs", "record.force_chains",
+                "record.vtk_interval", "nonsense.key", "material",
+            ]), typed_value()),
+            0..6,
+        ),
+    ) {
+        // Small scenes only, so that every accepted one resolves quickly.
+        let mut overrides: Vec<String> = ["packing.count=40", "packing.width=0.2", "run.t_end=2e-5"]
+            .map(String::from)
+            .to_vec();
+        overrides.extend(settings.iter().map(|(key, value)| format!("{key}={value}")));
+        if let Ok(scene) = dem2d::scene::Scene::with_overrides(&overrides) {
+            if scene.packing.count <= 40 && scene.packing.width <= 10.0 {
+                if let Ok(resolved) = dem2d::scene::Resolved::in_memory(&scene) {
+                    // And a short run of it, whatever it does, ends without a panic.
+                    if resolved.total_steps() <= 3000 && resolved.scene.record.pairs
+                        == dem2d::scene::PairSelection::default()
+                    {
+                        let _ = dem2d::harness::run::run(&resolved, &mut []);
+                    }
+                }
+            }
+        }
+    }
+}
