@@ -233,6 +233,16 @@ fn printed_constants_cannot_yield_while_steel_at_one_gigapascal_does() {
         steel.plastic_pair_fraction
     );
     assert!(steel.ledger.plastic > 0.0);
+    // Every plastic pair is counted once in the depth histogram, and the top tenth yields most.
+    assert_eq!(
+        steel.yield_depths.iter().sum::<usize>(),
+        steel.plastic_pairs
+    );
+    assert!(
+        steel.yield_depths[0] > 0 && steel.yield_depths[9] == 0,
+        "{:?}",
+        steel.yield_depths
+    );
 }
 
 /// The summary without the figures that measure the machine rather than the run.

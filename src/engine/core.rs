@@ -145,6 +145,11 @@ impl Core {
         self.pairs.counts()
     }
 
+    /// Height (m) of each pair's contact point when it first went past `δ_pl`.
+    pub fn first_yield_heights(&self) -> &[f64] {
+        self.pairs.first_yield_heights()
+    }
+
     /// Pairs that have ever carried a real load (F_n above [`Settings::loaded_force`]).
     pub fn loaded_pairs(&self) -> usize {
         self.pairs.loaded_count()

@@ -40,6 +40,8 @@ pub struct PairStore {
     pub(super) touched: HashSet<(u32, u32)>,
     pub(super) loaded: HashSet<(u32, u32)>,
     pub(super) yielded: HashSet<(u32, u32)>,
+    /// Height (m) of the contact point of each pair when it first yielded, in the order they did.
+    pub(super) first_yields: Vec<f64>,
     pub(super) max_approach: f64,
 }
 
@@ -67,6 +69,11 @@ impl PairStore {
     /// Pairs that have ever touched, and those of them that went past `δ_pl`.
     pub fn counts(&self) -> (usize, usize) {
         (self.touched.len(), self.yielded.len())
+    }
+
+    /// Height (m) of each pair's contact point when it first went past `δ_pl`.
+    pub fn first_yield_heights(&self) -> &[f64] {
+        &self.first_yields
     }
 
     /// Pairs that have ever carried a real load.

@@ -211,6 +211,10 @@ pub struct Summary {
     pub plastic_pairs: usize,
     /// plastic_pairs / loaded_pairs (0 when none was loaded).
     pub plastic_pair_fraction: f64,
+    /// Where the pairs first yielded: of the plastic pairs, how many first yielded in each tenth
+    /// of the massif's initial height, from the piston down (depth (y_p(0) − y)/y_p(0) in
+    /// [0, 0.1), [0.1, 0.2), …, [0.9, 1]).
+    pub yield_depths: [usize; 10],
     /// Largest δ/r of any pair.
     pub max_approach_over_r: f64,
     /// Yield force F_pl = (2π r P_pl)³/C² (N), for comparison with f0 (docs/model.md §8);
@@ -235,6 +239,16 @@ fn number_or_inf<S: Serializer>(value: &f64, serializer: S) -> Result<S::Ok, S::
     } else {
         serializer.serialize_str(if *value > 0.0 { "inf" } else { "-inf" })
     }
+}
+
+/// How many of `heights` (m) lie in each tenth of the depth below `top` (m).
+fn depth_histogram(heights: &[f64], top: f64) -> [usize; 10] {
+    let mut bins = [0; 10];
+    for &y in heights {
+        let depth = ((top - y) / top).clamp(0.0, 1.0);
+        bins[((depth * 10.0) as usize).min(9)] += 1;
+    }
+    bins
 }
 
 /// Turns the engine's state into rows.
@@ -441,6 +455,7 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
         } else {
             0.0
         },
+        yield_depths: depth_histogram(core.first_yield_heights(), gauge.initial_piston_y),
         max_approach_over_r: core.max_approach() / law.radius,
         yield_force: law.yield_force(),
         neighbour_rebuilds: engine.neighbour_rebuilds(),
