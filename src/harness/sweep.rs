@@ -566,7 +566,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
     Ok(Outcome { rows, failed })
 }
 
-/// Copies the files of folder `from` into `to` (one level: a run folder has no subfolders).
+/// Copies folder `from` into `to`, with its subfolders (a run's `vtk/` frames).
 fn copy_folder(from: &Path, to: &Path) -> Result<(), OutputError> {
     if from == to {
         return Ok(());
@@ -575,8 +575,10 @@ fn copy_folder(from: &Path, to: &Path) -> Result<(), OutputError> {
     let entries = std::fs::read_dir(from).map_err(|e| OutputError::new(from, e))?;
     for entry in entries {
         let entry = entry.map_err(|e| OutputError::new(from, e))?;
-        if entry.path().is_file() {
-            let target = to.join(entry.file_name());
+        let target = to.join(entry.file_name());
+        if entry.path().is_dir() {
+            copy_folder(&entry.path(), &target)?;
+        } else {
             std::fs::copy(entry.path(), &target).map_err(|e| OutputError::new(&target, e))?;
         }
     }
