@@ -306,3 +306,58 @@ fn a_tradeoff_compares_every_factor_with_the_finest_and_measures_the_order() {
     assert!((1.8..2.2).contains(&order), "{order}");
     assert!(out.join("tradeoff.svg").exists());
 }
+
+#[test]
+fn a_sweep_folder_holds_one_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep");
+    let sweep = |values: &str| {
+        dem2d(&[
+            "sweep",
+            "small",
+            "--key",
+            "contact.p_pl",
+            "--values",
+            values,
+            "--engine",
+            "reference",
+            "--set",
+            "run.t_end=1e-4",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    assert!(sweep("inf,2e9").status.success());
+    assert!(sweep("1e9").status.success());
+    let mut left: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(
+        left,
+        [
+            "fig1-deformation.svg",
+            "fig2-energies.svg",
+            "p_pl=1e9-seed1",
+            "sweep-mean.csv",
+            "sweep.csv",
+            "sweep.toml"
+        ]
+    );
+    let data = dir.path().join("data");
+    std::fs::create_dir(&data).unwrap();
+    std::fs::write(data.join("mine.txt"), "x").unwrap();
+    let refused = dem2d(&[
+        "sweep",
+        "small",
+        "--key",
+        "contact.p_pl",
+        "--values",
+        "1e9",
+        "--out",
+        data.to_str().unwrap(),
+    ]);
+    assert_eq!(refused.status.code(), Some(2));
+}

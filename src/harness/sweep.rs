@@ -294,6 +294,7 @@ pub fn sweep(
     show_progress: bool,
 ) -> Result<Outcome, RunError> {
     let mine: Vec<&Member> = members.iter().filter(|m| shard.takes(m.index)).collect();
+    clear_earlier_sweep(out)?;
     std::fs::create_dir_all(out).map_err(|e| OutputError::new(out, e))?;
     write_definition(definition, out)?;
     let total: u64 = mine.iter().map(|m| m.resolved.total_steps()).sum();
@@ -420,6 +421,47 @@ fn draw_figures(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
     .map_err(fail(&path))?;
     let path = out.join("fig2-energies.svg");
     grid(&path, &title, &energies, true).map_err(fail(&path))
+}
+
+/// Refuses a folder that holds files but no sweep; removes an earlier sweep's run folders (those
+/// its `sweep.csv` names), so that the folder never mixes two sweeps.
+fn clear_earlier_sweep(out: &Path) -> Result<(), RunError> {
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return Ok(());
+    };
+    let occupied = entries.count() > 0;
+    if occupied && !out.join("sweep.toml").is_file() {
+        return Err(InputError::new(
+            "--out",
+            &out.display().to_string(),
+            "is not empty and holds no sweep; name a new or empty folder, or an earlier sweep's",
+        )
+        .into());
+    }
+    for stale in ["trends.json", "trends.md"] {
+        let path = out.join(stale);
+        if path.is_file() {
+            std::fs::remove_file(&path).map_err(|e| OutputError::new(&path, e))?;
+        }
+    }
+    let table = out.join("sweep.csv");
+    let Ok(mut reader) = csv::Reader::from_path(&table) else {
+        return Ok(());
+    };
+    for record in reader.records().flatten() {
+        let Some(folder) = record
+            .iter()
+            .last()
+            .filter(|f| !f.is_empty() && !f.contains(".."))
+        else {
+            continue;
+        };
+        let path = out.join(folder);
+        if path.join("scene.toml").is_file() {
+            std::fs::remove_dir_all(&path).map_err(|e| OutputError::new(&path, e))?;
+        }
+    }
+    Ok(())
 }
 
 fn write_definition(definition: &Definition, out: &Path) -> Result<(), OutputError> {
