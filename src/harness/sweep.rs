@@ -451,7 +451,7 @@ fn clear_earlier_sweep(out: &Path) -> Result<(), RunError> {
     for record in reader.records().flatten() {
         let Some(folder) = record
             .iter()
-            .last()
+            .next_back()
             .filter(|f| !f.is_empty() && !f.contains(".."))
         else {
             continue;
