@@ -31,7 +31,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         summary.figures.peak_pressure, summary.figures.strain_at_peak
     );
     println!(
-        "E_pl {:.4e} J of W_ext {:.4e} J ({:.1} % of the pairs that touched yielded)",
+        "E_pl {:.4e} J of W_ext {:.4e} J ({:.1} % of the loaded pairs yielded)",
         summary.ledger.plastic,
         summary.ledger.external_work,
         100.0 * summary.plastic_pair_fraction

@@ -327,16 +327,17 @@ fn print_outcome(
     reason: &str,
     out: &Path,
 ) -> Result<(), Failure> {
-    emit(&serde_json::to_string_pretty(report).expect("a report serializes"))?;
-    if completed {
-        eprintln!("wrote {}", out.display());
-        Ok(())
-    } else {
-        Err(Failure::Unstable(format!(
+    // What stopped the run decides the exit code, printed or not.
+    let printed = emit(&serde_json::to_string_pretty(report).expect("a report serializes"));
+    if !completed {
+        return Err(Failure::Unstable(format!(
             "{reason} (outputs so far in {})",
             out.display()
-        )))
+        )));
     }
+    printed?;
+    eprintln!("wrote {}", out.display());
+    Ok(())
 }
 
 /// Says where a sweep went; a sweep with a run that did not complete is a failure.
@@ -485,8 +486,17 @@ fn execute(command: Command) -> Result<(), Failure> {
                 || std::thread::available_parallelism().map_or(1, |n| n.get()),
                 |n| n as usize,
             );
-            let (_, convergence) = tradeoff(&plan, jobs, &out, !quiet)?;
-            emit(&serde_json::to_string_pretty(&convergence).expect("a report serializes"))?;
+            let (_, convergence, failed) = tradeoff(&plan, jobs, &out, !quiet)?;
+            let printed =
+                emit(&serde_json::to_string_pretty(&convergence).expect("a report serializes"));
+            if failed > 0 {
+                return Err(Failure::Unstable(format!(
+                    "{failed} runs did not complete; their rows in the engines' sweep.csv under {} \
+                     say why, and they are left out of tradeoff.csv",
+                    out.display()
+                )));
+            }
+            printed?;
             eprintln!("wrote {}", out.join("tradeoff.csv").display());
             Ok(())
         }
@@ -522,8 +532,12 @@ fn execute(command: Command) -> Result<(), Failure> {
                 overrides: set,
             };
             let report = bench(&options)?;
-            emit(&serde_json::to_string_pretty(&report).expect("a report serializes"))?;
-            Ok(())
+            let printed =
+                emit(&serde_json::to_string_pretty(&report).expect("a report serializes"));
+            if report.stop_reason != "completed" {
+                return Err(Failure::Unstable(report.stop_reason));
+            }
+            printed
         }
         Command::Collide {
             v0,
@@ -543,6 +557,9 @@ fn execute(command: Command) -> Result<(), Failure> {
             let scene = Scene::with_overrides(&set)?;
             let mut collider = Collider::new(&scene, impact)?;
             for _ in 0..repeat {
+                if interrupt::requested().is_some() {
+                    break;
+                }
                 let report = collider.collide(None)?;
                 emit(&serde_json::to_string(&report).expect("a report serializes"))?;
             }

@@ -392,6 +392,11 @@ fn a_collision_stops_on_its_energy_criterion_and_refuses_unresolvable_overlaps()
         ),
         "{stopped:?}"
     );
+    // A given step too small for the contact to end within the budget is refused up front.
+    assert!(matches!(
+        Collider::new(&scene(&["run.dt=1e-300"]), head_on(1.0)),
+        Err(dem2d::harness::collide::CollideError::Input(_))
+    ));
     let crawling = Impact {
         speed: 1e-12,
         angle_degrees: 0.0,

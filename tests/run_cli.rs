@@ -518,7 +518,11 @@ fn nonsense_is_refused_and_command_line_values_are_blamed_on_the_command_line() 
     let duplicated = dir.path().join("dup.csv");
     std::fs::write(&duplicated, "x,y,x\n0.1,0.1,0.2\n").unwrap();
     let file = format!("packing.file=\"{}\"", duplicated.display());
-    let cases: [(&[&str], &[&str]); 6] = [
+    let cases: [(&[&str], &[&str]); 7] = [
+        (
+            &["run.pressure_window=1e300"],
+            &["--set", "run.pressure_window", "run.t_end"],
+        ),
         (
             &["material.thickness=0.01"],
             &["--set", "material.thickness", "disc"],

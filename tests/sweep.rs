@@ -203,6 +203,24 @@ fn shards_merged_equal_the_whole_sweep_timing_aside() {
         other.to_str().unwrap(),
     ]);
     assert!(run.status.success());
+    let incomplete = dem2d(&[
+        "merge",
+        &shards[0],
+        &shards[1],
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_eq!(incomplete.status.code(), Some(2));
+    let twice = dem2d(&[
+        "merge",
+        &shards[0],
+        &shards[1],
+        &shards[2],
+        &shards[2],
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_eq!(twice.status.code(), Some(2));
     let refused = dem2d(&[
         "merge",
         &shards[0],
@@ -234,6 +252,17 @@ fn every_value_is_checked_before_any_run_and_a_failed_run_keeps_its_row() {
         "{stderr}"
     );
     assert!(!out.exists());
+    let twice = dem2d(&[
+        "sweep",
+        "small",
+        "--key",
+        "contact.p_pl",
+        "--values",
+        "1e9,1e9",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(twice.status.code(), Some(2));
     let out = dir.path().join("failing");
     let failing = dem2d(&[
         "sweep",

@@ -97,7 +97,9 @@ impl WithModel for ForcePass<'_, '_> {
             if !was_touching && pair.state.touching {
                 store.touched.insert((pair.i, pair.j));
             }
-            if !pair.loaded && out.normal_force > loaded_force {
+            // A pair that yields has carried a real load, whatever the threshold.
+            let yields = M::PLASTIC && out.branch == Branch::Plastic;
+            if !pair.loaded && (out.normal_force > loaded_force || yields) {
                 pair.loaded = true;
                 store.loaded.insert((pair.i, pair.j));
             }

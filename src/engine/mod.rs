@@ -166,12 +166,29 @@ pub struct Placement {
     pub spin: f64,
 }
 
-/// A number in a message: as written for ordinary magnitudes, in scientific notation else.
+/// A number in a message, short: as Rust writes it when that is short, else with six
+/// significant digits (in scientific notation outside [10⁻³, 10⁶)).
 pub fn short(value: f64) -> String {
-    if value == 0.0 || (1e-3..1e6).contains(&value.abs()) {
-        format!("{value}")
+    let plain = format!("{value}");
+    if plain.len() <= 10 {
+        return plain;
+    }
+    let trim = |digits: String| {
+        if digits.contains('.') {
+            digits
+                .trim_end_matches('0')
+                .trim_end_matches('.')
+                .to_string()
+        } else {
+            digits
+        }
+    };
+    if (1e-3..1e6).contains(&value.abs()) {
+        trim(format!("{value:.6}"))
     } else {
-        format!("{value:e}")
+        let text = format!("{value:.5e}");
+        let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+        format!("{}e{exponent}", trim(mantissa.to_string()))
     }
 }
 

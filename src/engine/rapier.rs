@@ -252,7 +252,7 @@ impl Rapier {
             piston_thickness,
             response,
             pipeline: options.pipeline,
-            skin: Skin::new(true),
+            skin: Skin::default(),
             candidates: Vec::new(),
             wall_candidates: Vec::new(),
             raw_pairs: Vec::new(),

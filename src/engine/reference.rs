@@ -38,7 +38,7 @@ impl Reference {
     ) -> Result<Self, Fault> {
         let mut engine = Reference {
             core: Core::new(law, inertia, settings, placements, boundaries),
-            skin: Skin::new(true),
+            skin: Skin::default(),
             walls: Vec::new(),
             rebuilds: 0,
         };

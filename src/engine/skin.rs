@@ -12,42 +12,29 @@ use super::core::Core;
 use super::phases::lap;
 use super::Fault;
 
-/// The positions at the last build.
+/// The positions of the elements and of the piston's face at the last build.
 #[derive(Clone, Debug, Default)]
 pub struct Skin {
     listed_x: Vec<f64>,
     listed_y: Vec<f64>,
-    /// The piston's face at the last build, when its candidates come from the list too.
-    listed_piston_y: Option<f64>,
+    listed_piston_y: f64,
 }
 
 impl Skin {
-    /// A skin that also watches the piston if `with_piston`.
-    pub fn new(with_piston: bool) -> Self {
-        Skin {
-            listed_piston_y: with_piston.then_some(0.0),
-            ..Skin::default()
-        }
-    }
-
     /// Remembers the current positions as those of a new build.
     pub fn record(&mut self, core: &Core) {
         self.listed_x.clone_from(&core.elements.x);
         self.listed_y.clone_from(&core.elements.y);
-        if let Some(y) = self.listed_piston_y.as_mut() {
-            *y = core.piston.y;
-        }
+        self.listed_piston_y = core.piston.y;
     }
 
-    /// True when some element (or the watched piston) moved more than half the margin since the
-    /// last build.
+    /// True when some element, or the piston, moved more than half the margin since the last
+    /// build.
     pub fn used_up(&self, core: &Core) -> bool {
         let margin = core.settings.margin;
         let limit = 0.25 * margin * margin;
         let e = &core.elements;
-        let piston_moved = self
-            .listed_piston_y
-            .is_some_and(|y| (core.piston.y - y).abs() > 0.5 * margin);
+        let piston_moved = (core.piston.y - self.listed_piston_y).abs() > 0.5 * margin;
         piston_moved
             || (0..e.len()).any(|k| {
                 let dx = e.x[k] - self.listed_x[k];

@@ -21,7 +21,7 @@ impl TrailingMean {
         let window = window.max(1);
         TrailingMean {
             window,
-            samples: VecDeque::with_capacity(window),
+            samples: VecDeque::with_capacity(window.min(1 << 16)),
             sum: 0.0,
             since_resum: 0,
         }

@@ -158,6 +158,9 @@ pub enum CollideError {
         /// The step.
         dt: f64,
     },
+    /// SIGINT or SIGTERM asked the collision to stop.
+    #[error("interrupted")]
+    Interrupted,
     /// The pair was still in contact after the step budget.
     #[error("the pair did not separate within {steps} steps (dt = {dt:e} s)")]
     NoSeparation {
@@ -216,6 +219,22 @@ impl Collider {
         let transit = 4.0 * law.radius * normal_speed / (impact.speed * impact.speed);
         let contact = elastic_contact_time(law.hertz, inertia.mass, normal_speed).min(transit);
         let dt = scene.run.dt.or(contact / STEPS_PER_CONTACT);
+        let budget = 1000.0 * STEPS_PER_CONTACT;
+        if contact / dt > budget {
+            return Err(InputError::new(
+                "--set",
+                "run.dt",
+                format!(
+                    "{} s would take {:.3e} steps for this contact of about {} s; at most \
+                     {budget:e}: use at least {} s, or \"auto\"",
+                    short(dt),
+                    contact / dt,
+                    short(contact),
+                    short(contact / budget)
+                ),
+            )
+            .into());
+        }
         let peak =
             law.hertz * elastic_max_approach(law.hertz, inertia.mass, normal_speed).powf(1.5);
         let limit = timestep::stability_limit(&law, &inertia, peak);
@@ -301,6 +320,9 @@ impl Collider {
                     steps: budget,
                     dt: self.dt,
                 });
+            }
+            if super::interrupt::requested().is_some() {
+                return Err(CollideError::Interrupted);
             }
             self.engine.step()?;
             let pair = self.pair();

@@ -163,6 +163,9 @@ pub fn compare(
     out: &Path,
     show_progress: bool,
 ) -> Result<Comparison, RunError> {
+    for kind in [EngineKind::Reference, EngineKind::Rapier] {
+        super::folder::check(resolved, &out.join(kind.name()))?;
+    }
     let mut runs = Vec::new();
     for kind in [EngineKind::Reference, EngineKind::Rapier] {
         let (mut snapshots, mut rows) = (Snapshots::default(), Rows::default());

@@ -127,6 +127,18 @@ pub fn members(definition: &Definition) -> Result<Vec<Member>, InputError> {
             "packing.seed is swept with --seeds N (seeds packing.seed, packing.seed + 1, …)",
         ));
     }
+    if let Some(twice) = definition
+        .values
+        .iter()
+        .enumerate()
+        .find(|(k, v)| definition.values[..*k].contains(v))
+    {
+        return Err(InputError::new(
+            "command line",
+            "--values",
+            format!("{} is given twice; give each value once", twice.1),
+        ));
+    }
     if definition.values.is_empty() {
         return Err(InputError::new(
             "command line",
@@ -295,6 +307,21 @@ pub fn sweep(
 ) -> Result<Outcome, RunError> {
     let mine: Vec<&Member> = members.iter().filter(|m| shard.takes(m.index)).collect();
     clear_earlier_sweep(out)?;
+    let mut folders = std::collections::HashSet::new();
+    for member in &mine {
+        if !folders.insert(&member.folder) {
+            return Err(InputError::new(
+                "--values",
+                &definition.key,
+                format!(
+                    "two values share the folder name {}: give distinct values",
+                    member.folder
+                ),
+            )
+            .into());
+        }
+        super::folder::check(&member.resolved, &out.join(&member.folder))?;
+    }
     std::fs::create_dir_all(out).map_err(|e| OutputError::new(out, e))?;
     write_definition(definition, out)?;
     let total: u64 = mine.iter().map(|m| m.resolved.total_steps()).sum();
@@ -339,6 +366,13 @@ pub fn sweep(
         .collect();
     write_tables(definition, &rows, out)?;
     draw_figures(definition, &rows, out)?;
+    // An output that could not be written is the machine's failure, not a run's: exit 1.
+    if let Some(Some(Err(RunError::Output(e)))) = outcomes
+        .into_iter()
+        .find(|o| matches!(o, Some(Err(RunError::Output(_)))))
+    {
+        return Err(RunError::Output(e));
+    }
     let failed = rows.iter().filter(|r| !r.completed()).count();
     Ok(Outcome { rows, failed })
 }
@@ -594,6 +628,30 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
             InputError::new("command line", "merge", "name at least one shard folder").into(),
         );
     };
+    let mut seen = std::collections::HashSet::new();
+    if let Some(twice) = rows.iter().find(|r| !seen.insert(r.folder().to_string())) {
+        return Err(InputError::new(
+            "command line",
+            "merge",
+            format!(
+                "the run {} is in two shards; name each shard once",
+                twice.folder()
+            ),
+        )
+        .into());
+    }
+    let expected = definition.values.len() * definition.seeds as usize;
+    if rows.len() != expected {
+        return Err(InputError::new(
+            "command line",
+            "merge",
+            format!(
+                "the shards hold {} of the sweep's {expected} runs; name every shard",
+                rows.len()
+            ),
+        )
+        .into());
+    }
     let position = |row: &Row| {
         let value = definition.values.iter().position(|v| *v == row.fields[0]);
         let seed: u64 = row.fields[1].parse().unwrap_or(u64::MAX);

@@ -132,18 +132,30 @@ fn curve_deviation(run: &Path, reference: &Path) -> Option<f64> {
     (peak > 0.0).then(|| largest / peak)
 }
 
-/// Runs the plan into `out` and writes `tradeoff.csv`, `tradeoff.json` and `tradeoff.svg`.
+/// Runs the plan into `out` and writes `tradeoff.csv`, `tradeoff.json` and `tradeoff.svg`;
+/// returns the rows, the convergence and how many runs did not complete (left out of the rows).
 pub fn tradeoff(
     plan: &Plan,
     jobs: usize,
     out: &Path,
     show_progress: bool,
-) -> Result<(Vec<Line>, Vec<Convergence>), RunError> {
+) -> Result<(Vec<Line>, Vec<Convergence>, usize), RunError> {
     if plan.factors.iter().any(|f| !(*f > 0.0 && f.is_finite())) || plan.factors.is_empty() {
         return Err(InputError::new(
             "command line",
             "--dt-factors",
             "give one or more finite factors > 0, e.g. 1,2,4,8",
+        )
+        .into());
+    }
+    let holds_other_data = std::fs::read_dir(out).is_ok_and(|mut e| e.next().is_some())
+        && !out.join("tradeoff.csv").is_file();
+    if holds_other_data {
+        return Err(InputError::new(
+            "--out",
+            &out.display().to_string(),
+            "is not empty and holds no trade-off; name a new or empty folder, or an earlier \
+             trade-off's",
         )
         .into());
     }
@@ -157,6 +169,7 @@ pub fn tradeoff(
     factors.dedup();
     let mut lines = Vec::new();
     let mut convergence = Vec::new();
+    let mut failed = 0;
     for &engine in &plan.engines {
         let mut overrides = plan.overrides.clone();
         overrides.push(format!("run.engine=\"{engine}\""));
@@ -177,6 +190,7 @@ pub fn tradeoff(
             &folder,
             show_progress,
         )?;
+        failed += outcome.failed;
         let engine_lines = compare(
             &definition,
             &outcome.rows,
@@ -197,7 +211,7 @@ pub fn tradeoff(
         lines.extend(engine_lines);
     }
     write(plan, &lines, &convergence, out)?;
-    Ok((lines, convergence))
+    Ok((lines, convergence, failed))
 }
 
 /// The rows of one engine, the finest factor its reference.
@@ -222,6 +236,9 @@ fn compare(
             let (mut wall, mut rate, mut error, mut steps) =
                 (Vec::new(), Vec::new(), Vec::new(), 0.0);
             for (run, base) in runs.iter().zip(&reference) {
+                if !(run.completed() && base.completed()) {
+                    continue;
+                }
                 let (Some(s), Some(b)) = (
                     summary(&folder.join(run.folder())),
                     summary(&folder.join(base.folder())),

@@ -28,26 +28,20 @@ fn check_step_count(origin: &str, scene: &Scene, dt: f64) -> Result<(), InputErr
     if dt > 0.0 && dt.is_finite() && steps <= MAX_STEPS {
         return Ok(());
     }
-    let (key, why) = match scene.run.dt {
-        Setting::Value(_) => (
-            "run.dt",
-            format!(
-                "{dt:e} s makes run.t_end = {:e} s take {steps:.3e} steps; at most {MAX_STEPS:e}",
-                scene.run.t_end
-            ),
+    let why = match scene.run.dt {
+        Setting::Value(_) => format!(
+            "{dt:e} s makes run.t_end = {:e} s take {steps:.3e} steps; at most {MAX_STEPS:e}",
+            scene.run.t_end
         ),
-        Setting::Auto => (
-            "run.dt",
-            format!(
-                "the automatic step is {dt:.3e} s ({steps:.3e} steps for run.t_end = {:e} s; at \
-                 most {MAX_STEPS:e}): the stiffness and mass keys (material.density, \
-                 material.thickness, contact.shear_stiffness, piston.mass, piston.f0) make the \
-                 stability estimate degenerate",
-                scene.run.t_end
-            ),
+        Setting::Auto => format!(
+            "the automatic step is {dt:.3e} s ({steps:.3e} steps for run.t_end = {:e} s; at most \
+             {MAX_STEPS:e}): the stiffness and mass keys (material.density, material.thickness, \
+             contact.shear_stiffness, piston.mass, piston.f0) make the stability estimate \
+             degenerate",
+            scene.run.t_end
         ),
     };
-    Err(InputError::new(origin, key, why))
+    Err(InputError::new(origin, "run.dt", why))
 }
 
 /// A scene with concrete values and its initial packing.

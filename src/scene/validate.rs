@@ -57,7 +57,6 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         | "piston.mass"
         | "packing.height"
         | "run.record_interval"
-        | "run.pressure_window"
         | "run.dt" => "\"auto\" or a finite number > 0",
         "contact.p_pl" => "a pressure > 0 in Pa, or inf",
         "contact.hertz_constant" => "\"paper\" or \"textbook\"",
@@ -75,8 +74,9 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "run.engine" => "\"rapier\" or \"reference\"",
         "run.rapier_response" => "\"sensors\", \"solver_groups\" or \"hook\"",
         "record.force_chains" => "true or false",
-        "record.vtk_interval" => "0 (no frames) or a time in s ≥ run.dt, at most 10⁵ frames",
+        "record.vtk_interval" => "0 (no frames) or a time in s, at most 10⁵ frames over run.t_end",
         "record.pairs" => "a list of [i, j] element indices, i ≠ j, or \"auto\"",
+        "run.pressure_window" => "\"auto\" or a time in s, at most run.t_end",
         "run.accuracy" => "\"fast\", \"default\" or \"fine\"",
         "run.rapier_pipeline" => "\"skin\" or \"every_step\"",
         "run.max_approach_over_r" => "a number in (0, 1)",
@@ -190,6 +190,18 @@ pub fn check(scene: &Scene) -> Check {
     }
     positive_or_auto("run.record_interval", r.record_interval)?;
     positive_or_auto("run.pressure_window", r.pressure_window)?;
+    if let Setting::Value(window) = r.pressure_window {
+        if window > r.t_end {
+            return Err((
+                "run.pressure_window",
+                format!(
+                    "must be \"auto\" or at most run.t_end = {} s, found {}",
+                    crate::engine::short(r.t_end),
+                    crate::engine::short(window)
+                ),
+            ));
+        }
+    }
     let vtk = scene.record.vtk_interval;
     if !(vtk == 0.0 || (vtk > 0.0 && vtk.is_finite() && r.t_end / vtk <= 1e5)) {
         return Err((
