@@ -189,40 +189,86 @@ pub fn with_model<W: WithModel>(law: &ContactLaw, work: W) -> W::Output {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::pair::evaluate;
     use crate::contact::tests::paper_law;
 
-    /// Records which variant [`with_model`] chose and what it computed for one pair.
-    struct Probe<'a> {
-        i: &'a Element,
-        j: &'a Element,
+    /// The element at `x` on the x axis, moving at `vx`, turned by `angle`, spinning at `spin`.
+    fn at(x: f64, vx: f64, angle: f64, spin: f64) -> Element {
+        Element {
+            position: Vector2::new(x, 0.0001 * x),
+            velocity: Vector2::new(vx, 0.3),
+            angle,
+            spin,
+        }
     }
 
-    impl WithModel for Probe<'_> {
-        type Output = ([bool; 4], PairOutcome, PairState);
+    /// A history of one pair: pressed past yield, separated, turned, pressed again; and an
+    /// element sliding into a wall and out. The forces, torques, dissipations and stored
+    /// energies `model` gives along it.
+    fn history<M: ContactModel>(model: &M) -> Vec<String> {
+        let law = model.law();
+        let deep = law.radius - 3.0 * law.yield_approach().min(1e-4);
+        let steps: [(f64, f64); 6] = [
+            (law.radius * 1.05, 0.0),
+            (deep, 0.0),
+            (law.radius - 0.2 * (law.radius - deep), 0.0),
+            (law.radius * 1.02, 0.0),
+            (law.radius * 1.02, 0.3),
+            (deep, 0.3),
+        ];
+        let mut state = PairState::default();
+        let mut out = Vec::new();
+        for (half, turn) in steps {
+            let i = at(half, -1.0, turn, 3.0);
+            let j = at(-half, 1.0, -turn, 5.0);
+            let r = model.pair(&i, &j, Some(1e-7), &mut state).unwrap();
+            // What the pair does to the elements and the ledger (the bookkeeping of a feature
+            // that is off, such as δ_m of an elastic law, is not kept at all).
+            out.push(format!(
+                "{:?} {:?} {:?} {:?} {:?} {:?}",
+                r.force_on_i,
+                r.torque,
+                r.normal_force,
+                r.plastic_dissipation,
+                r.friction_dissipation,
+                model.pair_energy(r.approach, &state)
+            ));
+        }
+        let mut shear = 0.0;
+        for distance in [0.011, 0.0099, 0.0098, 0.0101] {
+            let slip = WallSlip {
+                velocity: Vector2::new(0.4, -1.0),
+                spin: 7.0,
+                mid_distance: distance,
+                dt: 1e-7,
+            };
+            let wall = model.wall(Vector2::new(0.0, 1.0), distance, shear, Some(slip));
+            shear = wall.shear_force;
+            out.push(format!(
+                "{wall:?} {}",
+                model.wall_energy(law.radius - distance)
+            ));
+        }
+        out
+    }
+
+    struct History;
+
+    impl WithModel for History {
+        type Output = ([bool; 4], Vec<String>);
         fn apply<M: ContactModel>(self, model: M) -> Self::Output {
-            let mut state = PairState::default();
-            let out = model.pair(self.i, self.j, Some(1e-7), &mut state).unwrap();
             let flags = [M::PLASTIC, M::FRICTION, M::MEMORY, M::WALL_FRICTION];
-            (flags, out, state)
+            (flags, history(&model))
         }
     }
 
     #[test]
-    fn every_variant_computes_what_the_general_law_computes() {
-        let i = Element {
-            position: Vector2::new(0.0099, 0.0001),
-            velocity: Vector2::new(-1.0, 0.3),
-            angle: 0.2,
-            spin: 3.0,
-        };
-        let j = Element {
-            position: Vector2::new(-0.0099, 0.0),
-            velocity: Vector2::new(1.0, -0.2),
-            angle: -0.1,
-            spin: 5.0,
-        };
-        for p_pl in [f64::INFINITY, 1e8] {
+    fn a_variant_without_a_feature_computes_what_the_full_law_computes_with_it_off() {
+        // A law with P_pl = ∞, C_k = 0 or no wall friction makes the full variant's plastic,
+        // tangential and wall branches produce nothing; the variant compiled without them must
+        // give the same forces, dissipations and energies to the bit, along a history that
+        // exercises every feature. (With memory on and off the full variant does differ: the
+        // memory test is eq. 6 itself, so only the chosen variant is compared there.)
+        for p_pl in [f64::INFINITY, 1e9] {
             for friction in [0.0, 0.1] {
                 for memory in [false, true] {
                     for wall_friction in [0.0, 0.3] {
@@ -230,14 +276,18 @@ mod tests {
                             friction,
                             memory,
                             wall_friction,
+                            hertz: crate::contact::HertzConstant::Paper.value(2.0e11, 0.29, 0.01),
                             ..paper_law(p_pl)
                         };
-                        let (flags, out, state) = with_model(&law, Probe { i: &i, j: &j });
+                        let (flags, chosen) = with_model(&law, History);
                         let f = Features::of(&law);
                         assert_eq!(flags, [f.plastic, f.friction, f.memory, f.wall_friction]);
-                        let mut general = PairState::default();
-                        let expected = evaluate(&law, &i, &j, Some(1e-7), &mut general).unwrap();
-                        assert_eq!((out, state), (expected, general), "{f:?}");
+                        let full = if memory || !f.plastic {
+                            history(&Model::<true, true, true, true> { law })
+                        } else {
+                            history(&Model::<true, true, false, true> { law })
+                        };
+                        assert_eq!(chosen, full, "{f:?}");
                     }
                 }
             }
