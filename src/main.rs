@@ -313,9 +313,7 @@ fn load_and_prepare(
     suffix: &str,
 ) -> Result<(Resolved, PathBuf), Failure> {
     let (loaded, path) = Scene::load(scene, set)?;
-    let name = path
-        .file_stem()
-        .map_or("run".into(), |s| s.to_string_lossy());
+    let name = scene_name(&path);
     let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{name}{suffix}")));
     Ok((Resolved::new(&loaded, &path)?, out))
 }
@@ -338,6 +336,20 @@ fn print_outcome(
     printed?;
     eprintln!("wrote {}", out.display());
     Ok(())
+}
+
+/// `--jobs`, or the number of cores.
+fn jobs_or_cores(jobs: Option<u32>) -> usize {
+    jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |n| n as usize,
+    )
+}
+
+/// The name of a scene file, for the default output folder.
+fn scene_name(path: &Path) -> String {
+    path.file_stem()
+        .map_or("run".into(), |s| s.to_string_lossy().into_owned())
 }
 
 /// Says where a sweep went; a sweep with a run that did not complete is a failure.
@@ -440,9 +452,7 @@ fn execute(command: Command) -> Result<(), Failure> {
                 seeds: seeds.unwrap_or(scene_seeds),
             };
             let shard = shard.as_deref().map_or(Ok(Shard::WHOLE), Shard::parse)?;
-            let name = path
-                .file_stem()
-                .map_or("run".into(), |s| s.to_string_lossy());
+            let name = scene_name(&path);
             let default_out = if shard == Shard::WHOLE {
                 format!("{name}-sweep")
             } else {
@@ -450,10 +460,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             };
             let out = out.unwrap_or_else(|| PathBuf::from("runs").join(default_out));
             let members = members(&definition)?;
-            let jobs = jobs.map_or_else(
-                || std::thread::available_parallelism().map_or(1, |n| n.get()),
-                |n| n as usize,
-            );
+            let jobs = jobs_or_cores(jobs);
             let outcome = sweep(&definition, &members, shard, jobs, &out, !quiet)?;
             sweep_outcome(&outcome, &out)
         }
@@ -471,9 +478,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             } else {
                 engine.into_iter().map(EngineKind::from).collect()
             };
-            let name = path
-                .file_stem()
-                .map_or("run".into(), |s| s.to_string_lossy());
+            let name = scene_name(&path);
             let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{name}-tradeoff")));
             let plan = Plan {
                 scene: path.clone(),
@@ -482,10 +487,7 @@ fn execute(command: Command) -> Result<(), Failure> {
                 factors: dt_factors,
                 seeds,
             };
-            let jobs = jobs.map_or_else(
-                || std::thread::available_parallelism().map_or(1, |n| n.get()),
-                |n| n as usize,
-            );
+            let jobs = jobs_or_cores(jobs);
             let (_, convergence, failed) = tradeoff(&plan, jobs, &out, !quiet)?;
             let printed =
                 emit(&serde_json::to_string_pretty(&convergence).expect("a report serializes"));

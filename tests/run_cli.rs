@@ -213,8 +213,13 @@ fn bench_reports_the_rate_and_every_phase_of_both_engines() {
         let phases = report["phases"].as_object().unwrap();
         let names = ["candidates", "checks", "integration", "pairs", "walls"];
         assert_eq!(phases.keys().collect::<Vec<_>>(), names);
-        let shares: f64 = phases.values().map(|p| p["share"].as_f64().unwrap()).sum();
-        assert!((shares - 1.0).abs() < 1e-9, "{shares}");
+        // The phases are laps of one clock inside the stepping: together they cannot exceed it.
+        let phased: f64 = phases
+            .values()
+            .map(|p| p["seconds"].as_f64().unwrap())
+            .sum();
+        let wall = report["wall_seconds"].as_f64().unwrap();
+        assert!(phased > 0.0 && phased <= wall, "{phased} of {wall}");
     }
     assert_bad_input(&["bench", "--count", "1"], &["--count"]);
 }

@@ -169,10 +169,14 @@ fn shards_merged_equal_the_whole_sweep_timing_aside() {
         shards.push(shard.to_str().unwrap().to_string());
     }
     let merged = dir.path().join("merged");
-    let mut args = vec!["merge"];
-    args.extend(shards.iter().map(String::as_str));
-    args.extend(["--out", merged.to_str().unwrap()]);
-    assert!(dem2d(&args).status.success());
+    let merge = |folders: &[&str]| -> Option<i32> {
+        let mut args = vec!["merge"];
+        args.extend_from_slice(folders);
+        args.extend(["--out", merged.to_str().unwrap()]);
+        dem2d(&args).status.code()
+    };
+    let (a, b, c) = (shards[0].as_str(), shards[1].as_str(), shards[2].as_str());
+    assert_eq!(merge(&[a, b, c]), Some(0));
     let untimed = |path: &Path| -> Vec<Vec<String>> {
         records(path)
             .into_iter()
@@ -188,6 +192,7 @@ fn shards_merged_equal_the_whole_sweep_timing_aside() {
     );
     let mean = |p: &Path| std::fs::read(p.join("sweep-mean.csv")).unwrap();
     assert_eq!(mean(&whole), mean(&merged));
+    // A missing shard, a shard named twice, a shard of another sweep: refused.
     let other = dir.path().join("other");
     let run = dem2d(&[
         "sweep",
@@ -203,32 +208,9 @@ fn shards_merged_equal_the_whole_sweep_timing_aside() {
         other.to_str().unwrap(),
     ]);
     assert!(run.status.success());
-    let incomplete = dem2d(&[
-        "merge",
-        &shards[0],
-        &shards[1],
-        "--out",
-        merged.to_str().unwrap(),
-    ]);
-    assert_eq!(incomplete.status.code(), Some(2));
-    let twice = dem2d(&[
-        "merge",
-        &shards[0],
-        &shards[1],
-        &shards[2],
-        &shards[2],
-        "--out",
-        merged.to_str().unwrap(),
-    ]);
-    assert_eq!(twice.status.code(), Some(2));
-    let refused = dem2d(&[
-        "merge",
-        &shards[0],
-        other.to_str().unwrap(),
-        "--out",
-        merged.to_str().unwrap(),
-    ]);
-    assert_eq!(refused.status.code(), Some(2));
+    assert_eq!(merge(&[a, b]), Some(2));
+    assert_eq!(merge(&[a, b, c, c]), Some(2));
+    assert_eq!(merge(&[a, other.to_str().unwrap()]), Some(2));
 }
 
 #[test]
@@ -328,6 +310,10 @@ fn a_tradeoff_compares_every_factor_with_the_finest_and_measures_the_order() {
     assert_eq!(factors, ["1", "2", "4"]);
     // The finest run is its own reference; coarser steps deviate and balance energy worse.
     assert!(rows[1][7..14].iter().all(|d| d == "0"), "{:?}", rows[1]);
+    // The coarser steps move the curve away from it.
+    for row in &rows[2..] {
+        assert!(row[13].parse::<f64>().unwrap() > 0.0, "{row:?}");
+    }
     let error = |k: usize| rows[k][6].parse::<f64>().unwrap();
     assert!(error(1) < error(2) && error(2) < error(3));
     let report: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();

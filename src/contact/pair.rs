@@ -99,7 +99,13 @@ fn line_of_centres(
     if distance.is_nan() || distance <= 0.0 || distance.is_infinite() {
         return Err(CentresCoincide { distance });
     }
-    Ok((offset / distance, law.radius - 0.5 * distance))
+    Ok((offset / distance, approach(law, distance)))
+}
+
+/// The paper's approach, the half overlap `δ = r − d/2` of two elements whose centres are `d`
+/// apart (eq. 1).
+pub fn approach(law: &ContactLaw, distance: f64) -> f64 {
+    law.radius - 0.5 * distance
 }
 
 /// Evaluates the pair (i, j) over a step of length `dt` (`None` for the initial evaluation) and

@@ -195,6 +195,18 @@ impl Core {
         self.piston.reaction - self.load(time)
     }
 
+    /// Centre distance (m) below which two elements are candidates: `2r` plus the margin.
+    pub(crate) fn pair_cutoff(&self) -> f64 {
+        2.0 * self.law.radius + self.settings.margin
+    }
+
+    /// True when element k lies within `r` plus the margin of plane `wall`.
+    pub(crate) fn within_reach(&self, k: usize, wall: usize) -> bool {
+        self.boundaries.as_ref().is_some_and(|b| {
+            forces::wall_distances(self, b.width, k)[wall] < self.law.radius + self.settings.margin
+        })
+    }
+
     /// Seconds spent in each phase of the steps so far.
     pub fn phases(&self) -> Phases {
         self.phases

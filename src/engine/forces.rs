@@ -104,9 +104,12 @@ impl WithModel for ForcePass<'_, '_> {
                 store.loaded.insert((pair.i, pair.j));
             }
             if M::PLASTIC {
-                if out.branch == Branch::Plastic && store.yielded.insert((pair.i, pair.j)) {
-                    let e = &core.elements;
-                    store.first_yields.push(0.5 * (e.y[i] + e.y[j]));
+                if out.branch == Branch::Plastic && !pair.yielded {
+                    pair.yielded = true;
+                    if store.yielded.insert((pair.i, pair.j)) {
+                        let e = &core.elements;
+                        store.first_yields.push(0.5 * (e.y[i] + e.y[j]));
+                    }
                 }
                 core.accounts.plastic += out.plastic_dissipation;
             }

@@ -30,6 +30,8 @@ pub struct Pair {
     /// Whether the pair has carried a real load (F_n above [`super::Settings::loaded_force`])
     /// since it was listed.
     pub loaded: bool,
+    /// Whether the pair has gone past `δ_pl` since it was listed.
+    pub yielded: bool,
 }
 
 /// Candidate pairs, dormant memories and history.
@@ -126,6 +128,7 @@ impl PairStore {
                 normal_force: 0.0,
                 branch: Branch::Apart,
                 loaded: false,
+                yielded: false,
             }));
         }
         for p in old {

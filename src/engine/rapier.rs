@@ -43,7 +43,7 @@ use rapier2d_f64::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::core::Core;
-use super::forces::{wall_distances, PISTON};
+use super::forces::PISTON;
 use super::phases::lap;
 use super::skin::{Skin, SkinStep};
 use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
@@ -375,19 +375,15 @@ impl Rapier {
     fn keep_within_margin(&mut self) {
         let core = &self.core;
         let e = &core.elements;
-        let cutoff = 2.0 * core.law.radius + core.settings.margin;
+        let cutoff = core.pair_cutoff();
         let cutoff_squared = cutoff * cutoff;
         self.candidates.retain(|&(i, j)| {
             let (i, j) = (i as usize, j as usize);
             let (dx, dy) = (e.x[i] - e.x[j], e.y[i] - e.y[j]);
             dx * dx + dy * dy < cutoff_squared
         });
-        if let Some(b) = &core.boundaries {
-            let reach = core.law.radius + core.settings.margin;
-            self.wall_candidates.retain(|&(k, wall)| {
-                wall_distances(core, b.width, k as usize)[wall as usize] < reach
-            });
-        }
+        self.wall_candidates
+            .retain(|&(k, wall)| core.within_reach(k as usize, wall as usize));
     }
 
     /// Hands the candidates to the core unless they are the pairs it already lists.

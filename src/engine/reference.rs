@@ -12,7 +12,7 @@
 //! 5. the drive's work `½(f(t_n) + f(t_{n+1}))·(−Δy_p)`, the quadrature the integrator uses.
 
 use super::core::Core;
-use super::forces::{wall_distances, WALLS};
+use super::forces::WALLS;
 use super::skin::{Skin, SkinStep};
 use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
 use crate::cells::close_pairs;
@@ -55,18 +55,13 @@ impl Reference {
     /// Lists the pairs closer than `2r + margin`, carrying every pair's state over.
     fn rebuild(&mut self) {
         let core = &mut self.core;
-        let cutoff = 2.0 * core.law.radius + core.settings.margin;
-        let candidates = close_pairs(&core.elements.x, &core.elements.y, cutoff);
+        let candidates = close_pairs(&core.elements.x, &core.elements.y, core.pair_cutoff());
         core.relist(&candidates);
         self.walls.clear();
-        if let Some(b) = &core.boundaries {
-            let reach = core.law.radius + core.settings.margin;
-            for k in 0..core.len() {
-                let distances = wall_distances(core, b.width, k);
-                for (wall, &distance) in distances.iter().enumerate().take(WALLS) {
-                    if distance < reach {
-                        self.walls.push((k as u32, wall as u8));
-                    }
+        for k in 0..core.len() {
+            for wall in 0..WALLS {
+                if core.within_reach(k, wall) {
+                    self.walls.push((k as u32, wall as u8));
                 }
             }
         }

@@ -16,7 +16,8 @@
 use nalgebra::Vector2;
 use serde::Serialize;
 
-use crate::contact::normal::Branch;
+use crate::contact::normal::{hertz_force, Branch};
+use crate::contact::pair::approach;
 use crate::contact::tangential::slip_velocity;
 use crate::engine::{build, short, timestep, Engine, Fault, Pair, Placement};
 use crate::scene::{InputError, Scene};
@@ -235,8 +236,7 @@ impl Collider {
             )
             .into());
         }
-        let peak =
-            law.hertz * elastic_max_approach(law.hertz, inertia.mass, normal_speed).powf(1.5);
+        let peak = hertz_force(&law, max_approach);
         let limit = timestep::stability_limit(&law, &inertia, peak);
         if dt > limit {
             return Err(InputError::new(
@@ -406,10 +406,11 @@ impl Collider {
                 i: 0,
                 j: 1,
                 state: core.pair_state(0, 1).unwrap_or_default(),
-                approach: self.radius - 0.5 * (xi - xj).hypot(yi - yj),
+                approach: approach(core.law(), (xi - xj).hypot(yi - yj)),
                 normal_force: 0.0,
                 branch: Branch::Apart,
                 loaded: false,
+                yielded: false,
             }
         })
     }

@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 
 use super::run::{run, Context, Observer, OutputError, RunError, Summary};
 use crate::contact::normal::Branch;
+use crate::contact::pair::approach;
 use crate::engine::Core;
 use crate::report::plots::{grid, Panel, Series};
 use crate::scene::{PairSelection, Resolved};
@@ -66,7 +67,6 @@ impl PairRecorder {
     fn record(&mut self, core: &Core) -> Result<(), OutputError> {
         let path = self.path();
         let writer = self.writer.as_mut().expect("rows come after the start");
-        let radius = core.law().radius;
         for (k, &(i, j)) in self.pairs.iter().enumerate() {
             let state = core.pair_state(i, j).unwrap_or_default();
             let (approach, normal_force, branch) = match core.pair(i, j) {
@@ -74,7 +74,11 @@ impl PairRecorder {
                 None => {
                     let ([xi, yi], [xj, yj]) =
                         (core.position(i as usize), core.position(j as usize));
-                    (radius - 0.5 * (xi - xj).hypot(yi - yj), 0.0, Branch::Apart)
+                    (
+                        approach(core.law(), (xi - xj).hypot(yi - yj)),
+                        0.0,
+                        Branch::Apart,
+                    )
                 }
             };
             writeln!(

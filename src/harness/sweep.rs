@@ -28,7 +28,7 @@ use super::observers::{energy_lines, run_folder};
 use super::record::read_columns;
 use super::run::{Context, Observer, OutputError, RunError, Summary};
 use super::trends::{markdown, trends};
-use crate::engine::ledger::COLUMNS;
+use crate::engine::ledger::{Column, COLUMNS};
 use crate::engine::Core;
 use crate::report::plots::{grid, line_chart, Panel, PlotError, Series, PALETTE};
 use crate::scene::{InputError, Resolved, Scene};
@@ -49,6 +49,11 @@ pub const FIGURES: [&str; 13] = [
     "plastic_pair_fraction",
     "max_energy_error",
 ];
+
+/// The ledger's columns in a row: all but `E_total`, whose balance `max_energy_error` reports.
+fn ledger_columns() -> impl Iterator<Item = &'static Column> {
+    COLUMNS.iter().filter(|c| c.name != "E_total")
+}
 
 /// What a sweep runs: recorded in `sweep.toml`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -202,24 +207,19 @@ impl Row {
         match outcome {
             Ok(s) => {
                 fields.push(s.stop_reason.to_string());
-                let l = &s.ledger;
-                let figures = [
+                let mut figures = vec![
                     s.figures.peak_pressure,
                     s.figures.strain_at_peak,
                     s.figures.max_strain,
                     s.residual_strain,
-                    l.kinetic,
-                    l.rotational,
-                    l.potential,
-                    l.plastic,
-                    l.friction,
-                    l.piston,
-                    l.external_work,
+                ];
+                figures.extend(ledger_columns().map(|c| (c.value)(&s.ledger)));
+                figures.extend([
                     s.plastic_pair_fraction,
                     s.max_energy_error,
                     s.wall_seconds,
                     s.particle_steps_per_second,
-                ];
+                ]);
                 fields.extend(figures.iter().map(f64::to_string));
             }
             Err(e) => {
@@ -683,4 +683,15 @@ fn copy_folder(from: &Path, to: &Path) -> Result<(), OutputError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ledger_figures_of_a_row_are_named_as_the_ledger_names_them() {
+        let names: Vec<&str> = ledger_columns().map(|c| c.name).collect();
+        assert_eq!(FIGURES[4..4 + names.len()], names[..]);
+    }
 }

@@ -37,7 +37,9 @@ impl VtkFrames {
 
     fn write_frame(&mut self, core: &Core) -> Result<(), OutputError> {
         let folder = self.dir.join("vtk");
-        std::fs::create_dir_all(&folder).map_err(|e| OutputError::new(&folder, e))?;
+        if self.frames.is_empty() {
+            std::fs::create_dir_all(&folder).map_err(|e| OutputError::new(&folder, e))?;
+        }
         let name = format!("frame_{:05}.vtp", self.frames.len());
         let path = folder.join(&name);
         std::fs::write(&path, frame(core)).map_err(|e| OutputError::new(&path, e))?;
