@@ -11,7 +11,7 @@ use dem2d::harness::bench::{bench, Bench};
 use dem2d::harness::collide::{CollideError, Collider, Impact};
 use dem2d::harness::compare::compare;
 use dem2d::harness::interrupt;
-use dem2d::harness::observers::run_folder;
+use dem2d::harness::observers::{resume_folder, run_folder};
 use dem2d::harness::run::RunError;
 use dem2d::harness::sweep::{members, merge, sweep, Definition, MergeError, Outcome, Shard};
 use dem2d::harness::tradeoff::{tradeoff, Plan};
@@ -82,6 +82,18 @@ enum Command {
         engine: Option<EngineArg>,
         #[command(flatten)]
         options: RunOptions,
+    },
+    /// Continues a stopped run from the checkpoint in its folder (checkpoint.bin), as if it had
+    /// never stopped; run.t_end (and run.checkpoint_interval) may be changed.
+    Resume {
+        /// The run folder.
+        dir: PathBuf,
+        /// Change run.t_end or run.checkpoint_interval, e.g. run.t_end=5e-3 (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Both engines on the same scene and seed: writes and prints an agreement report.
     Compare {
@@ -261,7 +273,8 @@ fn main() -> ExitCode {
     let outcome = execute(cli.command);
     if let Some(signal) = interrupt::requested() {
         eprintln!(
-            "interrupted (signal {signal}): every run wrote its last row, figures and summary"
+            "interrupted (signal {signal}): every run wrote its last row, figures, summary and \
+             checkpoint (dem2d resume DIR continues a run)"
         );
         return ExitCode::from(interrupt::exit_code(signal));
     }
@@ -392,6 +405,11 @@ fn execute(command: Command) -> Result<(), Failure> {
             let summary = run_folder(&resolved, &out, !quiet, &mut [])?;
             let reason = summary.stop_reason.to_string();
             print_outcome(&summary, summary.stop_reason.completed(), &reason, &out)
+        }
+        Command::Resume { dir, set, quiet } => {
+            let summary = resume_folder(&dir, &set, !quiet)?;
+            let reason = summary.stop_reason.to_string();
+            print_outcome(&summary, summary.stop_reason.completed(), &reason, &dir)
         }
         Command::Compare {
             scene,

@@ -12,8 +12,10 @@
 use super::normal::NormalState;
 use super::ContactLaw;
 
+use serde::{Deserialize, Serialize};
+
 /// Orientation of a pair when it separated (rad).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SeparationPose {
     /// Body angle of element i.
     pub angle_i: f64,

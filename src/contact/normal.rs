@@ -20,8 +20,10 @@
 
 use super::ContactLaw;
 
+use serde::{Deserialize, Serialize};
+
 /// What a pair remembers of its normal history: `δ_m` and `δ_k` (m).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct NormalState {
     /// Largest approach reached, `δ_m`.
     pub max_approach: f64,
@@ -30,7 +32,7 @@ pub struct NormalState {
 }
 
 /// Which branch of the law produced the force.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Branch {
     /// `δ ≤ δ_k`: no force.
     Apart,

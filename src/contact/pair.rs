@@ -16,6 +16,7 @@
 //! forgotten once the elements are apart (δ ≤ 0), for the same reason.
 
 use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
 
 use super::energy::plastic_dissipation;
 use super::memory::{recall, SeparationPose};
@@ -37,7 +38,7 @@ pub struct Element {
 }
 
 /// Everything a pair carries from step to step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PairState {
     /// `δ_m`, `δ_k` (eqs. 4–5); always fresh under the elastic law.
     pub normal: NormalState,

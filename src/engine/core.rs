@@ -13,9 +13,31 @@ use super::phases::{lap, Phases};
 use super::state::{Elements, Piston};
 use std::time::Instant;
 
+use serde::{Deserialize, Serialize};
+
 use super::{Boundaries, Fault, Inertia, Placement, Settings};
 use crate::contact::pair::PairState;
 use crate::contact::ContactLaw;
+
+/// Everything of a [`Core`] that changes as it runs, forces included: what a checkpoint keeps.
+/// The law, the inertia, the settings and the box come from the scene.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CoreState {
+    steps: u64,
+    elements: Elements,
+    piston: Piston,
+    pairs: PairStore,
+    accounts: Accounts,
+    wall_shear: Vec<[f64; WALLS]>,
+    phases: Phases,
+}
+
+impl CoreState {
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+}
 
 /// Elements, piston, pairs and the energy bookkeeping.
 pub struct Core {
@@ -63,6 +85,49 @@ impl Core {
             },
             phases: Phases::default(),
         }
+    }
+
+    /// The state as it is now.
+    pub(crate) fn state(&self) -> CoreState {
+        CoreState {
+            steps: self.steps,
+            elements: self.elements.clone(),
+            piston: self.piston,
+            pairs: self.pairs.clone(),
+            accounts: self.accounts,
+            wall_shear: self.wall_shear.clone(),
+            phases: self.phases,
+        }
+    }
+
+    /// Takes back a state [`Core::state`] gave; refuses one of another number of elements or
+    /// another wall law.
+    pub(crate) fn restore(&mut self, state: CoreState) -> Result<(), String> {
+        if state.elements.len() != self.len() || state.wall_shear.len() != self.wall_shear.len() {
+            return Err(format!(
+                "it holds {} elements{}, the scene {}{}",
+                state.elements.len(),
+                if state.wall_shear.is_empty() {
+                    ""
+                } else {
+                    " with wall friction"
+                },
+                self.len(),
+                if self.wall_shear.is_empty() {
+                    ""
+                } else {
+                    " with wall friction"
+                },
+            ));
+        }
+        self.steps = state.steps;
+        self.elements = state.elements;
+        self.piston = state.piston;
+        self.pairs = state.pairs;
+        self.accounts = state.accounts;
+        self.wall_shear = state.wall_shear;
+        self.phases = state.phases;
+        Ok(())
     }
 
     /// Simulated time (s).

@@ -9,7 +9,7 @@
 //! [`COLUMNS`] names every figure once: `timeseries.csv`, `summary.json`, `compare.json` and
 //! the energy plot all take their names from it.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One reading of every energy (J).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -105,7 +105,7 @@ pub const COLUMNS: [Column; 8] = [
 ];
 
 /// The energies the force pass books as they happen (J).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Accounts {
     /// Plastic dissipation `Σ D(δ_m)`.
     pub plastic: f64,

@@ -46,6 +46,31 @@ pub trait Engine {
     fn backend_seconds(&self) -> Option<f64> {
         None
     }
+    /// The whole state, for a checkpoint: stepping on from it gives the same bits as stepping
+    /// on from here.
+    fn save(&self) -> EngineState;
+    /// Takes back a state [`Engine::save`] gave, of the same scene on the same engine; the
+    /// engine then steps on exactly as the one that saved it. Refuses a state of another engine
+    /// or another number of elements.
+    fn restore(&mut self, state: EngineState) -> Result<(), String>;
+}
+
+/// An engine's whole state: the shared [`Core`]'s and the engine's own.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct EngineState {
+    /// Elements, piston, pairs, accounts.
+    pub core: self::core::CoreState,
+    /// What the engine keeps beside the core.
+    pub own: OwnState,
+}
+
+/// What an engine keeps beside the core.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub enum OwnState {
+    /// The reference engine's.
+    Reference(reference::Saved),
+    /// The Rapier engine's.
+    Rapier(rapier::Saved),
 }
 
 /// The force of a piston drive (N, pushing the piston down) at a time (s).

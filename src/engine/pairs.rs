@@ -7,13 +7,15 @@
 
 use std::collections::{BTreeMap, HashSet};
 
+use serde::{Deserialize, Serialize};
+
 use crate::contact::energy::spring_energy;
 use crate::contact::normal::Branch;
 use crate::contact::pair::PairState;
 use crate::contact::ContactLaw;
 
 /// A candidate pair with its state and what its last evaluation found.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Pair {
     /// Lower index.
     pub i: u32,
@@ -35,7 +37,7 @@ pub struct Pair {
 }
 
 /// Candidate pairs, dormant memories and history.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct PairStore {
     pub(super) listed: Vec<Pair>,
     dormant: BTreeMap<(u32, u32), PairState>,

@@ -46,7 +46,7 @@ use super::core::Core;
 use super::forces::PISTON;
 use super::phases::lap;
 use super::skin::{Skin, SkinStep};
-use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
+use super::{Boundaries, Engine, EngineState, Fault, Inertia, OwnState, Placement, Settings};
 use crate::contact::ContactLaw;
 use std::time::Instant;
 
@@ -101,6 +101,21 @@ impl PhysicsHooks for NoResponse {
     fn filter_contact_pair(&self, _context: &PairFilterContext) -> Option<SolverFlags> {
         Some(SolverFlags::empty())
     }
+}
+
+/// What the Rapier engine keeps beside the core; its world is rebuilt from the scene and moved
+/// to the core's positions. The every-step pipeline also needs the half-step velocities Rapier
+/// integrates (vx, vy, ω per element, then the piston's vy); the skin pipeline needs none.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Saved {
+    pipeline: Pipeline,
+    skin: Skin,
+    candidates: Vec<(u32, u32)>,
+    wall_candidates: Vec<(u32, u8)>,
+    relists: u64,
+    rapier_seconds: f64,
+    half_step_velocities: Vec<[f64; 3]>,
+    piston_half_step_velocity: f64,
 }
 
 /// The Rapier engine.
@@ -500,6 +515,77 @@ impl Engine for Rapier {
 
     fn backend_seconds(&self) -> Option<f64> {
         Some(self.rapier_seconds)
+    }
+
+    fn save(&self) -> EngineState {
+        let (half_step_velocities, piston_half_step_velocity) = match self.pipeline {
+            Pipeline::Skin => (Vec::new(), 0.0),
+            Pipeline::EveryStep => (
+                self.bodies
+                    .iter()
+                    .map(|&handle| {
+                        let body = &self.world.bodies[handle];
+                        [body.linvel().x, body.linvel().y, body.angvel()]
+                    })
+                    .collect(),
+                self.piston
+                    .map_or(0.0, |handle| self.world.bodies[handle].linvel().y),
+            ),
+        };
+        EngineState {
+            core: self.core.state(),
+            own: OwnState::Rapier(Saved {
+                pipeline: self.pipeline,
+                skin: self.skin.clone(),
+                candidates: self.candidates.clone(),
+                wall_candidates: self.wall_candidates.clone(),
+                relists: self.relists,
+                rapier_seconds: self.rapier_seconds,
+                half_step_velocities,
+                piston_half_step_velocity,
+            }),
+        }
+    }
+
+    fn restore(&mut self, state: EngineState) -> Result<(), String> {
+        let OwnState::Rapier(saved) = state.own else {
+            return Err("it was written by the reference engine".into());
+        };
+        if saved.pipeline != self.pipeline {
+            return Err(format!(
+                "it was written by the {:?} pipeline, the scene runs {:?}",
+                saved.pipeline, self.pipeline
+            ));
+        }
+        self.core.restore(state.core)?;
+        self.skin = saved.skin;
+        self.candidates = saved.candidates;
+        self.wall_candidates = saved.wall_candidates;
+        self.relists = saved.relists;
+        self.rapier_seconds = saved.rapier_seconds;
+        if self.pipeline == Pipeline::EveryStep {
+            let e = &self.core.elements;
+            for (k, &handle) in self.bodies.iter().enumerate() {
+                let [vx, vy, spin] = saved.half_step_velocities[k];
+                let body = &mut self.world.bodies[handle];
+                body.set_translation(Vector::new(e.x[k], e.y[k]), false);
+                body.set_linvel(Vector::new(vx, vy), false);
+                body.set_angvel(spin, false);
+            }
+            if let Some(handle) = self.piston {
+                let body = &mut self.world.bodies[handle];
+                let centre = Vector::new(
+                    body.translation().x,
+                    self.core.piston.y + 0.5 * self.piston_thickness,
+                );
+                body.set_translation(centre, false);
+                body.set_linvel(Vector::new(0.0, saved.piston_half_step_velocity), false);
+            }
+            // The rebuilt world's narrow phase is compared afresh at the next step.
+            self.raw_pairs.clear();
+            self.push_forces();
+        }
+        Ok(())
     }
 }
 

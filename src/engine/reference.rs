@@ -11,12 +11,23 @@
 //! 4. half kick: `v ← v + a·dt/2`, so the stored velocities are synchronised again;
 //! 5. the drive's work `½(f(t_n) + f(t_{n+1}))·(−Δy_p)`, the quadrature the integrator uses.
 
+use serde::{Deserialize, Serialize};
+
 use super::core::Core;
 use super::forces::WALLS;
 use super::skin::{Skin, SkinStep};
-use super::{Boundaries, Engine, Fault, Inertia, Placement, Settings};
+use super::{Boundaries, Engine, EngineState, Fault, Inertia, OwnState, Placement, Settings};
 use crate::cells::close_pairs;
 use crate::contact::ContactLaw;
+
+/// What the reference engine keeps beside the core: the skin, the element–plane pairs and the
+/// count of builds.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Saved {
+    skin: Skin,
+    walls: Vec<(u32, u8)>,
+    rebuilds: u64,
+}
 
 /// The reference engine.
 pub struct Reference {
@@ -97,5 +108,27 @@ impl Engine for Reference {
 
     fn neighbour_rebuilds(&self) -> u64 {
         self.rebuilds
+    }
+
+    fn save(&self) -> EngineState {
+        EngineState {
+            core: self.core.state(),
+            own: OwnState::Reference(Saved {
+                skin: self.skin.clone(),
+                walls: self.walls.clone(),
+                rebuilds: self.rebuilds,
+            }),
+        }
+    }
+
+    fn restore(&mut self, state: EngineState) -> Result<(), String> {
+        let OwnState::Reference(saved) = state.own else {
+            return Err("it was written by the Rapier engine".into());
+        };
+        self.core.restore(state.core)?;
+        self.skin = saved.skin;
+        self.walls = saved.walls;
+        self.rebuilds = saved.rebuilds;
+        Ok(())
     }
 }

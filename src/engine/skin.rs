@@ -8,12 +8,14 @@
 
 use std::time::Instant;
 
+use serde::{Deserialize, Serialize};
+
 use super::core::Core;
 use super::phases::lap;
 use super::Fault;
 
 /// The positions of the elements and of the piston's face at the last build.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Skin {
     listed_x: Vec<f64>,
     listed_y: Vec<f64>,

@@ -5,8 +5,10 @@
 
 use super::{Inertia, Placement};
 
+use serde::{Deserialize, Serialize};
+
 /// Every element's state and the force on it, one array per quantity.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Elements {
     /// Centres (m).
     pub x: Vec<f64>,
@@ -126,7 +128,7 @@ impl Elements {
 }
 
 /// The piston: a plate moving only vertically.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Piston {
     /// Height of its lower face (m).
     pub y: f64,

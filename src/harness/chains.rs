@@ -6,6 +6,9 @@
 
 use std::path::{Path, PathBuf};
 
+use serde::{Deserialize, Serialize};
+
+use super::checkpoint::{decode, encode};
 use super::record::Row;
 use super::run::{Context, Observer, OutputError, Summary};
 use crate::contact::normal::Branch;
@@ -13,6 +16,7 @@ use crate::engine::Core;
 use crate::report::plots::{segments, Segment};
 
 /// The state drawn: the centres and the pressing pairs (i, j, F_n, plastic).
+#[derive(Serialize, Deserialize)]
 struct Snapshot {
     time: f64,
     pressure_avg: f64,
@@ -59,6 +63,15 @@ impl Observer for ForceChains {
             centres: (0..core.len()).map(|k| core.position(k)).collect(),
             contacts,
         });
+        Ok(())
+    }
+
+    fn save(&mut self) -> Result<Vec<u8>, OutputError> {
+        Ok(encode(&self.peak))
+    }
+
+    fn resume(&mut self, _run: &Context, saved: &[u8]) -> Result<(), OutputError> {
+        self.peak = decode(saved, &self.path)?;
         Ok(())
     }
 

@@ -5,7 +5,7 @@
 //! which P first returns to 0 after the peak (the piston loses contact), or the strain at the
 //! end if it never does.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Running figures of P(ε).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -44,6 +44,42 @@ impl Figures {
     /// `residual_strain`: where the unloading branch reached P = 0, else the latest strain.
     pub fn residual_strain(&self) -> f64 {
         self.unloaded_at.unwrap_or(self.last_strain)
+    }
+}
+
+/// Every field of [`Figures`], for a checkpoint (the summary shows only the public ones).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+pub struct SavedFigures([f64; 5], Option<f64>);
+
+impl From<&Figures> for SavedFigures {
+    fn from(f: &Figures) -> Self {
+        SavedFigures(
+            [
+                f.peak_pressure,
+                f.strain_at_peak,
+                f.time_at_peak,
+                f.max_strain,
+                f.last_strain,
+            ],
+            f.unloaded_at,
+        )
+    }
+}
+
+impl From<SavedFigures> for Figures {
+    fn from(saved: SavedFigures) -> Self {
+        let SavedFigures(
+            [peak_pressure, strain_at_peak, time_at_peak, max_strain, last_strain],
+            unloaded_at,
+        ) = saved;
+        Figures {
+            peak_pressure,
+            strain_at_peak,
+            time_at_peak,
+            max_strain,
+            unloaded_at,
+            last_strain,
+        }
     }
 }
 

@@ -15,8 +15,9 @@ use super::run::OutputError;
 use crate::scene::{InputError, Resolved};
 
 /// The files a run writes into its folder (and `pair-I-J.svg`).
-pub const OUTPUTS: [&str; 8] = [
+pub const OUTPUTS: [&str; 9] = [
     "scene.toml",
+    "checkpoint.bin",
     "timeseries.csv",
     "summary.json",
     "deformation.svg",
@@ -94,7 +95,7 @@ pub fn prepare(out: &Path) -> Result<(), OutputError> {
 }
 
 /// Writes `text` to `path` whole or not at all: a temporary file beside it, then a rename.
-pub fn write_atomically(path: &Path, text: &str) -> Result<(), OutputError> {
+pub fn write_atomically(path: &Path, text: impl AsRef<[u8]>) -> Result<(), OutputError> {
     let partial = path.with_extension(format!(
         "{}.partial",
         path.extension()

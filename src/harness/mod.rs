@@ -8,6 +8,7 @@
 pub mod average;
 pub mod bench;
 pub mod chains;
+pub mod checkpoint;
 pub mod collide;
 pub mod compare;
 pub mod drive;

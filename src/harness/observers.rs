@@ -11,6 +11,9 @@
 //! | [`SvgFigures`] | `deformation.svg`, `energies.svg` | at the end, stopped or not |
 //! | [`SummaryFile`] | `summary.json` | at the end |
 //!
+//! Beside them the loop writes `checkpoint.bin` ([`super::checkpoint`]) at the end, on
+//! interruption and every `run.checkpoint_interval`; [`resume_folder`] continues from it.
+//!
 //! With `record.pairs = "auto"` the scene runs once first, to find the pair (see
 //! [`super::pair_history`]); the resolved `scene.toml` names it.
 
@@ -20,15 +23,16 @@ use std::path::{Path, PathBuf};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::chains::ForceChains;
+use super::checkpoint::{self, decode, encode, Checkpoint};
 use super::folder;
 use super::pair_history::{choose_pairs, PairRecorder};
-use super::record::{CsvRecorder, Row};
-use super::run::{run, Context, Observer, OutputError, RunError, Summary};
+use super::record::{read_rows, CsvRecorder, Row};
+use super::run::{run_from, Checkpoints, Context, Observer, OutputError, RunError, Summary};
 use super::vtk::VtkFrames;
 use crate::engine::ledger::COLUMNS;
 use crate::engine::Core;
 use crate::report::plots::{self, Series};
-use crate::scene::{PairSelection, Resolved};
+use crate::scene::{InputError, PairSelection, Resolved, Scene};
 
 /// Runs `resolved` into the run folder `out` (with a progress bar if `show_progress` and
 /// stderr is a terminal), then tells `extra` observers too. The folder is checked first and an
@@ -41,6 +45,50 @@ pub fn run_folder(
 ) -> Result<Summary, RunError> {
     folder::check(resolved, out)?;
     let resolved = &choose_pairs(resolved)?;
+    in_folder(resolved, out, show_progress, extra, None)
+}
+
+/// The keys `dem2d resume` may change.
+pub const RESUME_KEYS: [&str; 2] = ["run.t_end", "run.checkpoint_interval"];
+
+/// Continues the run in folder `dir` from its checkpoint (`checkpoint.bin`), with `overrides`
+/// of [`RESUME_KEYS`] applied to its `scene.toml`: the rows and the summary come out as those
+/// of the run that was never stopped.
+pub fn resume_folder(
+    dir: &Path,
+    overrides: &[String],
+    show_progress: bool,
+) -> Result<Summary, RunError> {
+    for setting in overrides {
+        let key = setting
+            .split_once('=')
+            .map_or(setting.as_str(), |(k, _)| k.trim());
+        if !RESUME_KEYS.contains(&key) {
+            return Err(InputError::new(
+                "--set",
+                key,
+                format!(
+                    "a resumed run may change only {}",
+                    RESUME_KEYS.join(" and ")
+                ),
+            )
+            .into());
+        }
+    }
+    let (scene, path) = Scene::load(&dir.join("scene.toml").display().to_string(), overrides)?;
+    let resolved = Resolved::new(&scene, &path)?;
+    let from = checkpoint::read(&dir.join(checkpoint::FILE), &resolved.scene)?;
+    in_folder(&resolved, dir, show_progress, &mut [], Some(from))
+}
+
+/// The run folder's observers, then `extra`, on `resolved` from the start or from a checkpoint.
+fn in_folder(
+    resolved: &Resolved,
+    out: &Path,
+    show_progress: bool,
+    extra: &mut [&mut dyn Observer],
+    from: Option<Checkpoint>,
+) -> Result<Summary, RunError> {
     let mut scene = SceneFile::new(out);
     let mut csv = CsvRecorder::new(out);
     let mut progress = Progress::new(show_progress);
@@ -63,7 +111,11 @@ pub fn run_folder(
     }
     observers.extend([&mut figures as &mut dyn Observer, &mut summary]);
     observers.extend(extra.iter_mut().map(|o| &mut **o as &mut dyn Observer));
-    run(resolved, &mut observers)
+    let checkpoints = Checkpoints {
+        path: out.join(checkpoint::FILE),
+        every: resolved.checkpoint_every(),
+    };
+    run_from(resolved, &mut observers, Some(&checkpoints), from)
 }
 
 /// Writes the resolved scene to `scene.toml`, creating the folder.
@@ -83,7 +135,12 @@ impl SceneFile {
 impl Observer for SceneFile {
     fn start(&mut self, run: &Context) -> Result<(), OutputError> {
         folder::prepare(&self.dir)?;
-        folder::write_atomically(&self.dir.join("scene.toml"), &run.resolved.scene.to_toml())
+        self.resume(run, &[])
+    }
+
+    /// The scene as resumed: its `run.t_end` may have changed.
+    fn resume(&mut self, run: &Context, _saved: &[u8]) -> Result<(), OutputError> {
+        folder::write_atomically(&self.dir.join("scene.toml"), run.resolved.scene.to_toml())
     }
 }
 
@@ -102,6 +159,16 @@ impl SummaryFile {
 }
 
 impl Observer for SummaryFile {
+    /// The summary of the stop is not that of the resumed run: it goes until the run ends.
+    fn resume(&mut self, _run: &Context, _saved: &[u8]) -> Result<(), OutputError> {
+        match std::fs::remove_file(&self.path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                Err(OutputError::new(&self.path, e))
+            }
+            _ => Ok(()),
+        }
+    }
+
     fn finish(&mut self, _run: &Context, summary: &Summary) -> Result<(), OutputError> {
         let text = serde_json::to_string_pretty(summary).expect("a summary serializes");
         folder::write_atomically(&self.path, &(text + "\n"))
@@ -134,6 +201,12 @@ impl Observer for Progress {
                 .expect("a valid template"),
             );
         }
+        Ok(())
+    }
+
+    fn resume(&mut self, run: &Context, _saved: &[u8]) -> Result<(), OutputError> {
+        self.start(run)?;
+        self.bar.set_position(run.from_step);
         Ok(())
     }
 
@@ -203,6 +276,18 @@ pub fn energy_lines(points: &dyn Fn(&str) -> Vec<(f64, f64)>) -> Vec<Series> {
 impl Observer for SvgFigures {
     fn row(&mut self, row: &Row, _core: &Core) -> Result<(), OutputError> {
         self.rows.push(*row);
+        Ok(())
+    }
+
+    fn save(&mut self) -> Result<Vec<u8>, OutputError> {
+        Ok(encode(&(self.rows.len() as u64)))
+    }
+
+    /// Reads the rows back from the folder's `timeseries.csv`.
+    fn resume(&mut self, _run: &Context, saved: &[u8]) -> Result<(), OutputError> {
+        let path = self.dir.join("timeseries.csv");
+        let count: u64 = decode(saved, &path)?;
+        self.rows = read_rows(&path, count as usize)?;
         Ok(())
     }
 

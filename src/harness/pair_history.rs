@@ -16,6 +16,8 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+use super::checkpoint::{decode, encode};
+use super::record::{read_columns, reopen, written_length};
 use super::run::{run, Context, Observer, OutputError, RunError, Summary};
 use crate::contact::normal::Branch;
 use crate::contact::pair::approach;
@@ -122,6 +124,41 @@ impl Observer for PairRecorder {
         if self.writer.is_some() {
             self.record(core)?;
         }
+        Ok(())
+    }
+
+    fn save(&mut self) -> Result<Vec<u8>, OutputError> {
+        let path = self.path();
+        let Some(writer) = self.writer.as_mut() else {
+            return Ok(Vec::new());
+        };
+        writer.flush().map_err(|e| OutputError::new(&path, e))?;
+        Ok(encode(&written_length(&path)?))
+    }
+
+    /// Cuts `pairs.csv` back to its length at the checkpoint and reads the samples back.
+    fn resume(&mut self, _run: &Context, saved: &[u8]) -> Result<(), OutputError> {
+        if self.pairs.is_empty() {
+            return Ok(());
+        }
+        let path = self.path();
+        let file = reopen(&path, decode(saved, &path)?)?;
+        let [t, i, j, approach, normal_force] = <[Vec<f64>; 5]>::try_from(read_columns(
+            &path,
+            &["t", "i", "j", "approach", "normal_force"],
+        )?)
+        .expect("five columns");
+        for k in 0..t.len() {
+            let pair = (i[k] as u32, j[k] as u32);
+            if let Some(slot) = self.pairs.iter().position(|&p| p == pair) {
+                self.samples[slot].push(Sample {
+                    t: t[k],
+                    approach: approach[k],
+                    normal_force: normal_force[k],
+                });
+            }
+        }
+        self.writer = Some(BufWriter::new(file));
         Ok(())
     }
 

@@ -11,11 +11,12 @@
 //! pairs pressing on each other; `plastic_contacts`, those on the plastic branch (eq. 3) at
 //! this step; `max_approach_over_r`, the largest δ/r so far.
 
-use std::fs::File;
+use std::fs::{File, OpenOptions};
 use std::path::{Path, PathBuf};
 
 use serde::ser::{Serialize, SerializeStruct, Serializer};
 
+use super::checkpoint::{decode, encode};
 use super::run::{Context, Observer, OutputError, Summary};
 use crate::engine::ledger::{Ledger, COLUMNS};
 use crate::engine::Core;
@@ -141,6 +142,87 @@ impl Observer for CsvRecorder {
         self.writer = None;
         Ok(())
     }
+
+    fn save(&mut self) -> Result<Vec<u8>, OutputError> {
+        Ok(encode(&written_length(&self.path)?))
+    }
+
+    fn resume(&mut self, _run: &Context, saved: &[u8]) -> Result<(), OutputError> {
+        let file = reopen(&self.path, decode(saved, &self.path)?)?;
+        self.writer = Some(
+            csv::WriterBuilder::new()
+                .has_headers(false)
+                .from_writer(file),
+        );
+        Ok(())
+    }
+}
+
+/// The length of the file at `path` (bytes), all of it written.
+pub fn written_length(path: &Path) -> Result<u64, OutputError> {
+    Ok(std::fs::metadata(path)
+        .map_err(|e| OutputError::new(path, e))?
+        .len())
+}
+
+/// The file at `path` cut back to `length` bytes, open for appending.
+pub fn reopen(path: &Path, length: u64) -> Result<File, OutputError> {
+    let fail = |e| OutputError::new(path, e);
+    let file = OpenOptions::new().append(true).open(path).map_err(fail)?;
+    file.set_len(length).map_err(fail)?;
+    Ok(file)
+}
+
+/// The first `count` rows of a `timeseries.csv`.
+pub fn read_rows(path: &Path, count: usize) -> Result<Vec<Row>, OutputError> {
+    let mut names: Vec<&str> = FIRST.to_vec();
+    names.extend(COLUMNS.iter().map(|c| c.name));
+    names.extend(LAST);
+    let columns = read_columns(path, &names)?;
+    let available = columns[0].len();
+    if available < count {
+        let message = format!("holds {available} rows, the checkpoint counts {count}");
+        return Err(OutputError::new(path, std::io::Error::other(message)));
+    }
+    let ledger_at = FIRST.len();
+    let last_at = ledger_at + COLUMNS.len();
+    Ok((0..count)
+        .map(|k| {
+            let value = |c: usize| columns[c][k];
+            let energy = |name: &str| {
+                value(
+                    ledger_at
+                        + COLUMNS
+                            .iter()
+                            .position(|c| c.name == name)
+                            .expect("a column"),
+                )
+            };
+            Row {
+                t: value(0),
+                strain: value(1),
+                pressure: value(2),
+                applied_pressure: value(3),
+                pressure_avg: value(4),
+                strain_avg: value(5),
+                piston_y: value(6),
+                piston_velocity: value(7),
+                ledger: Ledger {
+                    kinetic: energy("E_k"),
+                    rotational: energy("E_r"),
+                    potential: energy("E_p"),
+                    plastic: energy("E_pl"),
+                    friction: energy("E_d"),
+                    piston: energy("E_pis"),
+                    external_work: energy("W_ext"),
+                },
+                energy_error: value(last_at),
+                contacts: value(last_at + 1) as usize,
+                plastic_contacts: value(last_at + 2) as usize,
+                max_approach_over_r: value(last_at + 3),
+            }
+        })
+        .collect())
 }
 
 /// Keeps the rows in memory.

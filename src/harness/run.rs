@@ -48,13 +48,14 @@ use std::time::Instant;
 use serde::{Serialize, Serializer};
 
 use super::average::TrailingMean;
+use super::checkpoint::{self, Checkpoint, Tally};
 use super::drive::{pressure, strain, Drive};
 use super::figures::Figures;
 use super::interrupt;
 use super::record::Row;
 use crate::engine::ledger::Ledger;
 use crate::engine::phases::Phases;
-use crate::engine::{build, Boundaries, Core, EngineKind, Fault};
+use crate::engine::{build, short, Boundaries, Core, EngineKind, Fault};
 use crate::scene::{InputError, Resolved};
 
 /// What an observer learns when a run starts and ends.
@@ -63,6 +64,8 @@ pub struct Context<'a> {
     pub resolved: &'a Resolved,
     /// Steps to `t_end`.
     pub total_steps: u64,
+    /// The step the run starts from: 0, or that of the checkpoint it resumes.
+    pub from_step: u64,
 }
 
 /// Something that watches a run: a file it writes, a progress bar, a recorder in memory.
@@ -82,6 +85,16 @@ pub trait Observer {
     }
     /// When the run ends, completed or stopped.
     fn finish(&mut self, _run: &Context, _summary: &Summary) -> Result<(), OutputError> {
+        Ok(())
+    }
+    /// At a checkpoint: what the observer needs to carry on (the length of a file it appends
+    /// to, what it keeps in memory), in [`checkpoint::encode`]'s encoding, its files flushed.
+    fn save(&mut self) -> Result<Vec<u8>, OutputError> {
+        Ok(Vec::new())
+    }
+    /// Instead of `start` when the run resumes from a checkpoint: takes back what `save` gave
+    /// and drops whatever the observer wrote after it.
+    fn resume(&mut self, _run: &Context, _saved: &[u8]) -> Result<(), OutputError> {
         Ok(())
     }
 }
@@ -323,8 +336,30 @@ impl Gauge {
     }
 }
 
+/// Where a run writes its checkpoints, and how often (see [`super::checkpoint`]).
+#[derive(Clone, Debug)]
+pub struct Checkpoints {
+    /// The file.
+    pub path: PathBuf,
+    /// Steps between checkpoints; `None`: only at the end and when interrupted.
+    pub every: Option<u64>,
+}
+
 /// Runs `resolved` to its end, telling `observers` (in their order) what happens.
 pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<Summary, RunError> {
+    run_from(resolved, observers, None, None)
+}
+
+/// [`run`], writing checkpoints to `checkpoints` if given (at its interval, at the end and when
+/// interrupted), and continuing from the checkpoint `from` if given: one of this scene
+/// ([`super::checkpoint::read`]) taken with the same observers in the same order (extra ones
+/// after them), which are then resumed instead of started. The resumed run's rows and summary are those of the run that was never stopped.
+pub fn run_from(
+    resolved: &Resolved,
+    observers: &mut [&mut dyn Observer],
+    checkpoints: Option<&Checkpoints>,
+    from: Option<Checkpoint>,
+) -> Result<Summary, RunError> {
     let scene = &resolved.scene;
     let law = resolved.law();
     let drive = Drive {
@@ -340,6 +375,7 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
     let context = Context {
         resolved,
         total_steps: resolved.total_steps(),
+        from_step: from.as_ref().map_or(0, |c| c.engine.core.steps()),
     };
     let record_every = resolved.record_every();
     let mut engine = build(
@@ -363,9 +399,6 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
             format!("the initial state is unusable: {fault}"),
         )
     })?;
-    for observer in observers.iter_mut() {
-        observer.start(&context)?;
-    }
     let mut gauge = Gauge {
         drive,
         pressure_avg: TrailingMean::new(resolved.window_steps()),
@@ -377,32 +410,112 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
         max_work: 0.0,
         max_imbalance: 0.0,
     };
-    gauge.average(engine.core());
-    let first = gauge.row(engine.core());
-    for observer in observers.iter_mut() {
-        observer.row(&first, engine.core())?;
-    }
     let (mut figures, mut averaged) = (Figures::default(), Figures::default());
+    let mut earlier_seconds = 0.0;
+    // A resumed run first finishes the step its checkpoint was taken in: its row and checks.
+    let mut finishing = from.is_some();
+    match from {
+        None => {
+            for observer in observers.iter_mut() {
+                observer.start(&context)?;
+            }
+            gauge.average(engine.core());
+            let first = gauge.row(engine.core());
+            for observer in observers.iter_mut() {
+                observer.row(&first, engine.core())?;
+            }
+        }
+        Some(checkpoint) => {
+            let origin = checkpoints.map_or("checkpoint".into(), |c| c.path.display().to_string());
+            let refuse = |message: String| InputError::new(origin.as_str(), "checkpoint", message);
+            if context.from_step > context.total_steps {
+                return Err(InputError::new(
+                    origin.as_str(),
+                    "run.t_end",
+                    format!(
+                        "the checkpoint is at t = {} s, after run.t_end = {} s: resume with a \
+                         later run.t_end",
+                        short(context.from_step as f64 * resolved.dt),
+                        short(scene.run.t_end)
+                    ),
+                )
+                .into());
+            }
+            engine
+                .restore(checkpoint.engine)
+                .map_err(|m| refuse(format!("does not fit the scene: {m}")))?;
+            let tally = checkpoint.tally;
+            (gauge.pressure_avg, gauge.strain_avg) = (tally.pressure_avg, tally.strain_avg);
+            gauge.initial_energy = tally.initial_energy;
+            (gauge.max_work, gauge.max_imbalance) = (tally.max_work, tally.max_imbalance);
+            (figures, averaged) = (tally.figures.into(), tally.averaged.into());
+            earlier_seconds = tally.wall_seconds;
+            // Observers added after the run's own (a sweep's progress bar) saved nothing.
+            for (k, observer) in observers.iter_mut().enumerate() {
+                let saved = checkpoint
+                    .observers
+                    .get(k)
+                    .map_or(&[][..], |s| s.as_slice());
+                observer.resume(&context, saved)?;
+            }
+        }
+    }
     let mut stop_reason = StopReason::Completed;
     let started = Instant::now();
-    while engine.core().steps() < context.total_steps {
-        if let Err(fault) = engine.step() {
-            stop_reason = StopReason::Fault(fault);
-            break;
+    loop {
+        if !finishing {
+            if engine.core().steps() >= context.total_steps {
+                break;
+            }
+            if let Err(fault) = engine.step() {
+                stop_reason = StopReason::Fault(fault);
+                break;
+            }
+            let core = engine.core();
+            let time = core.time();
+            figures.observe(
+                time,
+                gauge.strain(core),
+                gauge.pressure(core.piston_reaction()),
+            );
+            let (pressure_avg, strain_avg) = gauge.average(core);
+            averaged.observe(time, strain_avg, pressure_avg);
+            for observer in observers.iter_mut() {
+                observer.step(core)?;
+            }
         }
-        let core = engine.core();
-        let (time, steps) = (core.time(), core.steps());
-        figures.observe(
-            time,
-            gauge.strain(core),
-            gauge.pressure(core.piston_reaction()),
-        );
-        let (pressure_avg, strain_avg) = gauge.average(core);
-        averaged.observe(time, strain_avg, pressure_avg);
-        for observer in observers.iter_mut() {
-            observer.step(core)?;
-        }
+        let (time, steps) = (engine.core().time(), engine.core().steps());
         let interrupted = interrupt::requested().is_some();
+        if let Some(checkpoints) = checkpoints {
+            let due = checkpoints.every.is_some_and(|every| steps % every == 0)
+                || steps == context.total_steps
+                || interrupted;
+            if due && !finishing {
+                let tally = Tally {
+                    pressure_avg: gauge.pressure_avg.clone(),
+                    strain_avg: gauge.strain_avg.clone(),
+                    initial_energy: gauge.initial_energy,
+                    max_work: gauge.max_work,
+                    max_imbalance: gauge.max_imbalance,
+                    figures: (&figures).into(),
+                    averaged: (&averaged).into(),
+                    wall_seconds: earlier_seconds + started.elapsed().as_secs_f64(),
+                };
+                let mut saved = Vec::with_capacity(observers.len());
+                for observer in observers.iter_mut() {
+                    saved.push(observer.save()?);
+                }
+                let checkpoint = Checkpoint {
+                    scene: scene.to_toml(),
+                    engine: engine.save(),
+                    tally,
+                    observers: saved,
+                };
+                checkpoint::write(&checkpoints.path, &checkpoint)?;
+            }
+        }
+        finishing = false;
+        let core = engine.core();
         if steps % record_every == 0 || steps == context.total_steps || interrupted {
             let row = gauge.row(core);
             for observer in observers.iter_mut() {
@@ -426,7 +539,7 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
             break;
         }
     }
-    let wall_seconds = started.elapsed().as_secs_f64();
+    let wall_seconds = earlier_seconds + started.elapsed().as_secs_f64();
 
     let core = engine.core();
     let ledger = core.ledger();

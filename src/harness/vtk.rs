@@ -14,6 +14,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use super::checkpoint::{decode, encode};
 use super::run::{Context, Observer, OutputError, Summary};
 use crate::contact::normal::Branch;
 use crate::engine::Core;
@@ -148,6 +149,31 @@ impl Observer for VtkFrames {
     fn step(&mut self, core: &Core) -> Result<(), OutputError> {
         if core.steps().is_multiple_of(self.every) {
             self.write_frame(core)?;
+        }
+        Ok(())
+    }
+
+    fn save(&mut self) -> Result<Vec<u8>, OutputError> {
+        Ok(encode(&self.frames))
+    }
+
+    /// Takes back the frames written before the checkpoint and removes those written after.
+    fn resume(&mut self, _run: &Context, saved: &[u8]) -> Result<(), OutputError> {
+        let folder = self.dir.join("vtk");
+        self.frames = decode(saved, &folder)?;
+        let Ok(entries) = std::fs::read_dir(&folder) else {
+            return Ok(());
+        };
+        for entry in entries.flatten() {
+            let later = entry
+                .file_name()
+                .to_str()
+                .and_then(|n| n.strip_prefix("frame_")?.strip_suffix(".vtp")?.parse().ok())
+                .is_some_and(|index: usize| index >= self.frames.len());
+            if later {
+                std::fs::remove_file(entry.path())
+                    .map_err(|e| OutputError::new(&entry.path(), e))?;
+            }
         }
         Ok(())
     }

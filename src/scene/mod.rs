@@ -369,6 +369,9 @@ pub struct Run {
     /// mean over the steps of the last window; `"auto"`: t_max/20 (110 µs for the paper's load),
     /// several periods of the piston's bouncing on the top of the packing.
     pub pressure_window: Setting,
+    /// Time between checkpoints (s) in `checkpoint.bin`; 0 (default): a checkpoint only at the
+    /// end and when the run is interrupted. `dem2d resume` continues from the last one.
+    pub checkpoint_interval: f64,
 }
 
 impl Default for Run {
@@ -384,6 +387,7 @@ impl Default for Run {
             max_energy_error: 0.05,
             record_interval: Setting::Auto,
             pressure_window: Setting::Auto,
+            checkpoint_interval: 0.0,
         }
     }
 }

@@ -144,6 +144,18 @@ impl Resolved {
             ));
         }
         scene.run.record_interval = Setting::Value(record_interval);
+        let every = scene.run.checkpoint_interval;
+        if every > 0.0 && every < dt {
+            return Err(InputError::new(
+                origin,
+                "run.checkpoint_interval",
+                format!(
+                    "{} s is shorter than one step (run.dt = {} s): use 0 or at least the step",
+                    crate::engine::short(every),
+                    crate::engine::short(dt)
+                ),
+            ));
+        }
         let pressure_window = scene.run.pressure_window.or(scene.piston.t_max / 20.0);
         scene.run.pressure_window = Setting::Value(pressure_window);
         Ok(Resolved {
@@ -221,5 +233,11 @@ impl Resolved {
     /// Steps between recorded rows.
     pub fn record_every(&self) -> u64 {
         ((self.record_interval / self.dt).round() as u64).max(1)
+    }
+
+    /// Steps between checkpoints, if `run.checkpoint_interval` asks for them.
+    pub fn checkpoint_every(&self) -> Option<u64> {
+        let every = self.scene.run.checkpoint_interval;
+        (every > 0.0).then(|| ((every / self.dt).round() as u64).max(1))
     }
 }

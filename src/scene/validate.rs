@@ -81,6 +81,9 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "run.rapier_pipeline" => "\"skin\" or \"every_step\"",
         "run.max_approach_over_r" => "a number in (0, 1)",
         "run.max_energy_error" => "a number in (0, 1]",
+        "run.checkpoint_interval" => {
+            "0 (only at the end) or a time in s, at least run.dt, at most 10⁵ checkpoints"
+        }
         _ => return None,
     })
 }
@@ -201,6 +204,16 @@ pub fn check(scene: &Scene) -> Check {
                 ),
             ));
         }
+    }
+    let every = r.checkpoint_interval;
+    if !(every == 0.0 || (every > 0.0 && every.is_finite() && r.t_end / every <= 1e5)) {
+        return Err((
+            "run.checkpoint_interval",
+            format!(
+                "must be 0 or a time in s giving at most 1e5 checkpoints over run.t_end, found {}",
+                crate::engine::short(every)
+            ),
+        ));
     }
     let vtk = scene.record.vtk_interval;
     if !(vtk == 0.0 || (vtk > 0.0 && vtk.is_finite() && r.t_end / vtk <= 1e5)) {

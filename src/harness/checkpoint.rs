@@ -1,0 +1,176 @@
+//! Checkpoints: `checkpoint.bin` in a run folder, the complete state of a run, from which
+//! `dem2d resume` continues as if the run had never stopped (docs/design.md §7).
+//!
+//! A checkpoint holds the engine's whole state ([`EngineState`]: every element's position,
+//! velocity, angle, spin and force, the piston, every pair's memory, the dormant ones and the
+//! springs included, the ledger's accumulators, the step count and the engine's own candidate
+//! lists and skin), the run loop's running figures and averages, and what each observer needs
+//! to carry on (the lengths of the files it appends to, what it keeps in memory). It is taken
+//! after a step's state is complete and before that step's row, so a resumed run begins by
+//! recording the row of the step it was taken in, exactly as the uninterrupted run did. The
+//! Rapier engine rebuilds its world from the scene and moves the bodies to the saved state.
+//!
+//! The file starts with a header (a magic string, the format number [`FORMAT`] and the program's
+//! version); a checkpoint of another format or another program version is refused, as is one of
+//! another scene (only `run.t_end` and `run.checkpoint_interval` may change on resume). The body
+//! is `postcard` (serde, binary, f64 stored as its eight bytes: exact, and 16–40 bytes per
+//! element and pair where JSON would take a hundred). It is written whole or not at all
+//! ([`super::folder::write_atomically`]).
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+use super::average::TrailingMean;
+use super::figures::SavedFigures;
+use super::folder;
+use super::run::OutputError;
+use crate::engine::EngineState;
+use crate::scene::{InputError, Scene};
+
+/// The checkpoint's name in a run folder.
+pub const FILE: &str = "checkpoint.bin";
+/// The format of the checkpoint's body; raised whenever what it holds changes.
+pub const FORMAT: u32 = 1;
+/// The first field of every checkpoint.
+const MAGIC: &str = "dem2d checkpoint";
+
+#[derive(Serialize, Deserialize)]
+struct Header {
+    magic: String,
+    format: u32,
+    program: String,
+}
+
+/// The run loop's running figures: the averages, the energy bookkeeping and the P(ε) figures.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Tally {
+    /// Trailing mean of the pressure.
+    pub pressure_avg: TrailingMean,
+    /// Trailing mean of the strain.
+    pub strain_avg: TrailingMean,
+    /// `E_total` at t = 0 (J).
+    pub initial_energy: f64,
+    /// Largest `W_ext` over the rows (J).
+    pub max_work: f64,
+    /// Largest |imbalance| over the rows (J).
+    pub max_imbalance: f64,
+    /// Figures of the raw pressure.
+    pub figures: SavedFigures,
+    /// Figures of the averaged pressure.
+    pub averaged: SavedFigures,
+    /// Wall-clock seconds of stepping so far.
+    pub wall_seconds: f64,
+}
+
+/// The complete state of a run.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Checkpoint {
+    /// The resolved scene's TOML.
+    pub scene: String,
+    /// The engine's state.
+    pub engine: EngineState,
+    /// The run loop's.
+    pub tally: Tally,
+    /// Each observer's, in the order of the run's observers.
+    pub observers: Vec<Vec<u8>>,
+}
+
+/// `value` in the checkpoint's encoding.
+pub fn encode<T: Serialize>(value: &T) -> Vec<u8> {
+    postcard::to_stdvec(value).expect("a checkpoint's state serializes")
+}
+
+/// A value [`encode`] gave; `path` names the checkpoint in the error.
+pub fn decode<T: DeserializeOwned>(bytes: &[u8], path: &Path) -> Result<T, OutputError> {
+    postcard::from_bytes(bytes).map_err(|e| {
+        OutputError::new(
+            path,
+            std::io::Error::other(format!("a damaged checkpoint: {e}")),
+        )
+    })
+}
+
+/// Writes `checkpoint` to `path`, whole or not at all.
+pub fn write(path: &Path, checkpoint: &Checkpoint) -> Result<(), OutputError> {
+    let mut bytes = encode(&Header {
+        magic: MAGIC.into(),
+        format: FORMAT,
+        program: env!("CARGO_PKG_VERSION").into(),
+    });
+    bytes.extend(encode(checkpoint));
+    folder::write_atomically(path, bytes)
+}
+
+/// Reads the checkpoint at `path` and checks that it belongs to this program and to `scene`
+/// (up to `run.t_end` and `run.checkpoint_interval`).
+pub fn read(path: &Path, scene: &Scene) -> Result<Checkpoint, InputError> {
+    let origin = path.display().to_string();
+    let refuse = |message: String| InputError::new(&origin, "checkpoint", message);
+    let bytes = std::fs::read(path).map_err(|e| refuse(format!("cannot be read: {e}")))?;
+    let (header, body) = postcard::take_from_bytes::<Header>(&bytes)
+        .ok()
+        .filter(|(h, _)| h.magic == MAGIC)
+        .ok_or_else(|| refuse("is not a dem2d checkpoint".into()))?;
+    if header.format != FORMAT || header.program != env!("CARGO_PKG_VERSION") {
+        return Err(refuse(format!(
+            "was written in format {} by dem2d {}; this is format {FORMAT}, dem2d {}: rerun the \
+             scene with this version",
+            header.format,
+            header.program,
+            env!("CARGO_PKG_VERSION")
+        )));
+    }
+    let checkpoint: Checkpoint =
+        postcard::from_bytes(body).map_err(|e| refuse(format!("is damaged: {e}")))?;
+    let mut saved = Scene::from_toml(&checkpoint.scene, &origin, &[])?;
+    saved.run.t_end = scene.run.t_end;
+    saved.run.checkpoint_interval = scene.run.checkpoint_interval;
+    let (theirs, ours) = (settings(&saved), settings(scene));
+    let keys: BTreeSet<&String> = theirs.keys().chain(ours.keys()).collect();
+    let none = String::from("nothing");
+    let differences: Vec<String> = keys
+        .into_iter()
+        .filter(|key| theirs.get(*key) != ours.get(*key))
+        .map(|key| {
+            let (was, is) = (
+                theirs.get(key).unwrap_or(&none),
+                ours.get(key).unwrap_or(&none),
+            );
+            format!("{key} is {was} there, {is} here")
+        })
+        .collect();
+    if !differences.is_empty() {
+        let shown = differences.len().min(3);
+        let more = match differences.len() - shown {
+            0 => String::new(),
+            n => format!(" and {n} more"),
+        };
+        return Err(refuse(format!(
+            "belongs to another scene: {}{more}; only run.t_end and run.checkpoint_interval may \
+             change on resume",
+            differences[..shown].join(", ")
+        )));
+    }
+    Ok(checkpoint)
+}
+
+/// Every key of `scene`, as `section.key`, with its value.
+fn settings(scene: &Scene) -> BTreeMap<String, String> {
+    let table = toml::Table::try_from(scene).expect("a scene serializes to a table");
+    let mut settings = BTreeMap::new();
+    for (section, value) in &table {
+        match value {
+            toml::Value::Table(keys) => settings.extend(
+                keys.iter()
+                    .map(|(key, v)| (format!("{section}.{key}"), v.to_string())),
+            ),
+            other => {
+                settings.insert(section.clone(), other.to_string());
+            }
+        }
+    }
+    settings
+}

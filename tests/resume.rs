@@ -1,0 +1,274 @@
+//! Checkpoints and exact resume: a run stopped anywhere and resumed writes the rows and the
+//! summary of the run that never stopped, to the last bit, on both engines.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use dem2d::engine::Core;
+use dem2d::harness::observers::{resume_folder, run_folder};
+use dem2d::harness::run::{Observer, OutputError, RunError};
+use dem2d::scene::{Resolved, Scene};
+
+fn dem2d(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dem2d"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+fn resolved(name: &str, settings: &[&str]) -> Resolved {
+    let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
+    let (scene, path) = Scene::load(name, &settings).unwrap();
+    Resolved::new(&scene, &path).unwrap()
+}
+
+/// The folder's resolved scene with `settings`, as a rerun of its `scene.toml` gives it.
+fn rerun_of(dir: &Path, settings: &[&str]) -> Resolved {
+    resolved(dir.join("scene.toml").to_str().unwrap(), settings)
+}
+
+/// `summary.json` without the fields that measure the machine, without `dt_reason` (a rerun of
+/// a resolved `scene.toml` says its step is given) and without `skip`.
+fn summary_without_timing(dir: &Path, skip: &[&str]) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    let mut summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let fields = summary.as_object_mut().unwrap();
+    for key in [
+        "wall_seconds",
+        "particle_steps_per_second",
+        "phase_seconds",
+        "rapier_step_seconds",
+        "dt_reason",
+    ]
+    .iter()
+    .chain(skip)
+    {
+        fields.remove(*key);
+    }
+    summary
+}
+
+fn assert_same_outputs(never_stopped: &Path, resumed: &Path, files: &[&str], skip: &[&str]) {
+    for file in files {
+        let (a, b) = (
+            std::fs::read(never_stopped.join(file)).unwrap(),
+            std::fs::read(resumed.join(file)).unwrap(),
+        );
+        assert!(a == b, "{file} differs after the resume");
+    }
+    assert_eq!(
+        summary_without_timing(never_stopped, skip),
+        summary_without_timing(resumed, skip)
+    );
+}
+
+/// Fails the run (an output that cannot be written) after `at` steps: a crash, as far as the
+/// run folder can tell.
+struct CrashAt {
+    at: u64,
+}
+
+impl Observer for CrashAt {
+    fn step(&mut self, core: &Core) -> Result<(), OutputError> {
+        if core.steps() == self.at {
+            return Err(OutputError::new(
+                Path::new("crash"),
+                std::io::Error::other("simulated crash"),
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn a_run_extended_by_resume_equals_the_longer_run_on_every_engine_and_pipeline() {
+    let records = [
+        "record.force_chains=true",
+        "record.pairs=[[3, 4], [10, 11]]",
+        "record.vtk_interval=1e-4",
+    ];
+    for (engine, pipeline, skip) in [
+        ("reference", "skin", &[][..]),
+        ("rapier", "skin", &[][..]),
+        // Rapier's rebuilt world lists its candidates afresh: how often its list changed is
+        // its own, the physics is not.
+        ("rapier", "every_step", &["neighbour_rebuilds"][..]),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let (long, short) = (dir.path().join("long"), dir.path().join("short"));
+        let engine_key = format!("run.engine=\"{engine}\"");
+        let pipeline_key = format!("run.rapier_pipeline=\"{pipeline}\"");
+        let mut settings = vec![
+            engine_key.as_str(),
+            pipeline_key.as_str(),
+            "run.t_end=1.5e-3",
+        ];
+        settings.extend(records);
+        run_folder(&resolved("small", &settings), &long, false, &mut []).unwrap();
+        let shorter = rerun_of(&long, &["run.t_end=6.1e-4"]);
+        run_folder(&shorter, &short, false, &mut []).unwrap();
+        let summary = resume_folder(&short, &["run.t_end=1.5e-3".into()], false).unwrap();
+        assert!(summary.stop_reason.completed(), "{engine}/{pipeline}");
+        let files = [
+            "timeseries.csv",
+            "pairs.csv",
+            "run.pvd",
+            "forces.svg",
+            "deformation.svg",
+            "pair-3-4.svg",
+            "vtk/frame_00010.vtp",
+        ];
+        assert_same_outputs(&long, &short, &files, skip);
+    }
+}
+
+#[test]
+fn a_crashed_run_resumes_from_its_last_periodic_checkpoint() {
+    for engine in ["reference", "rapier"] {
+        let dir = tempfile::tempdir().unwrap();
+        let (whole, crashed) = (dir.path().join("whole"), dir.path().join("crashed"));
+        let engine_key = format!("run.engine=\"{engine}\"");
+        let settings = [
+            engine_key.as_str(),
+            "run.t_end=1e-3",
+            "run.checkpoint_interval=2e-4",
+        ];
+        run_folder(&resolved("small", &settings), &whole, false, &mut []).unwrap();
+        let scene = rerun_of(&whole, &[]);
+        let steps = scene.total_steps();
+        let crash = run_folder(
+            &scene,
+            &crashed,
+            false,
+            &mut [&mut CrashAt { at: steps * 7 / 10 }],
+        );
+        assert!(matches!(crash, Err(RunError::Output(_))), "{engine}");
+        resume_folder(&crashed, &[], false).unwrap();
+        assert_same_outputs(&whole, &crashed, &["timeseries.csv"], &[]);
+    }
+}
+
+#[test]
+fn an_interrupted_run_writes_a_checkpoint_and_resumes_to_the_bits_of_one_never_stopped() {
+    for (signal, code, engine) in [("INT", 130, "reference"), ("TERM", 143, "rapier")] {
+        let dir = tempfile::tempdir().unwrap();
+        let whole = dir.path().join("whole");
+        let interrupted = dir.path().join("interrupted");
+        let (whole_text, interrupted_text) = (
+            whole.to_str().unwrap().to_string(),
+            interrupted.to_str().unwrap().to_string(),
+        );
+        let settings = ["--set", "run.t_end=1.2e-3", "--engine", engine, "--quiet"];
+        let done = dem2d(&[&["run", "paper-steel", "--out", &whole_text], &settings[..]].concat());
+        assert!(
+            done.status.success(),
+            "{}",
+            String::from_utf8_lossy(&done.stderr)
+        );
+        let scene = whole.join("scene.toml");
+        let child = Command::new(env!("CARGO_BIN_EXE_dem2d"))
+            .args([
+                "run",
+                scene.to_str().unwrap(),
+                "--quiet",
+                "--out",
+                &interrupted_text,
+            ])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let series = interrupted.join("timeseries.csv");
+        let started = std::time::Instant::now();
+        while std::fs::read_to_string(&series).map_or(0, |t| t.lines().count()) < 100 {
+            assert!(started.elapsed().as_secs() < 60, "the run never started");
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        let killed = Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let stopped = child.wait_with_output().unwrap();
+        assert_eq!(
+            stopped.status.code(),
+            Some(code),
+            "{}",
+            String::from_utf8_lossy(&stopped.stderr)
+        );
+        assert_eq!(
+            summary_without_timing(&interrupted, &[])["stop_reason"],
+            "interrupted"
+        );
+        assert!(interrupted.join("checkpoint.bin").exists());
+        let resumed = dem2d(&["resume", &interrupted_text, "--quiet"]);
+        assert!(
+            resumed.status.success(),
+            "{}",
+            String::from_utf8_lossy(&resumed.stderr)
+        );
+        assert_same_outputs(&whole, &interrupted, &["timeseries.csv"], &[]);
+    }
+}
+
+#[test]
+fn a_checkpoint_of_another_scene_or_version_or_a_damaged_one_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (first, second) = (dir.path().join("first"), dir.path().join("second"));
+    run_folder(
+        &resolved("small", &["run.engine=\"reference\"", "run.t_end=2e-4"]),
+        &first,
+        false,
+        &mut [],
+    )
+    .unwrap();
+    let other = resolved(
+        "small",
+        &[
+            "run.engine=\"reference\"",
+            "run.t_end=2e-4",
+            "contact.friction=0.3",
+        ],
+    );
+    run_folder(&other, &second, false, &mut []).unwrap();
+    let (first_text, second_text) = (first.to_str().unwrap(), second.to_str().unwrap());
+    let refused = |args: &[&str], names: &[&str]| {
+        let out = dem2d(args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+        for name in names {
+            assert!(
+                stderr.contains(name),
+                "{args:?} should name {name}: {stderr}"
+            );
+        }
+    };
+    refused(
+        &["resume", first_text, "--set", "contact.p_pl=2e9"],
+        &["--set", "contact.p_pl", "run.t_end"],
+    );
+    refused(
+        &["resume", first_text, "--set", "run.t_end=1.5e-4"],
+        &["run.t_end", "later"],
+    );
+    let checkpoint = first.join("checkpoint.bin");
+    let bytes = std::fs::read(&checkpoint).unwrap();
+    std::fs::copy(&checkpoint, second.join("checkpoint.bin")).unwrap();
+    refused(
+        &["resume", second_text],
+        &["checkpoint", "contact.friction"],
+    );
+    std::fs::write(&checkpoint, &bytes[..bytes.len() / 2]).unwrap();
+    refused(&["resume", first_text], &["checkpoint.bin", "damaged"]);
+    let mut other_version = bytes.clone();
+    // The header: magic string, then the format number (a one-byte varint).
+    let format_at = 1 + "dem2d checkpoint".len();
+    other_version[format_at] += 1;
+    std::fs::write(&checkpoint, &other_version).unwrap();
+    refused(&["resume", first_text], &["checkpoint.bin", "format 2"]);
+    std::fs::remove_file(&checkpoint).unwrap();
+    refused(&["resume", first_text], &["checkpoint.bin"]);
+}
