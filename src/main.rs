@@ -8,7 +8,7 @@ use clap::{Parser, Subcommand};
 
 use dem2d::engine::EngineKind;
 use dem2d::harness::bench::{bench, Bench};
-use dem2d::harness::collide::{CollideError, Collider, Impact};
+use dem2d::harness::collide::{check_overrides, CollideError, Collider, Impact};
 use dem2d::harness::compare::compare;
 use dem2d::harness::interrupt;
 use dem2d::harness::observers::{resume_folder, run_folder};
@@ -574,6 +574,7 @@ fn execute(command: Command) -> Result<(), Failure> {
                 spin,
             };
             impact.validate()?;
+            check_overrides(&set)?;
             let scene = Scene::with_overrides(&set)?;
             let mut collider = Collider::new(&scene, impact)?;
             for _ in 0..repeat {

@@ -29,6 +29,47 @@ const HERTZ_TIME_FACTOR: f64 = 1.471_61;
 /// Steps per estimated contact time when `run.dt = "auto"`.
 const STEPS_PER_CONTACT: f64 = 2000.0;
 
+/// The scene keys a collision reads: the element, the law and how to integrate; a box, a piston,
+/// a packing or a recorder it does not have.
+pub const SCENE_KEYS: [&str; 8] = [
+    "material.",
+    "contact.",
+    "run.engine",
+    "run.dt",
+    "run.rapier_response",
+    "run.rapier_pipeline",
+    "run.max_energy_error",
+    "run.max_approach_over_r",
+];
+
+/// Refuses an override of a key a collision does not read, so that a value given is a value
+/// used.
+pub fn check_overrides(overrides: &[String]) -> Result<(), InputError> {
+    for setting in overrides {
+        let Some((key, _)) = setting.split_once('=') else {
+            continue;
+        };
+        let key = key.trim();
+        let read = SCENE_KEYS.iter().any(|k| match k.strip_suffix('.') {
+            Some(section) => key
+                .strip_prefix(section)
+                .is_some_and(|rest| rest.starts_with('.')),
+            None => key == *k,
+        });
+        if !read {
+            return Err(InputError::new(
+                "--set",
+                key,
+                format!(
+                    "a collision does not use this key; it reads material.*, contact.* and {}",
+                    SCENE_KEYS[2..].join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The impact to run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Impact {
@@ -211,6 +252,22 @@ impl Collider {
                     short(normal_speed),
                     short(max_approach),
                     short(max_approach / law.radius)
+                ),
+            )
+            .into());
+        }
+        let limit = scene.run.max_approach_over_r * law.radius;
+        if max_approach > limit {
+            return Err(InputError::new(
+                "command line",
+                "--v0",
+                format!(
+                    "a normal speed of {} m/s presses the pair elastically to δ_m = {}·r, past \
+                     run.max_approach_over_r = {}, where the centres nearly cross; give a \
+                     slower impact",
+                    short(normal_speed),
+                    short(max_approach / law.radius),
+                    short(scene.run.max_approach_over_r)
                 ),
             )
             .into());

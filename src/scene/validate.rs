@@ -220,7 +220,8 @@ pub fn check(scene: &Scene) -> Check {
         return Err((
             "record.vtk_interval",
             format!(
-                "must be 0 or a time in s giving at most 1e5 frames over run.t_end, found {vtk}"
+                "must be 0 or a time in s giving at most 1e5 frames over run.t_end, found {}",
+                crate::engine::short(vtk)
             ),
         ));
     }

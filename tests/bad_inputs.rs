@@ -1,0 +1,601 @@
+//! Bad input, as an adversarial user gives it, over every command: each case must end with its
+//! exit code and one line on stderr that names where the input came from and the key (or flag)
+//! to change. A case that would run writes to `/dev/null/out`, which cannot be a folder, so a
+//! run that should have been refused fails with exit 1 instead of running.
+
+use std::process::Command;
+
+/// Where a run that was not refused would write (and cannot).
+const NOWHERE: &str = "/dev/null/out";
+
+/// `dem2d run small --out NOWHERE --set S` for each setting.
+fn run_small(settings: &[&str]) -> Vec<String> {
+    let mut args: Vec<String> = ["run", "small", "--quiet", "--out", NOWHERE]
+        .map(String::from)
+        .to_vec();
+    for s in settings {
+        args.extend(["--set".to_string(), s.to_string()]);
+    }
+    args
+}
+
+fn words(args: &[&str]) -> Vec<String> {
+    args.iter().map(|s| s.to_string()).collect()
+}
+
+#[test]
+fn every_bad_input_exits_with_its_code_naming_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = |name: &str, text: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let syntax = file("syntax.toml", "version = 1\n[material\nradius = 0.01\n");
+    let wrong_type = file("type.toml", "version = 1\n[material]\nradius = \"small\"\n");
+    let unknown_section = file("section.toml", "version = 1\n[gravity]\ng = 9.81\n");
+    let no_version = file("noversion.toml", "[material]\nradius = 0.01\n");
+    let overlap = file("overlap.csv", "x,y\n0.05,0.01\n0.06,0.01\n");
+    let outside = file("outside.csv", "x,y\n0.005,0.05\n0.2,0.05\n");
+    let no_y = file("noy.csv", "x,z\n0.05,0.05\n0.2,0.05\n");
+    let not_a_number = file("nan.csv", "x,y\n0.05,abc\n0.2,0.05\n");
+    let twice = file("twice.csv", "x,y,x\n0.1,0.1,0.2\n");
+    let packing = |path: &str| {
+        run_small(&[
+            "packing.kind=\"file\"",
+            &format!("packing.file=\"{path}\""),
+            "packing.count=2",
+        ])
+    };
+    let not_a_run = dir.path().join("data");
+    std::fs::create_dir(&not_a_run).unwrap();
+    std::fs::write(not_a_run.join("notes.txt"), "mine").unwrap();
+    let not_a_run = not_a_run.to_str().unwrap().to_string();
+
+    let cases: Vec<(Vec<String>, i32, Vec<&str>)> = vec![
+        // The scene file.
+        (
+            words(&["run", &syntax, "--out", NOWHERE]),
+            2,
+            vec!["syntax.toml", "syntax"],
+        ),
+        (
+            words(&["run", &wrong_type, "--out", NOWHERE]),
+            2,
+            vec!["type.toml", "material.radius"],
+        ),
+        (
+            words(&["run", &unknown_section, "--out", NOWHERE]),
+            2,
+            vec!["section.toml", "gravity"],
+        ),
+        (
+            words(&["run", &no_version, "--out", NOWHERE]),
+            2,
+            vec!["noversion.toml", "version"],
+        ),
+        (
+            words(&["run", "no-such-scene", "--out", NOWHERE]),
+            2,
+            vec!["no-such-scene", "cannot read"],
+        ),
+        // --set syntax.
+        (run_small(&["nokey"]), 2, vec!["--set", "KEY=VALUE"]),
+        (run_small(&["=3"]), 2, vec!["--set", "dotted key"]),
+        (run_small(&["run=3"]), 2, vec!["--set", "run"]),
+        (
+            run_small(&["material={radius=0.02}"]),
+            2,
+            vec!["--set", "material", "table"],
+        ),
+        (run_small(&["packing.colour=1"]), 2, vec!["--set", "colour"]),
+        (run_small(&["version=2"]), 2, vec!["--set", "version", "1"]),
+        // [material]
+        (
+            run_small(&["material.radius=-0.01"]),
+            2,
+            vec!["--set", "material.radius", "> 0"],
+        ),
+        (
+            run_small(&["material.radius=big"]),
+            2,
+            vec!["--set", "material.radius"],
+        ),
+        (
+            run_small(&["material.youngs_modulus=inf"]),
+            2,
+            vec!["material.youngs_modulus", "finite"],
+        ),
+        (
+            run_small(&["material.density=nan"]),
+            2,
+            vec!["material.density", "NaN"],
+        ),
+        (
+            run_small(&["material.poisson_ratio=0.7"]),
+            2,
+            vec!["material.poisson_ratio", "(-1, 0.5)"],
+        ),
+        (
+            run_small(&["material.shape=\"cube\""]),
+            2,
+            vec!["material.shape", "disc"],
+        ),
+        (
+            run_small(&["material.thickness=0.01"]),
+            2,
+            vec!["material.thickness", "disc"],
+        ),
+        // [contact]
+        (
+            run_small(&["contact.p_pl=0"]),
+            2,
+            vec!["contact.p_pl", "inf"],
+        ),
+        (
+            run_small(&["contact.p_pl=-1e9"]),
+            2,
+            vec!["contact.p_pl", "> 0"],
+        ),
+        (
+            run_small(&["contact.p_pl=\"soft\""]),
+            2,
+            vec!["contact.p_pl"],
+        ),
+        (
+            run_small(&["contact.hertz_constant=\"exact\""]),
+            2,
+            vec!["contact.hertz_constant", "textbook"],
+        ),
+        (
+            run_small(&["contact.friction=-0.1"]),
+            2,
+            vec!["contact.friction", "≥ 0"],
+        ),
+        (
+            run_small(&["contact.shear_stiffness=0"]),
+            2,
+            vec!["contact.shear_stiffness", "> 0"],
+        ),
+        (
+            run_small(&["contact.memory=\"maybe\""]),
+            2,
+            vec!["contact.memory", "true or false"],
+        ),
+        (
+            run_small(&["contact.poisson=1"]),
+            2,
+            vec!["--set", "poisson"],
+        ),
+        // [walls], [piston]
+        (
+            run_small(&["walls.friction=-1"]),
+            2,
+            vec!["walls.friction", "≥ 0"],
+        ),
+        (run_small(&["piston.f0=-1"]), 2, vec!["piston.f0", "≥ 0"]),
+        (
+            run_small(&["piston.t_max=0"]),
+            2,
+            vec!["piston.t_max", "> 0"],
+        ),
+        (
+            run_small(&["piston.mass=0"]),
+            2,
+            vec!["piston.mass", "auto"],
+        ),
+        // [packing]
+        (
+            run_small(&["packing.kind=\"crystal\""]),
+            2,
+            vec!["packing.kind", "lattice"],
+        ),
+        (
+            run_small(&["packing.count=0"]),
+            2,
+            vec!["packing.count", "10000000"],
+        ),
+        (
+            run_small(&["packing.count=1e8"]),
+            2,
+            vec!["packing.count", "whole number"],
+        ),
+        (run_small(&["packing.count=many"]), 2, vec!["packing.count"]),
+        (
+            run_small(&["packing.seed=-1"]),
+            2,
+            vec!["packing.seed", "≥ 0"],
+        ),
+        (
+            run_small(&["packing.width=0"]),
+            2,
+            vec!["packing.width", "> 0"],
+        ),
+        (
+            run_small(&["packing.jitter=0.5"]),
+            2,
+            vec!["packing.jitter", "[0, 0.5)"],
+        ),
+        (
+            run_small(&["packing.kind=\"loose\"", "packing.fraction=1e-9"]),
+            2,
+            vec!["packing.fraction", "0.001"],
+        ),
+        (
+            run_small(&["packing.height=0.2"]),
+            2,
+            vec!["packing.count", "0.2"],
+        ),
+        (
+            run_small(&["packing.file=\"x.csv\""]),
+            2,
+            vec!["packing.file", "kind = \"file\""],
+        ),
+        (
+            run_small(&["packing.kind=\"file\""]),
+            2,
+            vec!["packing.file", "required"],
+        ),
+        (
+            packing("/nonexistent/p.csv"),
+            2,
+            vec!["packing.file", "cannot read"],
+        ),
+        (
+            packing(&overlap),
+            2,
+            vec!["overlap.csv", "line 2 and line 3"],
+        ),
+        (packing(&outside), 2, vec!["outside.csv", "box"]),
+        (packing(&no_y), 2, vec!["noy.csv", "y"]),
+        (packing(&not_a_number), 2, vec!["nan.csv", "abc"]),
+        (packing(&twice), 2, vec!["twice.csv", "twice"]),
+        // [run]
+        (
+            run_small(&["run.engine=\"bullet\""]),
+            2,
+            vec!["run.engine", "reference"],
+        ),
+        (
+            run_small(&["run.rapier_response=\"none\""]),
+            2,
+            vec!["run.rapier_response", "hook"],
+        ),
+        (
+            run_small(&["run.rapier_pipeline=\"never\""]),
+            2,
+            vec!["run.rapier_pipeline", "every_step"],
+        ),
+        (
+            run_small(&["run.accuracy=\"perfect\""]),
+            2,
+            vec!["run.accuracy", "fine"],
+        ),
+        (run_small(&["run.dt=1e-4"]), 2, vec!["run.dt", "stability"]),
+        (run_small(&["run.dt=-1"]), 2, vec!["run.dt", "> 0"]),
+        (run_small(&["run.dt=1e-300"]), 2, vec!["run.dt", "steps"]),
+        (
+            run_small(&["contact.shear_stiffness=1e300"]),
+            2,
+            vec!["run.dt", "contact.shear_stiffness"],
+        ),
+        (
+            run_small(&["material.density=1e-300"]),
+            2,
+            vec!["run.dt", "material.density"],
+        ),
+        (
+            run_small(&["piston.mass=1e-300"]),
+            2,
+            vec!["run.dt", "piston.mass"],
+        ),
+        (run_small(&["run.t_end=0"]), 2, vec!["run.t_end", "> 0"]),
+        (
+            run_small(&["run.t_end=inf"]),
+            2,
+            vec!["run.t_end", "finite"],
+        ),
+        (
+            run_small(&["run.t_end=1e300", "run.dt=1e-7"]),
+            2,
+            vec!["run.dt", "1e10"],
+        ),
+        (
+            run_small(&["run.max_approach_over_r=1"]),
+            2,
+            vec!["run.max_approach_over_r", "(0, 1)"],
+        ),
+        (
+            run_small(&["run.max_approach_over_r=1e-300"]),
+            2,
+            vec!["run.max_approach_over_r"],
+        ),
+        (
+            run_small(&["run.max_energy_error=0"]),
+            2,
+            vec!["run.max_energy_error", "(0, 1]"],
+        ),
+        (
+            run_small(&["run.record_interval=0"]),
+            2,
+            vec!["run.record_interval", "> 0"],
+        ),
+        (
+            run_small(&["run.record_interval=1e-300"]),
+            2,
+            vec!["run.record_interval", "rows"],
+        ),
+        (
+            run_small(&["run.pressure_window=1e300"]),
+            2,
+            vec!["run.pressure_window", "run.t_end"],
+        ),
+        (
+            run_small(&["run.checkpoint_interval=-1"]),
+            2,
+            vec!["run.checkpoint_interval"],
+        ),
+        (
+            run_small(&["run.checkpoint_interval=1e-9"]),
+            2,
+            vec!["run.checkpoint_interval", "1e5"],
+        ),
+        // [record]
+        (
+            run_small(&["record.vtk_interval=-1"]),
+            2,
+            vec!["record.vtk_interval"],
+        ),
+        (
+            run_small(&["record.vtk_interval=1e-12"]),
+            2,
+            vec!["record.vtk_interval", "1e5 frames"],
+        ),
+        (
+            run_small(&["record.pairs=[[1, 1]]"]),
+            2,
+            vec!["record.pairs", "[1, 1]"],
+        ),
+        (
+            run_small(&["record.pairs=[[1, 100000]]"]),
+            2,
+            vec!["record.pairs", "499"],
+        ),
+        (
+            run_small(&["record.pairs=\"sometimes\""]),
+            2,
+            vec!["record.pairs", "auto"],
+        ),
+        (
+            run_small(&["record.force_chains=1"]),
+            2,
+            vec!["record.force_chains", "true or false"],
+        ),
+        // Flags and folders.
+        (
+            words(&["run", "small", "--engine", "bullet"]),
+            2,
+            vec!["--engine", "reference"],
+        ),
+        (
+            words(&["run", "small", "--out", &not_a_run]),
+            2,
+            vec!["--out", "notes.txt"],
+        ),
+        (words(&["frobnicate"]), 2, vec!["frobnicate"]),
+        // The other commands.
+        (
+            words(&[
+                "compare",
+                "small",
+                "--out",
+                NOWHERE,
+                "--set",
+                "contact.p_pl=0",
+            ]),
+            2,
+            vec!["contact.p_pl"],
+        ),
+        (
+            words(&[
+                "sweep",
+                "small",
+                "--key",
+                "contact.p_pl",
+                "--values",
+                "1e9,0",
+                "--out",
+                NOWHERE,
+            ]),
+            2,
+            vec!["contact.p_pl", "the sweep's value 0"],
+        ),
+        (
+            words(&[
+                "sweep",
+                "small",
+                "--key",
+                "contact.nothing",
+                "--values",
+                "1",
+                "--out",
+                NOWHERE,
+            ]),
+            2,
+            vec!["nothing"],
+        ),
+        (
+            words(&[
+                "sweep",
+                "small",
+                "--key",
+                "contact.p_pl",
+                "--values",
+                "1e9,1e9",
+                "--out",
+                NOWHERE,
+            ]),
+            2,
+            vec!["--values", "twice"],
+        ),
+        (
+            words(&[
+                "sweep",
+                "small",
+                "--key",
+                "contact.p_pl",
+                "--values",
+                "1e9",
+                "--shard",
+                "3/2",
+                "--out",
+                NOWHERE,
+            ]),
+            2,
+            vec!["--shard", "K/N"],
+        ),
+        (
+            words(&["sweep", "small", "--out", NOWHERE]),
+            2,
+            vec!["--key", "[sweep]"],
+        ),
+        (
+            words(&[
+                "sweep",
+                "small",
+                "--key",
+                "contact.p_pl",
+                "--values",
+                "1e9",
+                "--seeds",
+                "0",
+            ]),
+            2,
+            vec!["--seeds"],
+        ),
+        (
+            words(&[
+                "sweep",
+                "small",
+                "--key",
+                "contact.p_pl",
+                "--values",
+                "1e9",
+                "--jobs",
+                "0",
+            ]),
+            2,
+            vec!["--jobs"],
+        ),
+        (
+            words(&["tradeoff", "small", "--dt-factors", "0,1", "--out", NOWHERE]),
+            2,
+            vec!["--dt-factors", "> 0"],
+        ),
+        (
+            words(&[
+                "tradeoff",
+                "small",
+                "--dt-factors",
+                "1000",
+                "--out",
+                NOWHERE,
+            ]),
+            2,
+            vec!["run.dt", "stability"],
+        ),
+        (words(&["tradeoff", "small"]), 2, vec!["--dt-factors"]),
+        (words(&["bench", "--count", "1"]), 2, vec!["--count"]),
+        (words(&["bench", "--steps", "0"]), 2, vec!["--steps"]),
+        (
+            words(&["bench", "--set", "contact.p_pl=0"]),
+            2,
+            vec!["--set", "contact.p_pl"],
+        ),
+        (
+            words(&[
+                "packing",
+                "small",
+                "--set",
+                "packing.count=0",
+                "--out",
+                "/dev/null/p.csv",
+            ]),
+            2,
+            vec!["packing.count"],
+        ),
+        (words(&["packing", "small"]), 2, vec!["--out"]),
+        (
+            words(&["merge", "/nonexistent/shard", "--out", NOWHERE]),
+            2,
+            vec!["/nonexistent/shard", "sweep.toml"],
+        ),
+        (
+            words(&["resume", "/nonexistent/run"]),
+            2,
+            vec!["/nonexistent/run/scene.toml", "cannot read"],
+        ),
+        (words(&["collide"]), 2, vec!["--v0"]),
+        (words(&["collide", "--v0", "0"]), 2, vec!["--v0", "> 0"]),
+        (
+            words(&["collide", "--v0", "1e300"]),
+            2,
+            vec!["--v0", "run.max_approach_over_r"],
+        ),
+        (
+            words(&["collide", "--v0", "1e-300"]),
+            2,
+            vec!["--v0", "round-off"],
+        ),
+        (
+            words(&["collide", "--v0", "1", "--angle", "90"]),
+            2,
+            vec!["--angle", "[0, 90)"],
+        ),
+        (
+            words(&["collide", "--v0", "1", "--spin", "inf"]),
+            2,
+            vec!["--spin"],
+        ),
+        (
+            words(&["collide", "--v0", "1", "--set", "packing.width=-1"]),
+            2,
+            vec!["--set", "packing.width", "does not use"],
+        ),
+        (
+            words(&["collide", "--v0", "1", "--set", "run.dt=1e-3"]),
+            2,
+            vec!["run.dt", "stability"],
+        ),
+        // Outputs that cannot be written.
+        (
+            words(&["run", "small", "--quiet", "--out", NOWHERE]),
+            1,
+            vec!["/dev/null/out"],
+        ),
+        (
+            words(&["packing", "small", "--out", "/dev/null/p.csv"]),
+            1,
+            vec!["/dev/null/p.csv"],
+        ),
+    ];
+    assert!(cases.len() >= 60, "{} cases", cases.len());
+    let mut failures = Vec::new();
+    for (args, code, names) in &cases {
+        let out = Command::new(env!("CARGO_BIN_EXE_dem2d"))
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("the binary runs");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let one_line = stderr.trim_end().lines().count() == 1;
+        let named = names.iter().all(|name| stderr.contains(name));
+        if out.status.code() != Some(*code) || !one_line || !named {
+            failures.push(format!(
+                "{args:?}: exit {:?} (expected {code}), should name {names:?}: {stderr}",
+                out.status.code()
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
