@@ -221,7 +221,7 @@ pub fn short(value: f64) -> String {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum Fault {
     /// A position or velocity became NaN or infinite.
-    #[error("{what} has a non-finite state at t = {time:e} s")]
+    #[error("{what} has a non-finite state at t = {} s", short(*.time))]
     NotFinite {
         /// What went non-finite, e.g. "element 17" or "the piston".
         what: String,
@@ -230,9 +230,11 @@ pub enum Fault {
     },
     /// An element moved too far in one step for the candidate pairs to be complete.
     #[error(
-        "an element moved {largest_move:e} m in one step at t = {time:e} s: Rapier's candidate \
-         pairs are complete only while 2 × 1.25 × that stays within the prediction distance \
-         {prediction:e} m; lower run.dt"
+        "an element moved {} m in one step at t = {} s: Rapier's candidate pairs are complete \
+         only while 2 × 1.25 × that stays within the prediction distance {} m; lower run.dt",
+        short(*.largest_move),
+        short(*.time),
+        short(*.prediction)
     )]
     Margin {
         /// Largest displacement of the step (m).
@@ -244,9 +246,11 @@ pub enum Fault {
     },
     /// A body would turn by more than Rapier's solver allows in one step.
     #[error(
-        "an element would turn by {largest_turn:e} rad in one step at t = {time:e} s: Rapier's \
-         solver caps a body's rotation at π/4 per step (MAX_ROTATION) and would silently slow \
-         it; lower run.dt or use run.rapier_pipeline = \"skin\""
+        "an element would turn by {} rad in one step at t = {} s: Rapier's solver caps a body's \
+         rotation at π/4 per step (MAX_ROTATION) and would silently slow it; lower run.dt or use \
+         run.rapier_pipeline = \"skin\"",
+        short(*.largest_turn),
+        short(*.time)
     )]
     Rotation {
         /// Largest |ω|·dt (rad).
@@ -256,8 +260,9 @@ pub enum Fault {
     },
     /// Two elements (or an element and a wall) overlap past the safe limit.
     #[error(
-        "{what} overlap with approach δ/r = {approach_over_r:.4} at t = {time:e} s, past the safe \
-         limit {} (run.max_approach_over_r): the time step is too large or the medium too soft",
+        "{what} overlap with approach δ/r = {approach_over_r:.4} at t = {} s, past the safe limit \
+         {} (run.max_approach_over_r): the time step is too large or the medium too soft",
+        short(*.time),
         short(*.limit)
     )]
     Overlap {

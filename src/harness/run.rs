@@ -166,7 +166,8 @@ impl std::fmt::Display for StopReason {
             StopReason::EnergyError { error, limit, time } => write!(
                 f,
                 "unstable: energy error {error:.3e} exceeds run.max_energy_error = {limit} at \
-                 t = {time:e} s"
+                 t = {} s",
+                short(*time)
             ),
         }
     }
