@@ -184,6 +184,9 @@ enum Command {
         /// Steps to time.
         #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
         steps: u64,
+        /// Threads of the force pass (same as --set run.threads=N; default: the cores).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+        threads: Option<u32>,
         /// Override a scene key, e.g. packing.kind="lattice" (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
@@ -543,12 +546,14 @@ fn execute(command: Command) -> Result<(), Failure> {
             engine,
             count,
             steps,
+            threads,
             set,
         } => {
             let options = Bench {
                 engine: engine.into(),
                 count: count as usize,
                 steps,
+                threads,
                 overrides: set,
             };
             let report = bench(&options)?;

@@ -9,8 +9,11 @@
 use super::forces::{self, WALLS};
 use super::ledger::{Accounts, Ledger};
 use super::pairs::{Pair, PairStore};
+use super::parallel::{on_runs, Parallel};
 use super::phases::{lap, Phases};
 use super::state::{Elements, Piston};
+use super::team::Team;
+use std::sync::Arc;
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
@@ -54,6 +57,8 @@ pub struct Core {
     pub(crate) wall_shear: Vec<[f64; WALLS]>,
     /// Where the time went.
     pub(crate) phases: Phases,
+    /// The threads of the force pass, with `settings.threads` above 1.
+    pub(crate) parallel: Option<Parallel>,
 }
 
 impl Core {
@@ -84,6 +89,7 @@ impl Core {
                 Vec::new()
             },
             phases: Phases::default(),
+            parallel: (settings.threads > 1).then(|| Parallel::new(settings.threads)),
         }
     }
 
@@ -127,6 +133,7 @@ impl Core {
         self.accounts = state.accounts;
         self.wall_shear = state.wall_shear;
         self.phases = state.phases;
+        self.candidates_changed();
         Ok(())
     }
 
@@ -280,7 +287,13 @@ impl Core {
     /// `v ← v + F/m·h` for every element and the piston, at `time`.
     pub(crate) fn kick(&mut self, h: f64, time: f64) {
         let mut clock = Instant::now();
-        self.elements.kick(&self.inertia, h);
+        let inertia = self.inertia;
+        match self.team_for_elements() {
+            Some(team) => {
+                on_runs(&team, &mut self.elements, |run| run.kick(&inertia, h));
+            }
+            None => self.elements.kick(&inertia, h),
+        }
         if let Some(b) = &self.boundaries {
             self.piston.velocity += self.piston_force(time) / b.piston_mass * h;
         }
@@ -292,7 +305,12 @@ impl Core {
     pub(crate) fn drift(&mut self) -> f64 {
         let mut clock = Instant::now();
         let dt = self.settings.dt;
-        self.elements.drift(dt);
+        match self.team_for_elements() {
+            Some(team) => {
+                on_runs(&team, &mut self.elements, |run| run.drift(dt));
+            }
+            None => self.elements.drift(dt),
+        }
         let drop = -self.piston.velocity * dt;
         self.piston.y -= drop;
         self.steps += 1;
@@ -337,7 +355,13 @@ impl Core {
     /// Fails if some element's state is not finite.
     pub(crate) fn check_finite(&mut self) -> Result<(), Fault> {
         let mut clock = Instant::now();
-        let bad = self.elements.first_not_finite();
+        let bad = match self.team_for_elements() {
+            Some(team) => on_runs(&team, &mut self.elements, |run| run.first_not_finite())
+                .into_iter()
+                .flatten()
+                .next(),
+            None => self.elements.first_not_finite(),
+        };
         lap(&mut self.phases.checks, &mut clock);
         match bad {
             Some(element) => Err(Fault::NotFinite {
@@ -353,6 +377,22 @@ impl Core {
     pub(crate) fn relist(&mut self, candidates: &[(u32, u32)]) {
         self.pairs
             .relist(candidates, &self.law, &mut self.accounts.friction);
+        self.candidates_changed();
+    }
+
+    /// The threads, when there are enough elements to share among them.
+    pub(crate) fn team_for_elements(&self) -> Option<Arc<Team>> {
+        self.parallel
+            .as_ref()
+            .filter(|p| p.worth_elements(self.elements.len()))
+            .map(|p| Arc::clone(&p.team))
+    }
+
+    /// Tells the threaded force pass to rebuild its adjacency.
+    fn candidates_changed(&mut self) {
+        if let Some(parallel) = &mut self.parallel {
+            parallel.stale = true;
+        }
     }
 
     pub(crate) fn overlap(&self, what: String, approach: f64) -> Fault {

@@ -14,11 +14,13 @@ pub mod core;
 pub mod forces;
 pub mod ledger;
 pub mod pairs;
+pub mod parallel;
 pub mod phases;
 pub mod rapier;
 pub mod reference;
 pub mod skin;
 pub mod state;
+pub mod team;
 pub mod timestep;
 
 use std::sync::Arc;
@@ -91,6 +93,8 @@ pub struct Settings {
     pub max_approach_over_r: f64,
     /// The normal force (N) above which a pair counts as loaded, not merely touching.
     pub loaded_force: f64,
+    /// Threads of the force pass (at least 1); the result is the same for any number.
+    pub threads: usize,
 }
 
 /// Which engine to build, with the settings only that engine reads.

@@ -44,7 +44,7 @@ use serde::{Deserialize, Serialize};
 
 use super::core::Core;
 use super::forces::PISTON;
-use super::phases::lap;
+use super::phases::{lap, Phases};
 use super::skin::{Skin, SkinStep};
 use super::{Boundaries, Engine, EngineState, Fault, Inertia, OwnState, Placement, Settings};
 use crate::contact::ContactLaw;
@@ -277,6 +277,7 @@ impl Rapier {
             rapier_seconds: 0.0,
         };
         engine.restart()?;
+        engine.core.phases = Phases::default();
         Ok(engine)
     }
 

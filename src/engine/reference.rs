@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use super::core::Core;
 use super::forces::WALLS;
+use super::phases::Phases;
 use super::skin::{Skin, SkinStep};
 use super::{Boundaries, Engine, EngineState, Fault, Inertia, OwnState, Placement, Settings};
 use crate::cells::close_pairs;
@@ -55,6 +56,7 @@ impl Reference {
         };
         engine.rebuild();
         engine.forces(None)?;
+        engine.core.phases = Phases::default();
         Ok(engine)
     }
 

@@ -11,6 +11,7 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use super::core::Core;
+use super::parallel::on_runs;
 use super::phases::lap;
 use super::Fault;
 
@@ -31,18 +32,33 @@ impl Skin {
     }
 
     /// True when some element, or the piston, moved more than half the margin since the last
-    /// build.
-    pub fn used_up(&self, core: &Core) -> bool {
+    /// build; the elements are checked on the force pass's threads if it has them.
+    pub fn used_up(&self, core: &mut Core) -> bool {
         let margin = core.settings.margin;
-        let limit = 0.25 * margin * margin;
-        let e = &core.elements;
-        let piston_moved = (core.piston.y - self.listed_piston_y).abs() > 0.5 * margin;
-        piston_moved
-            || (0..e.len()).any(|k| {
-                let dx = e.x[k] - self.listed_x[k];
-                let dy = e.y[k] - self.listed_y[k];
-                dx * dx + dy * dy > limit
+        if (core.piston.y - self.listed_piston_y).abs() > 0.5 * margin {
+            return true;
+        }
+        match core.team_for_elements() {
+            Some(team) => on_runs(&team, &mut core.elements, |run| {
+                self.moved(run.first, run.x, run.y, margin)
             })
+            .contains(&true),
+            None => {
+                let e = &core.elements;
+                self.moved(0, &e.x, &e.y, margin)
+            }
+        }
+    }
+
+    /// True when some element of the run starting at `first` with centres `x`, `y` moved more
+    /// than half the margin since the last build.
+    pub fn moved(&self, first: usize, x: &[f64], y: &[f64], margin: f64) -> bool {
+        let limit = 0.25 * margin * margin;
+        (0..x.len()).any(|k| {
+            let dx = x[k] - self.listed_x[first + k];
+            let dy = y[k] - self.listed_y[first + k];
+            dx * dx + dy * dy > limit
+        })
     }
 }
 

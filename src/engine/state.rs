@@ -70,21 +70,71 @@ impl Elements {
 
     /// `v ← v + F/m·h`, `ω ← ω + τ/I·h`.
     pub fn kick(&mut self, inertia: &Inertia, h: f64) {
-        let (inv_mass, inv_moment) = (1.0 / inertia.mass, 1.0 / inertia.moment);
-        for k in 0..self.len() {
-            self.vx[k] += self.fx[k] * inv_mass * h;
-            self.vy[k] += self.fy[k] * inv_mass * h;
-            self.spin[k] += self.torque[k] * inv_moment * h;
-        }
+        self.run(0..self.len()).kick(inertia, h);
     }
 
     /// `x ← x + v·dt`, `θ ← θ + ω·dt`.
     pub fn drift(&mut self, dt: f64) {
-        for k in 0..self.len() {
-            self.x[k] += self.vx[k] * dt;
-            self.y[k] += self.vy[k] * dt;
-            self.angle[k] += self.spin[k] * dt;
+        self.run(0..self.len()).drift(dt);
+    }
+
+    /// The elements `range`, to move.
+    pub fn run(&mut self, range: std::ops::Range<usize>) -> Run<'_> {
+        self.runs(&[range]).pop().expect("one run")
+    }
+
+    /// The elements cut into the consecutive `ranges` (which must cover `0..len` in order), to
+    /// move each run on its own thread.
+    pub fn runs(&mut self, ranges: &[std::ops::Range<usize>]) -> Vec<Run<'_>> {
+        fn cut<'a>(
+            mut rest: &'a mut [f64],
+            ranges: &[std::ops::Range<usize>],
+        ) -> Vec<&'a mut [f64]> {
+            let mut at = ranges.first().map_or(0, |r| r.start);
+            rest = &mut rest[at..];
+            ranges
+                .iter()
+                .map(|range| {
+                    let (mine, later) = std::mem::take(&mut rest).split_at_mut(range.end - at);
+                    at = range.end;
+                    rest = later;
+                    mine
+                })
+                .collect()
         }
+        let Elements {
+            x,
+            y,
+            vx,
+            vy,
+            angle,
+            spin,
+            fx,
+            fy,
+            torque,
+        } = self;
+        let mut columns =
+            [x, y, vx, vy, angle, spin, fx, fy, torque].map(|c| cut(c, ranges).into_iter());
+        ranges
+            .iter()
+            .map(|range| {
+                let [x, y, vx, vy, angle, spin, fx, fy, torque] = columns
+                    .each_mut()
+                    .map(|c| c.next().expect("a run per range"));
+                Run {
+                    first: range.start,
+                    x,
+                    y,
+                    vx,
+                    vy,
+                    angle,
+                    spin,
+                    fx,
+                    fy,
+                    torque,
+                }
+            })
+            .collect()
     }
 
     /// Sets every force and torque to zero.
@@ -95,14 +145,8 @@ impl Elements {
     }
 
     /// The first element whose position, velocity or spin is not finite.
-    pub fn first_not_finite(&self) -> Option<usize> {
-        (0..self.len()).find(|&k| {
-            !(self.x[k].is_finite()
-                && self.y[k].is_finite()
-                && self.vx[k].is_finite()
-                && self.vy[k].is_finite()
-                && self.spin[k].is_finite())
-        })
+    pub fn first_not_finite(&mut self) -> Option<usize> {
+        self.run(0..self.len()).first_not_finite()
     }
 
     /// Largest speed of any element (m/s).
@@ -124,6 +168,64 @@ impl Elements {
     /// `Σ½Iω²` (J).
     pub fn rotational_energy(&self, moment: f64) -> f64 {
         0.5 * moment * self.spin.iter().map(|w| w * w).sum::<f64>()
+    }
+}
+
+/// A run of consecutive elements, `first` the index of its first, with every column.
+pub struct Run<'a> {
+    /// Index of the run's first element.
+    pub first: usize,
+    /// Centres (m).
+    pub x: &'a mut [f64],
+    /// Centres (m).
+    pub y: &'a mut [f64],
+    /// Velocities (m/s).
+    pub vx: &'a mut [f64],
+    /// Velocities (m/s).
+    pub vy: &'a mut [f64],
+    /// Body angles (rad).
+    pub angle: &'a mut [f64],
+    /// Angular velocities (rad/s).
+    pub spin: &'a mut [f64],
+    /// Forces (N).
+    pub fx: &'a mut [f64],
+    /// Forces (N).
+    pub fy: &'a mut [f64],
+    /// Torques (N·m).
+    pub torque: &'a mut [f64],
+}
+
+impl Run<'_> {
+    /// `v ← v + F/m·h`, `ω ← ω + τ/I·h`.
+    pub fn kick(&mut self, inertia: &Inertia, h: f64) {
+        let (inv_mass, inv_moment) = (1.0 / inertia.mass, 1.0 / inertia.moment);
+        for k in 0..self.x.len() {
+            self.vx[k] += self.fx[k] * inv_mass * h;
+            self.vy[k] += self.fy[k] * inv_mass * h;
+            self.spin[k] += self.torque[k] * inv_moment * h;
+        }
+    }
+
+    /// `x ← x + v·dt`, `θ ← θ + ω·dt`.
+    pub fn drift(&mut self, dt: f64) {
+        for k in 0..self.x.len() {
+            self.x[k] += self.vx[k] * dt;
+            self.y[k] += self.vy[k] * dt;
+            self.angle[k] += self.spin[k] * dt;
+        }
+    }
+
+    /// The first element (its index among all) whose position, velocity or spin is not finite.
+    pub fn first_not_finite(&self) -> Option<usize> {
+        (0..self.x.len())
+            .find(|&k| {
+                !(self.x[k].is_finite()
+                    && self.y[k].is_finite()
+                    && self.vx[k].is_finite()
+                    && self.vy[k].is_finite()
+                    && self.spin[k].is_finite())
+            })
+            .map(|k| self.first + k)
     }
 }
 

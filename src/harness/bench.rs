@@ -23,6 +23,8 @@ pub struct Bench {
     pub count: usize,
     /// Steps to time.
     pub steps: u64,
+    /// Threads of the force pass (`run.threads`), if not the scene's.
+    pub threads: Option<u32>,
     /// Further scene keys (`KEY=VALUE`), applied last.
     pub overrides: Vec<String>,
 }
@@ -45,6 +47,8 @@ pub struct BenchReport {
     pub engine: EngineKind,
     /// Elements.
     pub elements: usize,
+    /// Threads of the force pass.
+    pub threads: usize,
     /// Steps timed.
     pub steps: u64,
     /// Time step (s).
@@ -75,6 +79,7 @@ pub fn scene(bench: &Bench) -> Result<Resolved, InputError> {
         format!("run.t_end={}", dt * bench.steps as f64),
         format!("run.record_interval={}", dt * bench.steps as f64),
     ];
+    settings.extend(bench.threads.map(|n| format!("run.threads={n}")));
     settings.extend(bench.overrides.iter().cloned());
     let (scene, path) = Scene::load("paper-steel", &settings)?;
     Resolved::new(&scene, &path)
@@ -105,6 +110,7 @@ pub fn bench(bench: &Bench) -> Result<BenchReport, RunError> {
     Ok(BenchReport {
         engine: summary.engine,
         elements: summary.elements,
+        threads: resolved.engine_settings().threads,
         steps: summary.steps,
         dt: summary.dt,
         wall_seconds: summary.wall_seconds,

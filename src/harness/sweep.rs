@@ -339,8 +339,9 @@ pub fn sweep(
     let next = AtomicUsize::new(0);
     let outcomes: Mutex<Vec<Option<Result<Summary, RunError>>>> =
         Mutex::new((0..mine.len()).map(|_| None).collect());
+    let jobs = jobs.clamp(1, mine.len().max(1));
     std::thread::scope(|scope| {
-        for _ in 0..jobs.clamp(1, mine.len().max(1)) {
+        for _ in 0..jobs {
             scope.spawn(|| loop {
                 if super::interrupt::requested().is_some() {
                     break;
@@ -349,7 +350,8 @@ pub fn sweep(
                 let Some(member) = mine.get(k) else { break };
                 let mut progress = SharedProgress { bar: &bar };
                 let folder = out.join(&member.folder);
-                let outcome = run_folder(&member.resolved, &folder, false, &mut [&mut progress]);
+                let resolved = member.resolved.sharing_cores(jobs);
+                let outcome = run_folder(&resolved, &folder, false, &mut [&mut progress]);
                 outcomes.lock().expect("no run panicked")[k] = Some(outcome);
             });
         }

@@ -372,6 +372,9 @@ pub struct Run {
     /// Time between checkpoints (s) in `checkpoint.bin`; 0 (default): a checkpoint only at the
     /// end and when the run is interrupted. `dem2d resume` continues from the last one.
     pub checkpoint_interval: f64,
+    /// Threads of the force pass: a whole number in [1, 1024], or `"auto"` (default): the
+    /// machine's cores. The output is the same to the last bit for any number.
+    pub threads: Setting,
 }
 
 impl Default for Run {
@@ -388,6 +391,7 @@ impl Default for Run {
             record_interval: Setting::Auto,
             pressure_window: Setting::Auto,
             checkpoint_interval: 0.0,
+            threads: Setting::Auto,
         }
     }
 }
@@ -567,13 +571,17 @@ impl Scene {
     /// The engine settings for time step `dt`. The candidate margin (Verlet skin of the
     /// reference engine, prediction distance of Rapier's) is 0.2·r; a pair counts as loaded once
     /// its F_n exceeds 10⁻⁶·f0 (the deposition leaves about as many pairs touching at forces of
-    /// 10⁻¹³ N as there are elements).
+    /// 10⁻¹³ N as there are elements); `run.threads = "auto"` is the machine's cores.
     pub fn engine_settings(&self, dt: f64) -> Settings {
         Settings {
             dt,
             margin: 0.2 * self.material.radius,
             max_approach_over_r: self.run.max_approach_over_r,
             loaded_force: 1e-6 * self.piston.f0,
+            threads: match self.run.threads {
+                Setting::Value(n) => n as usize,
+                Setting::Auto => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            },
         }
     }
 

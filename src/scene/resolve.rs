@@ -176,6 +176,18 @@ impl Resolved {
         Self::new(scene, Path::new("(in memory)"))
     }
 
+    /// The same scene, to run beside `jobs − 1` others: `run.threads = "auto"` becomes the
+    /// machine's cores divided among the jobs (at least 1), so that the runs do not compete for
+    /// cores. The output is the same for any number of threads.
+    pub fn sharing_cores(&self, jobs: usize) -> Self {
+        let mut shared = self.clone();
+        if shared.scene.run.threads == Setting::Auto {
+            let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+            shared.scene.run.threads = Setting::Value((cores / jobs.max(1)).max(1) as f64);
+        }
+        shared
+    }
+
     /// The same scene and packing on another engine.
     pub fn on_engine(&self, kind: crate::engine::EngineKind) -> Self {
         let mut other = self.clone();

@@ -81,6 +81,7 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "run.rapier_pipeline" => "\"skin\" or \"every_step\"",
         "run.max_approach_over_r" => "a number in (0, 1)",
         "run.max_energy_error" => "a number in (0, 1]",
+        "run.threads" => "\"auto\" or a whole number in [1, 1024]",
         "run.checkpoint_interval" => {
             "0 (only at the end) or a time in s, at least run.dt, at most 10⁵ checkpoints"
         }
@@ -202,6 +203,14 @@ pub fn check(scene: &Scene) -> Check {
                     crate::engine::short(r.t_end),
                     crate::engine::short(window)
                 ),
+            ));
+        }
+    }
+    if let Setting::Value(n) = r.threads {
+        if !(n.fract() == 0.0 && (1.0..=1024.0).contains(&n)) {
+            return Err((
+                "run.threads",
+                format!("must be \"auto\" or a whole number in [1, 1024], found {n}"),
             ));
         }
     }

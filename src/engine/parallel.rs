@@ -1,0 +1,295 @@
+//! The force pass on several threads, with the bits of the pass on one (`run.threads`).
+//!
+//! The pair pass takes the candidates in blocks: a block holds the pairs whose i lies in one run
+//! of [`BLOCK_ELEMENTS`] elements, so that a candidate that exerts no force (and adds only zeros)
+//! moves no other pair to another block, whoever found the candidates ([`super::forces`]). On one
+//! thread each block is evaluated and its forces added to the elements as it goes, pair by pair;
+//! then what the block booked (its sums of `E_pl` and `E_d`, its largest approach, the pairs that
+//! first touched, carried a load or yielded) is taken into the store. On several threads the
+//! blocks are evaluated at once, each writing its pairs' forces to [`Parallel::forces`]; the
+//! blocks' books are then taken in block order, and each element's force and torque is gathered
+//! from its own pairs in pair order ([`Adjacency`]). The one-thread pass adds a pair's force to
+//! `f_i` and subtracts it from `f_j` as it meets the pair, so each element receives the same
+//! terms in the same order, starting from the same zero: the sums agree to the last bit, and
+//! nothing depends on how many threads share the blocks.
+
+use std::sync::{Arc, Mutex};
+
+use super::forces::Tally;
+use super::pairs::Pair;
+use super::state::{Elements, Run};
+use super::team::Team;
+
+/// Elements per block: fixed, since the sums of a block are part of the order of the sums.
+pub const BLOCK_ELEMENTS: usize = 256;
+/// Fewest candidate pairs, and elements, per thread worth sharing among threads.
+const PER_THREAD: usize = 1024;
+
+/// The block of a pair.
+#[inline(always)]
+pub fn block_of(pair: &Pair) -> u32 {
+    pair.i / BLOCK_ELEMENTS as u32
+}
+
+/// Where the blocks of `pairs` (sorted by (i, j)) lie, in order; found by bisection, so that
+/// the pairs are not read once more to cut them.
+pub fn blocks_of(pairs: &[Pair]) -> Vec<std::ops::Range<usize>> {
+    let mut ranges = Vec::new();
+    let mut start = 0;
+    while let Some(first) = pairs.get(start) {
+        let this = block_of(first);
+        let end = start + pairs[start..].partition_point(|p| block_of(p) == this);
+        ranges.push(start..end);
+        start = end;
+    }
+    ranges
+}
+
+/// The force of one pair: on i, `(F_x, F_y)` and the torque `τ`; j receives `(−F_x, −F_y)` and
+/// `τ`. Zero for a pair that exerts none.
+pub type PairForce = [f64; 3];
+
+/// Every element's pairs, in pair order: entry `2p` when the element is pair p's i, `2p + 1`
+/// when it is its j.
+#[derive(Clone, Debug, Default)]
+pub struct Adjacency {
+    offsets: Vec<u32>,
+    entries: Vec<u32>,
+}
+
+impl Adjacency {
+    /// The pairs of `elements` elements in the candidate list `pairs` (sorted by (i, j)).
+    pub fn rebuild(&mut self, pairs: &[Pair], elements: usize) {
+        self.offsets.clear();
+        self.offsets.resize(elements + 1, 0);
+        for p in pairs {
+            self.offsets[p.i as usize + 1] += 1;
+            self.offsets[p.j as usize + 1] += 1;
+        }
+        for k in 0..elements {
+            self.offsets[k + 1] += self.offsets[k];
+        }
+        let mut next: Vec<u32> = self.offsets[..elements].to_vec();
+        self.entries.clear();
+        self.entries.resize(2 * pairs.len(), 0);
+        for (index, p) in pairs.iter().enumerate() {
+            for (element, side) in [(p.i, 0), (p.j, 1)] {
+                let slot = &mut next[element as usize];
+                self.entries[*slot as usize] = 2 * index as u32 + side;
+                *slot += 1;
+            }
+        }
+    }
+
+    /// The entries of element k.
+    pub fn of(&self, k: usize) -> &[u32] {
+        &self.entries[self.offsets[k] as usize..self.offsets[k + 1] as usize]
+    }
+}
+
+/// The threads of the force pass and what they share.
+pub struct Parallel {
+    /// The threads.
+    pub team: Arc<Team>,
+    /// This step's force of every candidate pair.
+    pub forces: Vec<PairForce>,
+    /// What each block booked, member by member.
+    pub tallies: Vec<Vec<Tally>>,
+    /// Each element's pairs.
+    pub adjacency: Adjacency,
+    /// True when the candidates changed since the adjacency was built.
+    pub stale: bool,
+}
+
+/// The `k`-th of `parts` nearly equal contiguous ranges of `0..len`, cut at multiples of `unit`.
+fn share(len: usize, unit: usize, parts: usize, k: usize) -> std::ops::Range<usize> {
+    let units = len.div_ceil(unit);
+    let cut = |k: usize| (units * k / parts * unit).min(len);
+    cut(k)..cut(k + 1)
+}
+
+/// The elements each of `size` members owns, whole blocks of them: the member moves them, checks
+/// them, evaluates the pairs whose i they hold and gathers their forces, so that their columns
+/// stay in its core's cache.
+fn owned(size: usize, elements: usize, k: usize) -> std::ops::Range<usize> {
+    let blocks = share(elements.div_ceil(BLOCK_ELEMENTS), 1, size, k);
+    (blocks.start * BLOCK_ELEMENTS).min(elements)..(blocks.end * BLOCK_ELEMENTS).min(elements)
+}
+
+/// [`owned`] for every member of `team`.
+fn runs_of(team: &Team, elements: usize) -> Vec<std::ops::Range<usize>> {
+    let size = team.size();
+    (0..size).map(|k| owned(size, elements, k)).collect()
+}
+
+/// `job` on each member's run of `elements`, on `team`'s threads; what each returned, in member
+/// order.
+pub fn on_runs<R: Send>(
+    team: &Team,
+    elements: &mut Elements,
+    job: impl Fn(&mut Run) -> R + Sync,
+) -> Vec<R> {
+    let ranges = runs_of(team, elements.len());
+    let runs: Vec<Mutex<Run>> = elements.runs(&ranges).into_iter().map(Mutex::new).collect();
+    let results: Vec<Mutex<Option<R>>> = ranges.iter().map(|_| Mutex::new(None)).collect();
+    team.run(&|k| {
+        let result = job(&mut runs[k].lock().expect("a member's own run"));
+        *results[k].lock().expect("a member's own result") = Some(result);
+    });
+    results
+        .into_iter()
+        .map(|r| r.into_inner().expect("a result").expect("every member ran"))
+        .collect()
+}
+
+/// `slice` cut into consecutive parts of the given lengths, one per member, each behind a lock
+/// that its member alone takes.
+fn shares<T>(slice: &mut [T], lengths: impl Iterator<Item = usize>) -> Vec<Mutex<&mut [T]>> {
+    let mut rest = slice;
+    lengths
+        .map(|length| {
+            let (mine, later) = std::mem::take(&mut rest).split_at_mut(length);
+            rest = later;
+            Mutex::new(mine)
+        })
+        .collect()
+}
+
+impl Parallel {
+    /// A team of `threads` threads (at least 2), the caller one of them.
+    pub fn new(threads: usize) -> Self {
+        Parallel {
+            team: Arc::new(Team::new(threads)),
+            forces: Vec::new(),
+            tallies: Vec::new(),
+            adjacency: Adjacency::default(),
+            stale: true,
+        }
+    }
+
+    /// Whether `pairs` candidates are worth the threads.
+    pub fn worth(&self, pairs: usize) -> bool {
+        pairs >= PER_THREAD * self.team.size()
+    }
+
+    /// Whether `elements` elements are worth the threads.
+    pub fn worth_elements(&self, elements: usize) -> bool {
+        elements >= PER_THREAD * self.team.size()
+    }
+
+    /// The pairs each member evaluates: those whose i it owns ([`owned`]), as lengths of
+    /// consecutive runs of `pairs` (sorted by (i, j)).
+    fn pair_shares(&self, pairs: &[Pair], elements: usize) -> Vec<usize> {
+        let size = self.team.size();
+        let end = |k: usize| {
+            let last = owned(size, elements, k).end;
+            pairs.partition_point(|p| (p.i as usize) < last)
+        };
+        (0..size)
+            .map(|k| end(k) - if k == 0 { 0 } else { end(k - 1) })
+            .collect()
+    }
+
+    /// Runs `block` on every block of `pairs` (of `elements` elements), each member on the
+    /// blocks of the elements it owns: the block's pairs, its slots in [`Parallel::forces`] and
+    /// its [`Tally`] (in [`Parallel::tallies`], member by member, block by block).
+    pub fn blocks(
+        &mut self,
+        pairs: &mut [Pair],
+        elements: usize,
+        block: impl Fn(&mut [Pair], &mut [PairForce], &mut Tally) + Sync,
+    ) {
+        let lengths = self.pair_shares(pairs, elements);
+        self.forces.resize(pairs.len(), [0.0; 3]);
+        self.tallies.resize_with(lengths.len(), Vec::new);
+        let pairs = shares(pairs, lengths.iter().copied());
+        let forces = shares(&mut self.forces, lengths.iter().copied());
+        let tallies: Vec<Mutex<&mut Vec<Tally>>> =
+            self.tallies.iter_mut().map(Mutex::new).collect();
+        self.team.run(&|k| {
+            let mut pairs = pairs[k].lock().expect("a member's own pairs");
+            let mut forces = forces[k].lock().expect("a member's own forces");
+            let mut tallies = tallies[k].lock().expect("a member's own tallies");
+            let ranges = blocks_of(&pairs);
+            tallies.resize_with(ranges.len(), Tally::default);
+            for (range, tally) in ranges.into_iter().zip(tallies.iter_mut()) {
+                tally.clear();
+                block(&mut pairs[range.clone()], &mut forces[range], tally);
+            }
+        });
+    }
+
+    /// Each element's force (`fx`, `fy`) and torque: the sum over its pairs in pair order of
+    /// the pair's force, `+F` as its i and `−F` as its j, and of its torque, starting from zero.
+    pub fn gather(&self, fx: &mut [f64], fy: &mut [f64], torque: &mut [f64]) {
+        let (adjacency, forces) = (&self.adjacency, &self.forces);
+        let runs = runs_of(&self.team, fx.len());
+        let (fx, fy, torque) = (
+            shares(fx, runs.iter().map(|r| r.len())),
+            shares(fy, runs.iter().map(|r| r.len())),
+            shares(torque, runs.iter().map(|r| r.len())),
+        );
+        self.team.run(&|k| {
+            let first = runs[k].start;
+            let mut fx = fx[k].lock().expect("a member's own elements");
+            let mut fy = fy[k].lock().expect("a member's own elements");
+            let mut torque = torque[k].lock().expect("a member's own elements");
+            for local in 0..fx.len() {
+                let (mut sx, mut sy, mut st) = (0.0, 0.0, 0.0);
+                for &entry in adjacency.of(first + local) {
+                    let [x, y, t] = forces[(entry / 2) as usize];
+                    if entry % 2 == 0 {
+                        sx += x;
+                        sy += y;
+                    } else {
+                        sx -= x;
+                        sy -= y;
+                    }
+                    st += t;
+                }
+                fx[local] = sx;
+                fy[local] = sy;
+                torque[local] = st;
+            }
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shares_cover_every_index_once_in_order_cut_at_whole_units() {
+        for (len, unit, parts) in [(0, 4, 2), (10, 4, 3), (4096, 1024, 2), (5000, 1024, 3)] {
+            let ranges: Vec<_> = (0..parts).map(|k| share(len, unit, parts, k)).collect();
+            assert_eq!(ranges[0].start, 0);
+            assert_eq!(ranges[parts - 1].end, len);
+            for pair in ranges.windows(2) {
+                assert_eq!(pair[0].end, pair[1].start);
+                assert!(pair[0].end % unit == 0 || pair[0].end == len);
+            }
+        }
+    }
+
+    #[test]
+    fn each_element_lists_its_pairs_in_pair_order() {
+        let pair = |i, j| Pair {
+            i,
+            j,
+            state: Default::default(),
+            approach: 0.0,
+            normal_force: 0.0,
+            branch: crate::contact::normal::Branch::Apart,
+            loaded: false,
+            yielded: false,
+        };
+        let pairs = [pair(0, 1), pair(0, 3), pair(1, 2), pair(2, 3)];
+        let mut adjacency = Adjacency::default();
+        adjacency.rebuild(&pairs, 4);
+        assert_eq!(adjacency.of(0), &[0, 2]);
+        assert_eq!(adjacency.of(1), &[1, 4]);
+        assert_eq!(adjacency.of(2), &[5, 6]);
+        assert_eq!(adjacency.of(3), &[3, 7]);
+    }
+}

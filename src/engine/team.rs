@@ -1,0 +1,215 @@
+//! A team of threads that runs one job at a time, the calling thread taking part: what the
+//! threaded force pass needs twice a step, at a cost of a few hundred nanoseconds instead of the
+//! tens of microseconds a thread pool's sleep and wake-up cost on a virtual machine.
+//!
+//! [`Team::run`] publishes the job, runs member 0's share on the calling thread and waits until
+//! every helper has run its share. A helper waits for the next job spinning, then, after
+//! [`SPIN`] without one, yielding its core, then asleep: it burns no core between runs, and
+//! while a run steps it answers at once. Jobs borrow the caller's data: `run` does not return,
+//! nor unwind, before every helper is done with the job, which is what makes lending the
+//! borrowed closure to the helpers sound (the one `unsafe` below).
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+/// How long a helper spins for the next job before it yields, then sleeps.
+const SPIN: Duration = Duration::from_millis(2);
+/// How long a sleeping helper sleeps before it looks again, unless woken.
+const NAP: Duration = Duration::from_millis(50);
+
+/// A job: member k's share is `job(k)`.
+type Job = dyn Fn(usize) + Sync;
+
+/// The job as the helpers see it, its lifetime erased; valid while its epoch is current.
+#[derive(Clone, Copy)]
+struct Lent(*const Job);
+
+// SAFETY: the pointer is only dereferenced by helpers while `Team::run`, which owns the borrow,
+// waits for them; the job itself is `Sync`.
+unsafe impl Send for Lent {}
+
+struct Shared {
+    /// Raised once per job.
+    epoch: AtomicU64,
+    /// The current job.
+    job: Mutex<Option<Lent>>,
+    /// Helpers done with the current job.
+    done: AtomicUsize,
+    /// A helper's share panicked.
+    panicked: AtomicBool,
+    /// Helpers asleep, to be woken.
+    sleeping: AtomicUsize,
+    /// The team is being dropped.
+    stop: AtomicBool,
+}
+
+/// The calling thread and `size − 1` helpers.
+pub struct Team {
+    shared: Arc<Shared>,
+    helpers: Vec<JoinHandle<()>>,
+}
+
+impl Team {
+    /// A team of `size` members (at least 1): the caller and `size − 1` helper threads.
+    pub fn new(size: usize) -> Self {
+        let shared = Arc::new(Shared {
+            epoch: AtomicU64::new(0),
+            job: Mutex::new(None),
+            done: AtomicUsize::new(0),
+            panicked: AtomicBool::new(false),
+            sleeping: AtomicUsize::new(0),
+            stop: AtomicBool::new(false),
+        });
+        let helpers = (1..size.max(1))
+            .map(|member| {
+                let shared = Arc::clone(&shared);
+                std::thread::Builder::new()
+                    .name(format!("dem2d-team-{member}"))
+                    .spawn(move || help(&shared, member))
+                    .expect("a helper thread starts")
+            })
+            .collect();
+        Team { shared, helpers }
+    }
+
+    /// Members, the caller included.
+    pub fn size(&self) -> usize {
+        self.helpers.len() + 1
+    }
+
+    /// Runs `job(k)` for every member k, member 0 on the calling thread; returns when all are
+    /// done. A panic in any share is raised here.
+    pub fn run(&self, job: &(dyn Fn(usize) + Sync)) {
+        if self.helpers.is_empty() {
+            job(0);
+            return;
+        }
+        let shared = &self.shared;
+        // SAFETY: the 'static is a lie the helpers never see through: `Waiter` below keeps this
+        // function from returning or unwinding before every helper has finished the job.
+        let lent: *const Job = unsafe { std::mem::transmute::<&(dyn Fn(usize) + Sync), &Job>(job) };
+        *shared.job.lock().expect("the job slot") = Some(Lent(lent));
+        shared.done.store(0, Ordering::Relaxed);
+        // SeqCst here and in `help`: a helper going to sleep either sees this job or is seen
+        // asleep and woken.
+        shared.epoch.fetch_add(1, Ordering::SeqCst);
+        if shared.sleeping.load(Ordering::SeqCst) > 0 {
+            for helper in &self.helpers {
+                helper.thread().unpark();
+            }
+        }
+        struct Waiter<'a>(&'a Shared, usize);
+        impl Drop for Waiter<'_> {
+            fn drop(&mut self) {
+                while self.0.done.load(Ordering::Acquire) < self.1 {
+                    std::hint::spin_loop();
+                }
+            }
+        }
+        let waiter = Waiter(shared, self.helpers.len());
+        job(0);
+        drop(waiter);
+        if shared.panicked.swap(false, Ordering::Relaxed) {
+            panic!("a thread of the force pass panicked");
+        }
+    }
+}
+
+impl Drop for Team {
+    fn drop(&mut self) {
+        self.shared.stop.store(true, Ordering::Release);
+        self.shared.epoch.fetch_add(1, Ordering::Release);
+        for helper in &self.helpers {
+            helper.thread().unpark();
+        }
+        for helper in self.helpers.drain(..) {
+            let _ = helper.join();
+        }
+    }
+}
+
+/// A helper's life: wait for a job, run its share, say so.
+fn help(shared: &Shared, member: usize) {
+    let mut seen = 0;
+    loop {
+        let idle = Instant::now();
+        let mut spins = 0u32;
+        while shared.epoch.load(Ordering::Acquire) == seen {
+            if spins < 1 << 10 {
+                spins += 1;
+                std::hint::spin_loop();
+            } else if idle.elapsed() < SPIN {
+                std::thread::yield_now();
+            } else {
+                shared.sleeping.fetch_add(1, Ordering::SeqCst);
+                if shared.epoch.load(Ordering::SeqCst) == seen {
+                    std::thread::park_timeout(NAP);
+                }
+                shared.sleeping.fetch_sub(1, Ordering::SeqCst);
+            }
+        }
+        seen = shared.epoch.load(Ordering::Acquire);
+        if shared.stop.load(Ordering::Acquire) {
+            return;
+        }
+        let Some(Lent(job)) = *shared.job.lock().expect("the job slot") else {
+            continue;
+        };
+        // SAFETY: `Team::run` published this job for this epoch and waits for `done`.
+        let job = unsafe { &*job };
+        if catch_unwind(AssertUnwindSafe(|| job(member))).is_err() {
+            shared.panicked.store(true, Ordering::Relaxed);
+        }
+        shared.done.fetch_add(1, Ordering::Release);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_member_runs_its_share_of_every_job() {
+        for size in [1, 2, 3] {
+            let team = Team::new(size);
+            let mut totals = Vec::new();
+            for round in 0..1000usize {
+                let counts: Vec<AtomicUsize> = (0..size).map(|_| AtomicUsize::new(0)).collect();
+                team.run(&|k| {
+                    counts[k].fetch_add(round + k, Ordering::Relaxed);
+                });
+                totals.push(
+                    counts
+                        .iter()
+                        .map(|c| c.load(Ordering::Relaxed))
+                        .sum::<usize>(),
+                );
+            }
+            let expected: Vec<usize> = (0..1000)
+                .map(|round| (0..size).map(|k| round + k).sum())
+                .collect();
+            assert_eq!(totals, expected, "size {size}");
+        }
+    }
+
+    #[test]
+    fn a_panicking_share_is_raised_by_the_caller() {
+        let team = Team::new(2);
+        let caught = catch_unwind(AssertUnwindSafe(|| {
+            team.run(&|k| assert_ne!(k, 1, "member 1 fails"));
+        }));
+        assert!(caught.is_err());
+        let ran = AtomicUsize::new(0);
+        team.run(&|_| {
+            ran.fetch_add(1, Ordering::Relaxed);
+        });
+        assert_eq!(
+            ran.load(Ordering::Relaxed),
+            2,
+            "the team works on after a panic"
+        );
+    }
+}

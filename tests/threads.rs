@@ -1,0 +1,72 @@
+//! `run.threads`: the force pass on any number of threads gives the files of the pass on one, to
+//! the last bit, on both engines, in a run that completes and in one that stops.
+
+use std::path::Path;
+
+use dem2d::harness::observers::run_folder;
+use dem2d::scene::{Resolved, Scene};
+
+fn resolved(settings: &[&str]) -> Resolved {
+    let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
+    let (scene, path) = Scene::load("small", &settings).unwrap();
+    Resolved::new(&scene, &path).unwrap()
+}
+
+/// `summary.json` without the fields that measure the machine.
+fn summary(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    let mut summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for key in [
+        "wall_seconds",
+        "particle_steps_per_second",
+        "phase_seconds",
+        "rapier_step_seconds",
+    ] {
+        summary.as_object_mut().unwrap().remove(key);
+    }
+    summary
+}
+
+#[test]
+fn any_number_of_threads_writes_the_same_files() {
+    // 2400 elements make about 7000 candidate pairs: enough blocks for three threads.
+    let scene = [
+        "packing.count=2400",
+        "packing.width=0.8",
+        "run.t_end=1e-3",
+        "walls.friction=0.2",
+    ];
+    let stopping = [
+        "packing.count=2400",
+        "packing.width=0.8",
+        "contact.p_pl=1e6",
+    ];
+    for (settings, completes) in [(&scene[..], true), (&stopping[..], false)] {
+        for engine in ["reference", "rapier"] {
+            let dir = tempfile::tempdir().unwrap();
+            let engine_key = format!("run.engine=\"{engine}\"");
+            let runs: Vec<_> = [1, 2, 3]
+                .iter()
+                .map(|threads| {
+                    let threads_key = format!("run.threads={threads}");
+                    let mut keys = settings.to_vec();
+                    keys.extend([engine_key.as_str(), threads_key.as_str()]);
+                    let out = dir.path().join(format!("threads-{threads}"));
+                    let result = run_folder(&resolved(&keys), &out, false, &mut []).unwrap();
+                    assert_eq!(result.stop_reason.completed(), completes, "{result:?}");
+                    out
+                })
+                .collect();
+            for out in &runs[1..] {
+                assert!(
+                    std::fs::read(runs[0].join("timeseries.csv")).unwrap()
+                        == std::fs::read(out.join("timeseries.csv")).unwrap(),
+                    "{engine}: {} differs from one thread",
+                    out.display()
+                );
+                let (one, many) = (summary(&runs[0]), summary(out));
+                assert_eq!(one, many, "{engine}");
+            }
+        }
+    }
+}
