@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # LAMMPS and dem2d on the same packing and law, one after another, ROUNDS times: prints the
 # particle-steps per second of each and the ratios to LAMMPS on one rank (medians of the rounds).
+# dem2d runs on THREADS threads (default 1, to compare one core with one rank).
 # Needs `lmp` (Debian: apt-get install lammps); without it, says so and exits 0. Not part of
 # `cargo test`.
 set -euo pipefail
@@ -11,6 +12,7 @@ if ! command -v lmp >/dev/null 2>&1; then
 fi
 rounds=${ROUNDS:-3}
 steps=${STEPS:-5000}
+threads=${THREADS:-1}
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 (cd "$here/../.." && cargo build --release --quiet)
@@ -25,7 +27,7 @@ awk -F, -v r=0.01 'NR > 1 { n++; x[n] = $1; y[n] = $2; if ($2 > top) top = $2 }
         for (i = 1; i <= n; i++) printf "%d 1 %.17g 7800 %.17g %.17g 0\n", i, 2 * r, x[i], y[i]
     }' "$work/packing.csv" > "$work/data.piston"
 dem2d_bench() {
-    "$dem2d" bench --engine "$1" --steps "$steps" --set 'packing.kind="file"' \
+    "$dem2d" bench --engine "$1" --steps "$steps" --threads "$threads" --set 'packing.kind="file"' \
         --set "packing.file=\"$work/packing.csv\"" --set piston.f0=0 \
         --set 'contact.hertz_constant="textbook"' |
         sed -n 's/.*"particle_steps_per_second": \([0-9.e+-]*\).*/\1/p'
