@@ -250,6 +250,20 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
         (packing(&no_y), 2, vec!["noy.csv", "y"]),
         (packing(&not_a_number), 2, vec!["nan.csv", "abc"]),
         (packing(&twice), 2, vec!["twice.csv", "twice"]),
+        (
+            run_small(&[
+                "packing.kind=\"file\"",
+                "packing.file=\"x.csv\"",
+                "packing.top=\"flat\"",
+            ]),
+            2,
+            vec!["packing.top", "rough"],
+        ),
+        (
+            run_small(&["packing.top=\"level\""]),
+            2,
+            vec!["packing.top", "flat"],
+        ),
         // [run]
         (
             run_small(&["run.engine=\"bullet\""]),

@@ -86,6 +86,23 @@ fn every_packing_kind_stays_inside_the_box_without_overlaps() {
 }
 
 #[test]
+fn a_flat_top_keeps_the_count_and_puts_a_whole_row_within_a_diameter_of_the_top() {
+    // Elements whose centres lie within 2r of the highest: a rough deposition has half a row of
+    // them, a flat one a whole row (W/2r = 20 in `small`).
+    let near_the_piston = |top: &str| {
+        let scene = load("small", &[&format!("packing.top=\"{top}\"")]);
+        let centres = generate(&scene, Path::new("small.toml")).unwrap();
+        assert_eq!(centres.len(), scene.packing.count);
+        let r = scene.material.radius;
+        check(&centres, scene.packing.width, r, |k| k.to_string()).unwrap();
+        let top = dem2d::scene::packing::top_of(&centres);
+        centres.iter().filter(|c| top - c[1] < 2.0 * r).count()
+    };
+    let (rough, flat) = (near_the_piston("rough"), near_the_piston("flat"));
+    assert!(flat >= 20 && rough < 20, "rough {rough}, flat {flat}");
+}
+
+#[test]
 fn a_packing_file_is_read_and_its_faults_are_named_by_line() {
     let dir = tempfile::tempdir().unwrap();
     let write = |name: &str, text: &str| {

@@ -6,7 +6,15 @@ cargo build --release --quiet
 dem2d=target/release/dem2d
 $dem2d sweep paper-fig1 --engine reference --quiet --out runs/paper-fig1-sweep
 $dem2d run paper-fig3 --engine reference --quiet --out runs/paper-fig3 > /dev/null
+$dem2d sweep paper-flat --engine reference --quiet --out runs/paper-flat-sweep
+$dem2d run paper-steel --engine reference --quiet --out runs/paper-steel > /dev/null
+$dem2d run paper-flat --engine reference --quiet --out runs/paper-flat > /dev/null
 cp runs/paper-fig1-sweep/fig1-deformation.svg runs/paper-fig1-sweep/fig2-energies.svg docs/figures/
 cp runs/paper-fig1-sweep/trends.md docs/figures/paper-fig1-trends.md
 cp runs/paper-fig3/forces.svg docs/figures/fig3-forces.svg
 cp runs/paper-fig3/pair-*.svg docs/figures/fig3-pair.svg
+cp runs/paper-flat-sweep/fig1-deformation.svg docs/figures/flat-fig1-deformation.svg
+cp runs/paper-flat-sweep/fig2-energies.svg docs/figures/flat-fig2-energies.svg
+cp runs/paper-flat-sweep/trends.md docs/figures/paper-flat-trends.md
+cp runs/paper-steel/deformation.svg docs/figures/rough-deformation.svg
+cp runs/paper-flat/deformation.svg docs/figures/flat-deformation.svg

@@ -441,7 +441,11 @@ fn draw_figures(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
         });
     }
     deformation.extend(applied);
-    let title = format!("{} sweep of {}", definition.scene.display(), definition.key);
+    let name = definition
+        .scene
+        .file_stem()
+        .map_or(String::new(), |n| n.to_string_lossy().into_owned());
+    let title = format!("{name}: sweep of {}", definition.key);
     let path = out.join("fig1-deformation.svg");
     let fail = |path: &Path| {
         let path = path.to_path_buf();
@@ -449,7 +453,7 @@ fn draw_figures(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
     };
     line_chart(
         &path,
-        &format!("{title}: P(ε) averaged over run.pressure_window"),
+        &format!("{title}, P(ε) averaged over run.pressure_window"),
         "strain ε (averaged)",
         "pressure (MPa)",
         &deformation,

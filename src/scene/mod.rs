@@ -296,6 +296,18 @@ pub enum PackingKind {
     File,
 }
 
+/// The top surface of a generated packing.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Top {
+    /// As the generator leaves it: the piston starts on the single highest element.
+    #[default]
+    Rough,
+    /// Cut level: the generator makes three more rows and the `count` lowest elements are kept,
+    /// so that the piston starts within a fraction of r of the whole top layer.
+    Flat,
+}
+
 /// `[packing]`: the initial positions.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -317,6 +329,8 @@ pub struct Packing {
     /// Height of the box (m): the packing must fit under it. `"auto"`: open at the top; the
     /// piston starts resting on the highest element either way.
     pub height: Setting,
+    /// The top surface: `"rough"` (default) or `"flat"` (see [`Top`]); not for `kind = "file"`.
+    pub top: Top,
     /// Packing file, relative to the scene file, for `kind = "file"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub file: Option<PathBuf>,
@@ -332,6 +346,7 @@ impl Default for Packing {
             fraction: 0.45,
             jitter: 0.1,
             height: Setting::Auto,
+            top: Top::Rough,
             file: None,
         }
     }

@@ -71,6 +71,7 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "packing.fraction" => "a number in [0.001, 0.5]",
         "packing.jitter" => "a number in [0, 0.5)",
         "packing.file" => "a path to a CSV file",
+        "packing.top" => "\"rough\" or \"flat\" (not with kind = \"file\")",
         "run.engine" => "\"rapier\" or \"reference\"",
         "run.rapier_response" => "\"sensors\", \"solver_groups\" or \"hook\"",
         "record.force_chains" => "true or false",
@@ -180,6 +181,13 @@ pub fn check(scene: &Scene) -> Check {
             ))
         }
         _ => {}
+    }
+    if k.kind == PackingKind::File && k.top == super::Top::Flat {
+        return Err((
+            "packing.top",
+            "\"flat\" cuts a generated packing; a packing file is used as it is: use \"rough\""
+                .into(),
+        ));
     }
 
     let r = &scene.run;

@@ -12,7 +12,7 @@ use std::path::Path;
 use rand_core::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
-use super::{InputError, PackingKind, Scene, Setting};
+use super::{InputError, PackingKind, Scene, Setting, Top};
 use crate::cells::close_pairs;
 
 pub use file::write as write_file;
@@ -58,10 +58,16 @@ pub fn generate(scene: &Scene, scene_file: &Path) -> Result<Vec<[f64; 2]>, Input
         }
     }
     let mut rng = Pcg64::seed_from_u64(p.seed);
+    // A flat top: three rows more, then the `count` lowest kept.
+    let row = (p.width / (2.0 * radius)).floor().max(1.0) as usize;
+    let made = match p.top {
+        Top::Rough => p.count,
+        Top::Flat => p.count + 3 * row,
+    };
     let generated = match p.kind {
-        PackingKind::Deposition => deposition::deposit(p.count, p.width, radius, &mut rng),
-        PackingKind::Loose => loose::loose(p.count, p.width, radius, p.fraction, &mut rng),
-        PackingKind::Lattice => lattice::lattice(p.count, p.width, radius, p.jitter, &mut rng),
+        PackingKind::Deposition => deposition::deposit(made, p.width, radius, &mut rng),
+        PackingKind::Loose => loose::loose(made, p.width, radius, p.fraction, &mut rng),
+        PackingKind::Lattice => lattice::lattice(made, p.width, radius, p.jitter, &mut rng),
         PackingKind::File => {
             let path = scene_dir.join(p.file.as_ref().expect("validated: file is set"));
             let centres = file::read(&path)
@@ -84,6 +90,7 @@ pub fn generate(scene: &Scene, scene_file: &Path) -> Result<Vec<[f64; 2]>, Input
         }
     }
     .map_err(|e| InputError::new(origin, "packing.kind", e))?;
+    let generated = lowest(generated, p.count);
     check(&generated, p.width, radius, |k| format!("element {k}"))
         .map_err(|e| InputError::new(origin, "packing.kind", format!("generator defect: {e}")))?;
     fits(generated, scene, origin)
@@ -106,6 +113,19 @@ fn fits(centres: Vec<[f64; 2]>, scene: &Scene, origin: &str) -> Result<Vec<[f64;
         }
     }
     Ok(centres)
+}
+
+/// The `count` elements with the lowest centres (ties: the lower index), in their order: the
+/// packing cut level at the height of the highest kept centre (`packing.top = "flat"`).
+fn lowest(centres: Vec<[f64; 2]>, count: usize) -> Vec<[f64; 2]> {
+    if centres.len() <= count {
+        return centres;
+    }
+    let mut order: Vec<usize> = (0..centres.len()).collect();
+    order.sort_by(|&a, &b| centres[a][1].total_cmp(&centres[b][1]).then(a.cmp(&b)));
+    let mut kept = order[..count].to_vec();
+    kept.sort_unstable();
+    kept.into_iter().map(|k| centres[k]).collect()
 }
 
 /// Height of the highest centre.
