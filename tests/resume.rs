@@ -150,7 +150,8 @@ fn a_crashed_run_resumes_from_its_last_periodic_checkpoint() {
 }
 
 #[test]
-fn an_interrupted_run_writes_a_checkpoint_and_resumes_to_the_bits_of_one_never_stopped() {
+fn an_interrupted_run_writes_its_last_row_summary_and_checkpoint_exits_128_plus_the_signal_and_resumes_to_the_bits_of_one_never_stopped(
+) {
     for (signal, code, engine) in [("INT", 130, "reference"), ("TERM", 143, "rapier")] {
         let dir = tempfile::tempdir().unwrap();
         let whole = dir.path().join("whole");
@@ -198,10 +199,14 @@ fn an_interrupted_run_writes_a_checkpoint_and_resumes_to_the_bits_of_one_never_s
             "{}",
             String::from_utf8_lossy(&stopped.stderr)
         );
-        assert_eq!(
-            summary_without_timing(&interrupted, &[])["stop_reason"],
-            "interrupted"
-        );
+        let summary = summary_without_timing(&interrupted, &[]);
+        assert_eq!(summary["stop_reason"], "interrupted");
+        // The last row is the step the run stopped in; the figures are drawn.
+        let text = std::fs::read_to_string(&series).unwrap();
+        let last_row = text.lines().last().unwrap();
+        let last: f64 = last_row.split(',').next().unwrap().parse().unwrap();
+        assert_eq!(last, summary["time"].as_f64().unwrap());
+        assert!(interrupted.join("deformation.svg").exists());
         assert!(interrupted.join("checkpoint.bin").exists());
         let resumed = dem2d(&["resume", &interrupted_text, "--quiet"]);
         assert!(

@@ -412,64 +412,6 @@ fn an_overlap_stop_and_the_summary_agree() {
 }
 
 #[test]
-fn an_interrupted_run_writes_its_last_row_and_summary_and_exits_128_plus_the_signal() {
-    for (signal, code) in [("INT", 130), ("TERM", 143)] {
-        let dir = tempfile::tempdir().unwrap();
-        let out = out_dir(&dir);
-        let child = Command::new(env!("CARGO_BIN_EXE_dem2d"))
-            .args([
-                "run",
-                "paper-steel",
-                "--engine",
-                "reference",
-                "--quiet",
-                "--out",
-                &out,
-            ])
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .unwrap();
-        let series = Path::new(&out).join("timeseries.csv");
-        let started = std::time::Instant::now();
-        while std::fs::read_to_string(&series).map_or(0, |t| t.lines().count()) < 20 {
-            assert!(started.elapsed().as_secs() < 60, "the run never started");
-            std::thread::sleep(std::time::Duration::from_millis(20));
-        }
-        let killed = Command::new("kill")
-            .args([format!("-{signal}"), child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(killed.success());
-        let done = child.wait_with_output().unwrap();
-        assert_eq!(
-            done.status.code(),
-            Some(code),
-            "{}",
-            String::from_utf8_lossy(&done.stderr)
-        );
-        let summary: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(Path::new(&out).join("summary.json")).unwrap(),
-        )
-        .unwrap();
-        assert_eq!(summary["stop_reason"], "interrupted");
-        let text = std::fs::read_to_string(&series).unwrap();
-        let last: f64 = text
-            .lines()
-            .last()
-            .unwrap()
-            .split(',')
-            .next()
-            .unwrap()
-            .parse()
-            .unwrap();
-        assert_eq!(last, summary["time"].as_f64().unwrap());
-        assert!(Path::new(&out).join("deformation.svg").exists());
-    }
-}
-
-#[test]
 fn a_run_folder_holds_one_run_and_never_an_input() {
     let dir = tempfile::tempdir().unwrap();
     let short = ["--quiet", "--set", "run.t_end=1e-4"];

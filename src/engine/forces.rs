@@ -150,41 +150,6 @@ fn element(e: &Elements, k: usize) -> Element {
     }
 }
 
-/// What the pair pass reads of the elements: where they are and how they move.
-#[derive(Clone, Copy)]
-struct Kinematics<'a> {
-    x: &'a [f64],
-    y: &'a [f64],
-    vx: &'a [f64],
-    vy: &'a [f64],
-    angle: &'a [f64],
-    spin: &'a [f64],
-}
-
-impl<'a> Kinematics<'a> {
-    fn of(e: &'a Elements) -> Self {
-        Kinematics {
-            x: &e.x,
-            y: &e.y,
-            vx: &e.vx,
-            vy: &e.vy,
-            angle: &e.angle,
-            spin: &e.spin,
-        }
-    }
-
-    /// Element k as the law sees it.
-    #[inline(always)]
-    fn element(&self, k: usize) -> Element {
-        Element {
-            position: Vector2::new(self.x[k], self.y[k]),
-            velocity: Vector2::new(self.vx[k], self.vy[k]),
-            angle: self.angle[k],
-            spin: self.spin[k],
-        }
-    }
-}
-
 /// The limits a pair is held to.
 #[derive(Clone, Copy)]
 struct Limits {
@@ -218,7 +183,7 @@ fn firsts<M: ContactModel>(
 #[inline(always)]
 fn evaluate_block<M: ContactModel>(
     model: M,
-    elements: Kinematics,
+    elements: &Elements,
     pairs: &mut [Pair],
     dt: Option<f64>,
     limits: Limits,
@@ -231,8 +196,8 @@ fn evaluate_block<M: ContactModel>(
         let was_touching = pair.state.touching;
         let (i, j) = (pair.i as usize, pair.j as usize);
         let outcome = model.pair(
-            &elements.element(i),
-            &elements.element(j),
+            &element(elements, i),
+            &element(elements, j),
             dt,
             &mut pair.state,
         );
@@ -402,8 +367,8 @@ fn parallel_pairs<M: ContactModel>(
         parallel.stale = false;
     }
     let limits = limits(core);
-    let elements = Kinematics::of(&core.elements);
-    parallel.blocks(pairs, elements.x.len(), |block, forces, tally| {
+    let elements = &core.elements;
+    parallel.blocks(pairs, elements.len(), |block, forces, tally| {
         forces.fill([0.0; 3]);
         evaluate_block(
             *model,

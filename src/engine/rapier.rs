@@ -289,14 +289,7 @@ impl Rapier {
         for (k, &handle) in self.bodies.iter().enumerate() {
             self.world.bodies[handle].set_translation(Vector::new(e.x[k], e.y[k]), false);
         }
-        if let Some(handle) = self.piston {
-            let body = &mut self.world.bodies[handle];
-            let centre = Vector::new(
-                body.translation().x,
-                self.core.piston.y + 0.5 * self.piston_thickness,
-            );
-            body.set_translation(centre, false);
-        }
+        self.place_piston_body();
         let hooks = self.hooks();
         self.world.detect_collisions(hooks, &());
         self.rapier_seconds += started.elapsed().as_secs_f64();
@@ -304,6 +297,18 @@ impl Rapier {
         self.keep_within_margin();
         self.relist();
         self.skin.record(&self.core);
+    }
+
+    /// Moves the piston's body to the core's piston face; the body's handle, if there is one.
+    fn place_piston_body(&mut self) -> Option<RigidBodyHandle> {
+        let handle = self.piston?;
+        let body = &mut self.world.bodies[handle];
+        let centre = Vector::new(
+            body.translation().x,
+            self.core.piston.y + 0.5 * self.piston_thickness,
+        );
+        body.set_translation(centre, false);
+        Some(handle)
     }
 
     /// The element–plane candidates of the last step, sorted.
@@ -573,14 +578,9 @@ impl Engine for Rapier {
                 body.set_linvel(Vector::new(vx, vy), false);
                 body.set_angvel(spin, false);
             }
-            if let Some(handle) = self.piston {
-                let body = &mut self.world.bodies[handle];
-                let centre = Vector::new(
-                    body.translation().x,
-                    self.core.piston.y + 0.5 * self.piston_thickness,
-                );
-                body.set_translation(centre, false);
-                body.set_linvel(Vector::new(0.0, saved.piston_half_step_velocity), false);
+            if let Some(handle) = self.place_piston_body() {
+                let velocity = Vector::new(0.0, saved.piston_half_step_velocity);
+                self.world.bodies[handle].set_linvel(velocity, false);
             }
             // The rebuilt world's narrow phase is compared afresh at the next step.
             self.raw_pairs.clear();
