@@ -84,11 +84,11 @@ enum Command {
         options: RunOptions,
     },
     /// Continues a stopped run from the checkpoint in its folder (checkpoint.bin), as if it had
-    /// never stopped; run.t_end (and run.checkpoint_interval) may be changed.
+    /// never stopped; run.t_end (and run.checkpoint_interval, run.threads) may be changed.
     Resume {
         /// The run folder.
         dir: PathBuf,
-        /// Change run.t_end or run.checkpoint_interval, e.g. run.t_end=5e-3 (repeatable).
+        /// Change run.t_end, run.checkpoint_interval or run.threads, e.g. run.t_end=5e-3.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
         /// No progress bar.

@@ -144,7 +144,8 @@ fn a_crashed_run_resumes_from_its_last_periodic_checkpoint() {
             &mut [&mut CrashAt { at: steps * 7 / 10 }],
         );
         assert!(matches!(crash, Err(RunError::Output(_))), "{engine}");
-        resume_folder(&crashed, &[], false).unwrap();
+        // Threads change no bit, so a resume may pick its own.
+        resume_folder(&crashed, &["run.threads=1".into()], false).unwrap();
         assert_same_outputs(&whole, &crashed, &["timeseries.csv"], &[]);
     }
 }

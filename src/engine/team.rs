@@ -7,7 +7,7 @@
 //! [`SPIN`] without one, yielding its core, then asleep: it burns no core between runs, and
 //! while a run steps it answers at once. Jobs borrow the caller's data: `run` does not return,
 //! nor unwind, before every helper is done with the job, which is what makes lending the
-//! borrowed closure to the helpers sound (the one `unsafe` below).
+//! borrowed closure to the helpers sound (the `unsafe` below); callers on two threads take turns.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
@@ -50,6 +50,8 @@ struct Shared {
 pub struct Team {
     shared: Arc<Shared>,
     helpers: Vec<JoinHandle<()>>,
+    /// Held through a job: two callers on two threads take turns instead of sharing the slot.
+    turn: Mutex<()>,
 }
 
 impl Team {
@@ -72,7 +74,11 @@ impl Team {
                     .expect("a helper thread starts")
             })
             .collect();
-        Team { shared, helpers }
+        Team {
+            shared,
+            helpers,
+            turn: Mutex::new(()),
+        }
     }
 
     /// Members, the caller included.
@@ -87,6 +93,10 @@ impl Team {
             job(0);
             return;
         }
+        let _turn = self
+            .turn
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
         let shared = &self.shared;
         // SAFETY: the 'static is a lie the helpers never see through: `Waiter` below keeps this
         // function from returning or unwinding before every helper has finished the job.

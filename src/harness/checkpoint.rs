@@ -12,7 +12,8 @@
 //!
 //! The file starts with a header (a magic string, the format number [`FORMAT`] and the program's
 //! version); a checkpoint of another format or another program version is refused, as is one of
-//! another scene (only `run.t_end` and `run.checkpoint_interval` may change on resume). The body
+//! another scene (only `run.t_end`, `run.checkpoint_interval` and `run.threads` may change on
+//! resume). The body
 //! is `postcard` (serde, binary, f64 stored as its eight bytes: exact, and 16–40 bytes per
 //! element and pair where JSON would take a hundred). It is written whole or not at all
 //! ([`super::folder::write_atomically`]).
@@ -105,7 +106,7 @@ pub fn write(path: &Path, checkpoint: &Checkpoint) -> Result<(), OutputError> {
 }
 
 /// Reads the checkpoint at `path` and checks that it belongs to this program and to `scene`
-/// (up to `run.t_end` and `run.checkpoint_interval`).
+/// (up to `run.t_end`, `run.checkpoint_interval` and `run.threads`).
 pub fn read(path: &Path, scene: &Scene) -> Result<Checkpoint, InputError> {
     let origin = path.display().to_string();
     let refuse = |message: String| InputError::new(&origin, "checkpoint", message);
@@ -128,6 +129,7 @@ pub fn read(path: &Path, scene: &Scene) -> Result<Checkpoint, InputError> {
     let mut saved = Scene::from_toml(&checkpoint.scene, &origin, &[])?;
     saved.run.t_end = scene.run.t_end;
     saved.run.checkpoint_interval = scene.run.checkpoint_interval;
+    saved.run.threads = scene.run.threads;
     let (theirs, ours) = (settings(&saved), settings(scene));
     let keys: BTreeSet<&String> = theirs.keys().chain(ours.keys()).collect();
     let none = String::from("nothing");
@@ -149,7 +151,8 @@ pub fn read(path: &Path, scene: &Scene) -> Result<Checkpoint, InputError> {
             n => format!(" and {n} more"),
         };
         return Err(refuse(format!(
-            "belongs to another scene: {}{more}; only run.t_end and run.checkpoint_interval may \
+            "belongs to another scene: {}{more}; only run.t_end, run.checkpoint_interval and \
+             run.threads may \
              change on resume",
             differences[..shown].join(", ")
         )));

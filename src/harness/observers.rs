@@ -49,7 +49,7 @@ pub fn run_folder(
 }
 
 /// The keys `dem2d resume` may change.
-pub const RESUME_KEYS: [&str; 2] = ["run.t_end", "run.checkpoint_interval"];
+pub const RESUME_KEYS: [&str; 3] = ["run.t_end", "run.checkpoint_interval", "run.threads"];
 
 /// Continues the run in folder `dir` from its checkpoint (`checkpoint.bin`), with `overrides`
 /// of [`RESUME_KEYS`] applied to its `scene.toml`: the rows and the summary come out as those
@@ -67,10 +67,7 @@ pub fn resume_folder(
             return Err(InputError::new(
                 "--set",
                 key,
-                format!(
-                    "a resumed run may change only {}",
-                    RESUME_KEYS.join(" and ")
-                ),
+                format!("a resumed run may change only {}", RESUME_KEYS.join(", ")),
             )
             .into());
         }
