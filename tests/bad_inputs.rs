@@ -376,6 +376,11 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
             vec!["record.pairs", "499"],
         ),
         (
+            run_small(&["record.pairs=[[3, 4], [4, 3]]"]),
+            2,
+            vec!["record.pairs", "twice"],
+        ),
+        (
             run_small(&["record.pairs=\"sometimes\""]),
             2,
             vec!["record.pairs", "auto"],

@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use dem2d::engine::{build, Choice, Fault, Placement, Settings};
 use dem2d::harness::observers::run_folder;
 use dem2d::scene::{Resolved, Scene};
 
@@ -68,5 +69,69 @@ fn any_number_of_threads_writes_the_same_files() {
                 assert_eq!(one, many, "{engine}");
             }
         }
+    }
+}
+
+#[test]
+fn a_pass_that_stops_in_an_early_block_leaves_the_same_state_on_any_number_of_threads() {
+    // 3000 elements on a square lattice, just touching, with small random velocities, so that
+    // every block holds pairs whose state changes each step; elements 0 and 1, in the first
+    // block, are sent at each other fast enough to pass the overlap limit.
+    let (scene, _) = Scene::load("small", &[]).unwrap();
+    let (law, inertia) = (scene.contact_law(), scene.inertia());
+    let r = law.radius;
+    let mut seed = 7u64;
+    let mut random = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let placements: Vec<Placement> = (0..3000)
+        .map(|k| {
+            let (column, row) = ((k % 60) as f64, (k / 60) as f64);
+            let fast = match k {
+                0 => 1000.0,
+                1 => -1000.0,
+                _ => 0.0,
+            };
+            Placement {
+                position: [r + 1.999 * r * column, r + 1.999 * r * row],
+                velocity: [fast + 0.1 * random(), 0.1 * random()],
+                spin: 0.0,
+            }
+        })
+        .collect();
+    let stopped: Vec<_> = [1, 2, 3]
+        .iter()
+        .map(|&threads| {
+            let settings = Settings {
+                threads,
+                ..scene.engine_settings(1e-7)
+            };
+            let mut engine =
+                build(Choice::Reference, law, inertia, settings, &placements, None).unwrap();
+            let fault = (0..10_000)
+                .find_map(|_| engine.step().err())
+                .expect("the fast pair overlaps past the limit");
+            let core = engine.core();
+            (
+                fault,
+                core.ledger(),
+                core.pairs().to_vec(),
+                core.pair_counts(),
+            )
+        })
+        .collect();
+    assert!(
+        matches!(stopped[0].0, Fault::Overlap { ref what, .. } if what == "elements 0 and 1"),
+        "{:?}",
+        stopped[0].0
+    );
+    for other in &stopped[1..] {
+        assert!(
+            other == &stopped[0],
+            "the state after the stop depends on the threads"
+        );
     }
 }

@@ -16,7 +16,7 @@ use super::core::Core;
 use super::ledger::Accounts;
 use super::pairs::Pair;
 use super::pairs::PairStore;
-use super::parallel::{block_of, PairForce, Parallel};
+use super::parallel::{block_of, blocks_of, PairForce, Parallel};
 use super::phases::lap;
 use super::state::Elements;
 use super::Fault;
@@ -90,8 +90,7 @@ impl WithModel for ForcePass<'_, '_> {
             return Ok(());
         };
         core.piston.reaction = 0.0;
-        let safe_approach = core.settings.max_approach_over_r * core.law.radius;
-        let outcome = wall_pass(core, &model, width, walls, dt, safe_approach);
+        let outcome = wall_pass(core, &model, width, walls, dt, limits(core).safe_approach);
         lap(&mut core.phases.walls, &mut clock);
         outcome
     }
@@ -188,7 +187,7 @@ fn evaluate_block<M: ContactModel>(
     dt: Option<f64>,
     limits: Limits,
     tally: &mut Tally,
-    mut exert: impl FnMut(usize, &Pair, PairForce),
+    mut exert: impl FnMut(usize, PairForce),
 ) {
     // Locals, which the optimiser keeps in registers through the loop.
     let (mut friction, mut plastic, mut max_approach) = (0.0, 0.0, 0.0f64);
@@ -233,7 +232,7 @@ fn evaluate_block<M: ContactModel>(
             plastic += out.plastic_dissipation;
         }
         let torque = if M::FRICTION { out.torque } else { 0.0 };
-        exert(local, pair, [out.force_on_i.x, out.force_on_i.y, torque]);
+        exert(local, [out.force_on_i.x, out.force_on_i.y, torque]);
     }
     tally.friction = friction;
     tally.plastic = plastic;
@@ -294,7 +293,9 @@ fn serial_pairs<M: ContactModel>(
     let (mut friction, mut plastic) = (0.0, 0.0);
     let mut block = pairs.first().map_or(0, block_of);
     let mut stop = None;
+    let mut evaluated = 0;
     for pair in pairs.iter_mut() {
+        evaluated += 1;
         if block_of(pair) != block {
             core.accounts.friction += friction;
             core.accounts.plastic += plastic;
@@ -349,7 +350,28 @@ fn serial_pairs<M: ContactModel>(
     }
     core.accounts.friction += friction;
     core.accounts.plastic += plastic;
-    stop.map_or(Ok(()), |stop| Err(fault(core, stop)))
+    let Some(stop) = stop else {
+        return Ok(());
+    };
+    // The threaded pass evaluates every block, each up to its own first stop: so does this
+    // one past the stop, booking nothing, so that the pairs' state after a fault (and the
+    // stored energy the summary reports) does not depend on the number of threads.
+    let later = pairs[evaluated..].partition_point(|p| block_of(p) == block) + evaluated;
+    let rest = &mut pairs[later..];
+    let mut discarded = Tally::default();
+    for range in blocks_of(rest) {
+        discarded.clear();
+        evaluate_block(
+            model,
+            &core.elements,
+            &mut rest[range],
+            dt,
+            limits,
+            &mut discarded,
+            |_, _| {},
+        );
+    }
+    Err(fault(core, stop))
 }
 
 /// The pairs on the threads ([`super::parallel`]): the blocks evaluated at once, booked in block
@@ -377,7 +399,7 @@ fn parallel_pairs<M: ContactModel>(
             dt,
             limits,
             tally,
-            |local, _, force| {
+            |local, force| {
                 forces[local] = force;
             },
         );

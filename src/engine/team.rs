@@ -102,6 +102,8 @@ impl Team {
         // function from returning or unwinding before every helper has finished the job.
         let lent: *const Job = unsafe { std::mem::transmute::<&(dyn Fn(usize) + Sync), &Job>(job) };
         *shared.job.lock().expect("the job slot") = Some(Lent(lent));
+        // A panic of an earlier job, raised by then or lost with the caller's own unwinding.
+        shared.panicked.store(false, Ordering::Relaxed);
         shared.done.store(0, Ordering::Relaxed);
         // SeqCst here and in `help`: a helper going to sleep either sees this job or is seen
         // asleep and woken.

@@ -53,7 +53,8 @@ pub const RESUME_KEYS: [&str; 3] = ["run.t_end", "run.checkpoint_interval", "run
 
 /// Continues the run in folder `dir` from its checkpoint (`checkpoint.bin`), with `overrides`
 /// of [`RESUME_KEYS`] applied to its `scene.toml`: the rows and the summary come out as those
-/// of the run that was never stopped.
+/// of the run that was never stopped (with Rapier's every-step pipeline, `neighbour_rebuilds`
+/// aside: the rebuilt world's broad phase lists its candidates afresh).
 pub fn resume_folder(
     dir: &Path,
     overrides: &[String],

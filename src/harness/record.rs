@@ -165,10 +165,16 @@ pub fn written_length(path: &Path) -> Result<u64, OutputError> {
         .len())
 }
 
-/// The file at `path` cut back to `length` bytes, open for appending.
+/// The file at `path` cut back to `length` bytes, open for appending; refused if it is shorter
+/// (lost to a crash of the machine after the checkpoint was written).
 pub fn reopen(path: &Path, length: u64) -> Result<File, OutputError> {
     let fail = |e| OutputError::new(path, e);
     let file = OpenOptions::new().append(true).open(path).map_err(fail)?;
+    let found = file.metadata().map_err(fail)?.len();
+    if found < length {
+        let message = format!("holds {found} bytes, fewer than the {length} of the checkpoint");
+        return Err(fail(std::io::Error::other(message)));
+    }
     file.set_len(length).map_err(fail)?;
     Ok(file)
 }

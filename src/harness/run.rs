@@ -354,7 +354,9 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
 /// [`run`], writing checkpoints to `checkpoints` if given (at its interval, at the end and when
 /// interrupted), and continuing from the checkpoint `from` if given: one of this scene
 /// ([`super::checkpoint::read`]) taken with the same observers in the same order (extra ones
-/// after them), which are then resumed instead of started. The resumed run's rows and summary are those of the run that was never stopped.
+/// after them), which are then resumed instead of started. The resumed run's rows and summary
+/// are those of the run that was never stopped (see [`super::observers::resume_folder`] for the
+/// one exception).
 pub fn run_from(
     resolved: &Resolved,
     observers: &mut [&mut dyn Observer],

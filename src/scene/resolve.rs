@@ -74,7 +74,15 @@ impl Resolved {
         scene.validate(&origin)?;
         let centres = generate(scene, scene_file)?;
         if let PairSelection::Listed(pairs) = &scene.record.pairs {
-            for &[i, j] in pairs {
+            for (k, &[i, j]) in pairs.iter().enumerate() {
+                let key = (i.min(j), i.max(j));
+                if pairs[..k].iter().any(|&[a, b]| (a.min(b), a.max(b)) == key) {
+                    return Err(InputError::new(
+                        origin,
+                        "record.pairs",
+                        format!("[{i}, {j}] is listed twice; list each pair once"),
+                    ));
+                }
                 if i == j || i.max(j) as usize >= centres.len() {
                     return Err(InputError::new(
                         origin,
