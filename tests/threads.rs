@@ -1,5 +1,6 @@
 //! `run.threads`: the force pass on any number of threads gives the files of the pass on one, to
-//! the last bit, on both engines, in a run that completes and in one that stops.
+//! the last bit: on both engines and both Rapier pipelines, with the full law and the Hertz-only
+//! one, in runs that complete, stop at the piston, or stop in the first block.
 
 use std::path::Path;
 
@@ -42,32 +43,48 @@ fn any_number_of_threads_writes_the_same_files() {
         "packing.width=0.8",
         "contact.p_pl=1e6",
     ];
-    for (settings, completes) in [(&scene[..], true), (&stopping[..], false)] {
-        for engine in ["reference", "rapier"] {
-            let dir = tempfile::tempdir().unwrap();
-            let engine_key = format!("run.engine=\"{engine}\"");
-            let runs: Vec<_> = [1, 2, 3]
-                .iter()
-                .map(|threads| {
-                    let threads_key = format!("run.threads={threads}");
-                    let mut keys = settings.to_vec();
-                    keys.extend([engine_key.as_str(), threads_key.as_str()]);
-                    let out = dir.path().join(format!("threads-{threads}"));
-                    let result = run_folder(&resolved(&keys), &out, false, &mut []).unwrap();
-                    assert_eq!(result.stop_reason.completed(), completes, "{result:?}");
-                    out
-                })
-                .collect();
-            for out in &runs[1..] {
-                assert!(
-                    std::fs::read(runs[0].join("timeseries.csv")).unwrap()
-                        == std::fs::read(out.join("timeseries.csv")).unwrap(),
-                    "{engine}: {} differs from one thread",
-                    out.display()
-                );
-                let (one, many) = (summary(&runs[0]), summary(out));
-                assert_eq!(one, many, "{engine}");
-            }
+    // The Hertz-only variant of the law, with no torques to gather.
+    let hertz = [
+        "packing.count=2400",
+        "packing.width=0.8",
+        "run.t_end=1e-3",
+        "contact.p_pl=inf",
+        "contact.friction=0",
+    ];
+    let skin = ["run.engine=\"reference\"", "run.engine=\"rapier\""];
+    let every_step = [skin[1], "run.rapier_pipeline=\"every_step\""];
+    let cases: [(&[&str], &[&str], bool); 6] = [
+        (&scene, &skin[..1], true),
+        (&scene, &skin[1..], true),
+        (&scene, &every_step, true),
+        (&stopping, &skin[..1], false),
+        (&stopping, &skin[1..], false),
+        (&hertz, &skin[..1], true),
+    ];
+    for (settings, engine, completes) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let runs: Vec<_> = [1, 2, 3]
+            .iter()
+            .map(|threads| {
+                let threads_key = format!("run.threads={threads}");
+                let mut keys = settings.to_vec();
+                keys.extend(engine);
+                keys.push(&threads_key);
+                let out = dir.path().join(format!("threads-{threads}"));
+                let result = run_folder(&resolved(&keys), &out, false, &mut []).unwrap();
+                assert_eq!(result.stop_reason.completed(), completes, "{result:?}");
+                out
+            })
+            .collect();
+        for out in &runs[1..] {
+            assert!(
+                std::fs::read(runs[0].join("timeseries.csv")).unwrap()
+                    == std::fs::read(out.join("timeseries.csv")).unwrap(),
+                "{engine:?}: {} differs from one thread",
+                out.display()
+            );
+            let (one, many) = (summary(&runs[0]), summary(out));
+            assert_eq!(one, many, "{engine:?}");
         }
     }
 }

@@ -65,20 +65,23 @@ impl Team {
             sleeping: AtomicUsize::new(0),
             stop: AtomicBool::new(false),
         });
-        let helpers = (1..size.max(1))
-            .map(|member| {
-                let shared = Arc::clone(&shared);
-                std::thread::Builder::new()
-                    .name(format!("dem2d-team-{member}"))
-                    .spawn(move || help(&shared, member))
-                    .expect("a helper thread starts")
-            })
-            .collect();
-        Team {
+        let mut team = Team {
             shared,
-            helpers,
+            helpers: Vec::with_capacity(size.saturating_sub(1)),
             turn: Mutex::new(()),
+        };
+        for member in 1..size.max(1) {
+            let shared = Arc::clone(&team.shared);
+            let started = std::thread::Builder::new()
+                .name(format!("dem2d-team-{member}"))
+                .spawn(move || help(&shared, member));
+            match started {
+                Ok(helper) => team.helpers.push(helper),
+                // Dropping the team stops and joins the helpers already started.
+                Err(e) => panic!("cannot start thread {member} of {size} of the force pass: {e}"),
+            }
         }
+        team
     }
 
     /// Members, the caller included.
@@ -116,8 +119,15 @@ impl Team {
         struct Waiter<'a>(&'a Shared, usize);
         impl Drop for Waiter<'_> {
             fn drop(&mut self) {
+                // Spins, then yields: with more threads than cores a helper may wait for this one.
+                let mut spins = 0u32;
                 while self.0.done.load(Ordering::Acquire) < self.1 {
-                    std::hint::spin_loop();
+                    if spins < 1 << 12 {
+                        spins += 1;
+                        std::hint::spin_loop();
+                    } else {
+                        std::thread::yield_now();
+                    }
                 }
             }
         }
