@@ -1,25 +1,9 @@
 //! The command line as a user meets it: output shape, exit codes, one-line errors.
 
-use std::process::{Command, Output};
+mod common;
 
-fn dem2d(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dem2d"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use common::{assert_bad_input, dem2d};
 
-fn assert_bad_input(args: &[&str], names: &str) {
-    let out = dem2d(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
-    assert!(
-        stderr.contains(names),
-        "{args:?} should name {names}: {stderr}"
-    );
-    assert!(out.stdout.is_empty());
-}
 
 #[test]
 fn collide_prints_one_json_object_per_collision() {
@@ -62,14 +46,14 @@ fn collide_prints_one_json_object_per_collision() {
 
 #[test]
 fn bad_collide_input_exits_2_naming_the_key_and_range() {
-    assert_bad_input(&["collide", "--v0", "0"], "--v0");
-    assert_bad_input(&["collide", "--v0", "-3"], "> 0");
-    assert_bad_input(&["collide", "--v0", "nan"], "--v0");
-    assert_bad_input(&["collide", "--v0", "1", "--angle", "90"], "[0, 90)");
-    assert_bad_input(&["collide", "--v0", "1", "--angle", "-1"], "--angle");
-    assert_bad_input(&["collide", "--v0", "1", "--spin", "inf"], "--spin");
-    assert_bad_input(&["collide", "--v0", "abc"], "--v0");
-    assert_bad_input(&["collide", "--v0", "1", "--repeat", "0"], "--repeat");
+    assert_bad_input(&["collide", "--v0", "0"], &["--v0"]);
+    assert_bad_input(&["collide", "--v0", "-3"], &["> 0"]);
+    assert_bad_input(&["collide", "--v0", "nan"], &["--v0"]);
+    assert_bad_input(&["collide", "--v0", "1", "--angle", "90"], &["[0, 90)"]);
+    assert_bad_input(&["collide", "--v0", "1", "--angle", "-1"], &["--angle"]);
+    assert_bad_input(&["collide", "--v0", "1", "--spin", "inf"], &["--spin"]);
+    assert_bad_input(&["collide", "--v0", "abc"], &["--v0"]);
+    assert_bad_input(&["collide", "--v0", "1", "--repeat", "0"], &["--repeat"]);
     for (setting, key) in [
         ("material.radius=0", "material.radius"),
         ("material.youngs_modulus=-2e11", "material.youngs_modulus"),
@@ -83,6 +67,6 @@ fn bad_collide_input_exits_2_naming_the_key_and_range() {
         ("run.dt=1e-3", "stability"),
         ("nokey", "KEY=VALUE"),
     ] {
-        assert_bad_input(&["collide", "--v0", "1", "--set", setting], key);
+        assert_bad_input(&["collide", "--v0", "1", "--set", setting], &[key]);
     }
 }

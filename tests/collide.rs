@@ -5,13 +5,12 @@
 //! of the pair is `2∫F_n dδ`, so the initial kinetic energy `K = mV²/4` is stored as
 //! `(4/5)Cδ^{5/2}` on the Hertz branch and as `2∫2π r P_pl δ dδ` on the plastic branch.
 
+mod common;
+
+use common::scene;
+
 use dem2d::harness::collide::{Collider, CollisionReport, Impact, Sample};
 use dem2d::scene::Scene;
-
-fn scene(settings: &[&str]) -> Scene {
-    let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
-    Scene::with_overrides(&settings).unwrap()
-}
 
 fn head_on(speed: f64) -> Impact {
     Impact {

@@ -2,17 +2,15 @@
 //! paper's, impacts at 100 and 1000 m/s, friction 10, and a million steps of an elastic gas
 //! whose energy must not drift. Each either computes soundly or stops with a diagnosis.
 
+mod common;
+
+use common::{resolved, scene};
+
 use std::sync::Arc;
 
 use dem2d::engine::{build, Boundaries, Choice, Engine, Fault, Load, Placement};
 use dem2d::harness::collide::{elastic_max_approach, CollideError, Collider, Impact};
 use dem2d::harness::run::{run, StopReason};
-use dem2d::scene::{Resolved, Scene};
-
-fn scene(settings: &[&str]) -> Scene {
-    let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
-    Scene::with_overrides(&settings).unwrap()
-}
 
 fn head_on(speed: f64) -> Impact {
     Impact {
@@ -22,16 +20,10 @@ fn head_on(speed: f64) -> Impact {
     }
 }
 
-fn small(settings: &[&str]) -> Resolved {
-    let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
-    let (scene, path) = Scene::load("small", &settings).unwrap();
-    Resolved::new(&scene, &path).unwrap()
-}
-
 #[test]
 fn a_plastic_limit_of_a_megapascal_yields_every_loaded_pair_and_stops_at_the_overlap_limit() {
     let summary = run(
-        &small(&["run.engine=\"reference\"", "contact.p_pl=1e6"]),
+        &resolved("small", &["run.engine=\"reference\"", "contact.p_pl=1e6"]),
         &mut [],
     )
     .unwrap();
@@ -94,11 +86,14 @@ fn impacts_at_100_and_1000_m_s_are_computed_or_refused_with_a_diagnosis() {
 #[test]
 fn friction_ten_sticks_and_the_ledger_still_balances() {
     let sticky = run(
-        &small(&["run.engine=\"reference\"", "contact.friction=10"]),
+        &resolved(
+            "small",
+            &["run.engine=\"reference\"", "contact.friction=10"],
+        ),
         &mut [],
     )
     .unwrap();
-    let usual = run(&small(&["run.engine=\"reference\""]), &mut []).unwrap();
+    let usual = run(&resolved("small", &["run.engine=\"reference\""]), &mut []).unwrap();
     assert!(sticky.stop_reason.completed(), "{sticky:?}");
     assert!(sticky.max_energy_error < 1e-4, "{sticky:?}");
     // Sticking contacts resist the piston: the massif deforms less.

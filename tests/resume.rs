@@ -1,27 +1,17 @@
 //! Checkpoints and exact resume: a run stopped anywhere and resumed writes the rows and the
 //! summary of the run that never stopped, to the last bit, on both engines.
 
+mod common;
+
+use common::{assert_bad_input, dem2d, resolved};
+
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
 use dem2d::engine::Core;
 use dem2d::harness::observers::{resume_folder, run_folder};
 use dem2d::harness::run::{Observer, OutputError, RunError};
-use dem2d::scene::{Resolved, Scene};
-
-fn dem2d(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dem2d"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
-
-fn resolved(name: &str, settings: &[&str]) -> Resolved {
-    let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
-    let (scene, path) = Scene::load(name, &settings).unwrap();
-    Resolved::new(&scene, &path).unwrap()
-}
+use dem2d::scene::Resolved;
 
 /// The folder's resolved scene with `settings`, as a rerun of its `scene.toml` gives it.
 fn rerun_of(dir: &Path, settings: &[&str]) -> Resolved {
@@ -240,41 +230,29 @@ fn a_checkpoint_of_another_scene_or_version_or_a_damaged_one_is_refused() {
     );
     run_folder(&other, &second, false, &mut []).unwrap();
     let (first_text, second_text) = (first.to_str().unwrap(), second.to_str().unwrap());
-    let refused = |args: &[&str], names: &[&str]| {
-        let out = dem2d(args);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-        assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
-        for name in names {
-            assert!(
-                stderr.contains(name),
-                "{args:?} should name {name}: {stderr}"
-            );
-        }
-    };
-    refused(
+    assert_bad_input(
         &["resume", first_text, "--set", "contact.p_pl=2e9"],
         &["--set", "contact.p_pl", "run.t_end"],
     );
-    refused(
+    assert_bad_input(
         &["resume", first_text, "--set", "run.t_end=1.5e-4"],
         &["run.t_end", "later"],
     );
     let checkpoint = first.join("checkpoint.bin");
     let bytes = std::fs::read(&checkpoint).unwrap();
     std::fs::copy(&checkpoint, second.join("checkpoint.bin")).unwrap();
-    refused(
+    assert_bad_input(
         &["resume", second_text],
         &["checkpoint", "contact.friction"],
     );
     std::fs::write(&checkpoint, &bytes[..bytes.len() / 2]).unwrap();
-    refused(&["resume", first_text], &["checkpoint.bin", "damaged"]);
+    assert_bad_input(&["resume", first_text], &["checkpoint.bin", "damaged"]);
     let mut other_version = bytes.clone();
     // The header: magic string, then the format number (a one-byte varint).
     let format_at = 1 + "dem2d checkpoint".len();
     other_version[format_at] += 1;
     std::fs::write(&checkpoint, &other_version).unwrap();
-    refused(&["resume", first_text], &["checkpoint.bin", "format 2"]);
+    assert_bad_input(&["resume", first_text], &["checkpoint.bin", "format 2"]);
     std::fs::remove_file(&checkpoint).unwrap();
-    refused(&["resume", first_text], &["checkpoint.bin"]);
+    assert_bad_input(&["resume", first_text], &["checkpoint.bin"]);
 }

@@ -1,31 +1,14 @@
 //! `dem2d run` and `dem2d list` as a user meets them: files, exit codes, one-line errors.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn dem2d(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dem2d"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
+use common::{assert_bad_input, dem2d};
+
+use std::path::Path;
+use std::process::Command;
 
 fn out_dir(dir: &tempfile::TempDir) -> String {
     dir.path().join("run").to_str().unwrap().to_string()
-}
-
-fn assert_bad_input(args: &[&str], names: &[&str]) {
-    let out = dem2d(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
-    for name in names {
-        assert!(
-            stderr.contains(name),
-            "{args:?} should name {name}: {stderr}"
-        );
-    }
 }
 
 #[test]

@@ -1,16 +1,12 @@
 //! `dem2d sweep` and `dem2d merge` as a user meets them: the table, the seeds, the shards, the
 //! failures and the figures.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn dem2d(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dem2d"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
+use common::dem2d;
+
+use std::path::Path;
+use std::process::Output;
 
 /// A short sweep of `small` into `out`, with `extra` arguments.
 fn small_sweep(out: &Path, extra: &[&str]) -> Output {

@@ -2,17 +2,15 @@
 //! the last bit: on both engines and both Rapier pipelines, with the full law and the Hertz-only
 //! one, in runs that complete, stop at the piston, or stop in the first block.
 
+mod common;
+
+use common::resolved;
+
 use std::path::Path;
 
 use dem2d::engine::{build, Choice, Fault, Placement, Settings};
 use dem2d::harness::observers::run_folder;
-use dem2d::scene::{Resolved, Scene};
-
-fn resolved(settings: &[&str]) -> Resolved {
-    let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
-    let (scene, path) = Scene::load("small", &settings).unwrap();
-    Resolved::new(&scene, &path).unwrap()
-}
+use dem2d::scene::Scene;
 
 /// `summary.json` without the fields that measure the machine.
 fn summary(dir: &Path) -> serde_json::Value {
@@ -71,7 +69,7 @@ fn any_number_of_threads_writes_the_same_files() {
                 keys.extend(engine);
                 keys.push(&threads_key);
                 let out = dir.path().join(format!("threads-{threads}"));
-                let result = run_folder(&resolved(&keys), &out, false, &mut []).unwrap();
+                let result = run_folder(&resolved("small", &keys), &out, false, &mut []).unwrap();
                 assert_eq!(result.stop_reason.completed(), completes, "{result:?}");
                 out
             })

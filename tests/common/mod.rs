@@ -1,0 +1,45 @@
+//! Helpers the test files share: the binary, its refusals, and scenes by their keys.
+// Each test file uses some of these.
+#![allow(dead_code)]
+
+use std::process::{Command, Output};
+
+use dem2d::scene::{Resolved, Scene};
+
+/// `dem2d ARGS` run from the source tree, its output captured.
+pub fn dem2d(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dem2d"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+/// `dem2d ARGS` exits 2 with nothing on stdout and one line on stderr that names every one of
+/// `names`.
+pub fn assert_bad_input(args: &[&str], names: &[&str]) {
+    let out = dem2d(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
+    for name in names {
+        assert!(
+            stderr.contains(name),
+            "{args:?} should name {name}: {stderr}"
+        );
+    }
+    assert!(out.stdout.is_empty(), "{args:?}");
+}
+
+/// The default scene with `settings` (`KEY=VALUE`).
+pub fn scene(settings: &[&str]) -> Scene {
+    let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
+    Scene::with_overrides(&settings).unwrap()
+}
+
+/// The experiment or scene file `name` with `settings`, resolved.
+pub fn resolved(name: &str, settings: &[&str]) -> Resolved {
+    let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
+    let (scene, path) = Scene::load(name, &settings).unwrap();
+    Resolved::new(&scene, &path).unwrap()
+}
