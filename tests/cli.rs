@@ -4,7 +4,6 @@ mod common;
 
 use common::{assert_bad_input, dem2d};
 
-
 #[test]
 fn collide_prints_one_json_object_per_collision() {
     let out = dem2d(&[

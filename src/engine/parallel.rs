@@ -101,19 +101,13 @@ pub struct Parallel {
     pub stale: bool,
 }
 
-/// The `k`-th of `parts` nearly equal contiguous ranges of `0..len`, cut at multiples of `unit`.
-fn share(len: usize, unit: usize, parts: usize, k: usize) -> std::ops::Range<usize> {
-    let units = len.div_ceil(unit);
-    let cut = |k: usize| (units * k / parts * unit).min(len);
-    cut(k)..cut(k + 1)
-}
-
-/// The elements each of `size` members owns, whole blocks of them: the member moves them, checks
-/// them, evaluates the pairs whose i they hold and gathers their forces, so that their columns
-/// stay in its core's cache.
+/// The elements the `k`-th of `size` members owns: nearly equal numbers of whole blocks, in
+/// order. The member moves them, checks them, evaluates the pairs whose i they hold and gathers
+/// their forces, so that their columns stay in its core's cache.
 fn owned(size: usize, elements: usize, k: usize) -> std::ops::Range<usize> {
-    let blocks = share(elements.div_ceil(BLOCK_ELEMENTS), 1, size, k);
-    (blocks.start * BLOCK_ELEMENTS).min(elements)..(blocks.end * BLOCK_ELEMENTS).min(elements)
+    let blocks = elements.div_ceil(BLOCK_ELEMENTS);
+    let cut = |k: usize| (blocks * k / size * BLOCK_ELEMENTS).min(elements);
+    cut(k)..cut(k + 1)
 }
 
 /// [`owned`] for every member of `team`.
@@ -260,14 +254,14 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_shares_cover_every_index_once_in_order_cut_at_whole_units() {
-        for (len, unit, parts) in [(0, 4, 2), (10, 4, 3), (4096, 1024, 2), (5000, 1024, 3)] {
-            let ranges: Vec<_> = (0..parts).map(|k| share(len, unit, parts, k)).collect();
+    fn the_members_own_every_element_once_in_order_in_whole_blocks() {
+        for (elements, size) in [(0, 2), (10, 3), (4096, 2), (5000, 3), (10_500, 2)] {
+            let ranges: Vec<_> = (0..size).map(|k| owned(size, elements, k)).collect();
             assert_eq!(ranges[0].start, 0);
-            assert_eq!(ranges[parts - 1].end, len);
+            assert_eq!(ranges[size - 1].end, elements);
             for pair in ranges.windows(2) {
                 assert_eq!(pair[0].end, pair[1].start);
-                assert!(pair[0].end % unit == 0 || pair[0].end == len);
+                assert!(pair[0].end % BLOCK_ELEMENTS == 0 || pair[0].end == elements);
             }
         }
     }

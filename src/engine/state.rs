@@ -80,28 +80,6 @@ impl Elements {
 
     /// The elements `range`, to move.
     pub fn run(&mut self, range: std::ops::Range<usize>) -> Run<'_> {
-        self.runs(&[range]).pop().expect("one run")
-    }
-
-    /// The elements cut into the consecutive `ranges` (which must cover `0..len` in order), to
-    /// move each run on its own thread.
-    pub fn runs(&mut self, ranges: &[std::ops::Range<usize>]) -> Vec<Run<'_>> {
-        fn cut<'a>(
-            mut rest: &'a mut [f64],
-            ranges: &[std::ops::Range<usize>],
-        ) -> Vec<&'a mut [f64]> {
-            let mut at = ranges.first().map_or(0, |r| r.start);
-            rest = &mut rest[at..];
-            ranges
-                .iter()
-                .map(|range| {
-                    let (mine, later) = std::mem::take(&mut rest).split_at_mut(range.end - at);
-                    at = range.end;
-                    rest = later;
-                    mine
-                })
-                .collect()
-        }
         let Elements {
             x,
             y,
@@ -113,28 +91,32 @@ impl Elements {
             fy,
             torque,
         } = self;
-        let mut columns =
-            [x, y, vx, vy, angle, spin, fx, fy, torque].map(|c| cut(c, ranges).into_iter());
-        ranges
-            .iter()
-            .map(|range| {
-                let [x, y, vx, vy, angle, spin, fx, fy, torque] = columns
-                    .each_mut()
-                    .map(|c| c.next().expect("a run per range"));
-                Run {
-                    first: range.start,
-                    x,
-                    y,
-                    vx,
-                    vy,
-                    angle,
-                    spin,
-                    fx,
-                    fy,
-                    torque,
-                }
-            })
-            .collect()
+        Run {
+            first: range.start,
+            x: &mut x[range.clone()],
+            y: &mut y[range.clone()],
+            vx: &mut vx[range.clone()],
+            vy: &mut vy[range.clone()],
+            angle: &mut angle[range.clone()],
+            spin: &mut spin[range.clone()],
+            fx: &mut fx[range.clone()],
+            fy: &mut fy[range.clone()],
+            torque: &mut torque[range],
+        }
+    }
+
+    /// The elements cut into the consecutive `ranges` (in order, each starting where the one
+    /// before ends), to move each run on its own thread.
+    pub fn runs(&mut self, ranges: &[std::ops::Range<usize>]) -> Vec<Run<'_>> {
+        let start = ranges.first().map_or(0, |r| r.start);
+        let mut rest = self.run(start..self.len());
+        let mut runs = Vec::with_capacity(ranges.len());
+        for range in ranges {
+            let (mine, later) = rest.split_at(range.end - range.start);
+            runs.push(mine);
+            rest = later;
+        }
+        runs
     }
 
     /// Sets every force and torque to zero.
@@ -195,7 +177,46 @@ pub struct Run<'a> {
     pub torque: &'a mut [f64],
 }
 
-impl Run<'_> {
+impl<'a> Run<'a> {
+    /// The first `len` elements of the run, and the rest.
+    fn split_at(self, len: usize) -> (Run<'a>, Run<'a>) {
+        let (x, x_rest) = self.x.split_at_mut(len);
+        let (y, y_rest) = self.y.split_at_mut(len);
+        let (vx, vx_rest) = self.vx.split_at_mut(len);
+        let (vy, vy_rest) = self.vy.split_at_mut(len);
+        let (angle, angle_rest) = self.angle.split_at_mut(len);
+        let (spin, spin_rest) = self.spin.split_at_mut(len);
+        let (fx, fx_rest) = self.fx.split_at_mut(len);
+        let (fy, fy_rest) = self.fy.split_at_mut(len);
+        let (torque, torque_rest) = self.torque.split_at_mut(len);
+        (
+            Run {
+                first: self.first,
+                x,
+                y,
+                vx,
+                vy,
+                angle,
+                spin,
+                fx,
+                fy,
+                torque,
+            },
+            Run {
+                first: self.first + len,
+                x: x_rest,
+                y: y_rest,
+                vx: vx_rest,
+                vy: vy_rest,
+                angle: angle_rest,
+                spin: spin_rest,
+                fx: fx_rest,
+                fy: fy_rest,
+                torque: torque_rest,
+            },
+        )
+    }
+
     /// `v ← v + F/m·h`, `ω ← ω + τ/I·h`.
     pub fn kick(&mut self, inertia: &Inertia, h: f64) {
         let (inv_mass, inv_moment) = (1.0 / inertia.mass, 1.0 / inertia.moment);

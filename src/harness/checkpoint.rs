@@ -24,10 +24,9 @@ use std::path::Path;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use super::average::TrailingMean;
 use super::figures::SavedFigures;
 use super::folder;
-use super::run::OutputError;
+use super::run::{OutputError, Readings};
 use crate::engine::EngineState;
 use crate::scene::{InputError, Scene};
 
@@ -47,17 +46,9 @@ struct Header {
 
 /// The run loop's running figures: the averages, the energy bookkeeping and the P(ε) figures.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct Tally {
-    /// Trailing mean of the pressure.
-    pub pressure_avg: TrailingMean,
-    /// Trailing mean of the strain.
-    pub strain_avg: TrailingMean,
-    /// `E_total` at t = 0 (J).
-    pub initial_energy: f64,
-    /// Largest `W_ext` over the rows (J).
-    pub max_work: f64,
-    /// Largest |imbalance| over the rows (J).
-    pub max_imbalance: f64,
+pub struct RunState {
+    /// The averages and the energy bookkeeping.
+    pub readings: Readings,
     /// Figures of the raw pressure.
     pub figures: SavedFigures,
     /// Figures of the averaged pressure.
@@ -74,7 +65,7 @@ pub struct Checkpoint {
     /// The engine's state.
     pub engine: EngineState,
     /// The run loop's.
-    pub tally: Tally,
+    pub run: RunState,
     /// Each observer's, in the order of the run's observers.
     pub observers: Vec<Vec<u8>>,
 }

@@ -45,10 +45,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-use serde::{Serialize, Serializer};
+use serde::{Deserialize, Serialize, Serializer};
 
 use super::average::TrailingMean;
-use super::checkpoint::{self, Checkpoint, Tally};
+use super::checkpoint::{self, Checkpoint, RunState};
 use super::drive::{pressure, strain, Drive};
 use super::figures::Figures;
 use super::interrupt;
@@ -265,17 +265,29 @@ fn depth_histogram(heights: &[f64], top: f64) -> [usize; 10] {
     bins
 }
 
+/// What the rows are read against as the run goes: the averages and the energy bookkeeping,
+/// which a checkpoint keeps.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Readings {
+    /// Trailing mean of the pressure.
+    pub pressure_avg: TrailingMean,
+    /// Trailing mean of the strain.
+    pub strain_avg: TrailingMean,
+    /// `E_total` at t = 0 (J).
+    pub initial_energy: f64,
+    /// Largest `W_ext` over the rows (J).
+    pub max_work: f64,
+    /// Largest |imbalance| over the rows (J).
+    pub max_imbalance: f64,
+}
+
 /// Turns the engine's state into rows.
 struct Gauge {
     drive: Drive,
-    pressure_avg: TrailingMean,
-    strain_avg: TrailingMean,
     initial_piston_y: f64,
-    initial_energy: f64,
     width: f64,
     radius: f64,
-    max_work: f64,
-    max_imbalance: f64,
+    readings: Readings,
 }
 
 impl Gauge {
@@ -292,32 +304,32 @@ impl Gauge {
         let pressure = self.pressure(core.piston_reaction());
         let strain = self.strain(core);
         (
-            self.pressure_avg.push(pressure),
-            self.strain_avg.push(strain),
+            self.readings.pressure_avg.push(pressure),
+            self.readings.strain_avg.push(strain),
         )
     }
 
     /// The row of the current state; books the work and the imbalance.
     fn row(&mut self, core: &Core) -> Row {
         let ledger = core.ledger();
-        self.max_work = self.max_work.max(ledger.external_work);
+        self.readings.max_work = self.readings.max_work.max(ledger.external_work);
         let (contacts, plastic_contacts) = core.contacts();
         let (piston_y, piston_velocity) = core.piston();
         let time = core.time();
-        let imbalance = ledger.imbalance(self.initial_energy);
-        self.max_imbalance = self.max_imbalance.max(imbalance.abs());
+        let imbalance = ledger.imbalance(self.readings.initial_energy);
+        self.readings.max_imbalance = self.readings.max_imbalance.max(imbalance.abs());
         Row {
             t: time,
             strain: self.strain(core),
             pressure: self.pressure(core.piston_reaction()),
             applied_pressure: self.pressure(self.drive.force(time)),
-            pressure_avg: self.pressure_avg.mean(),
-            strain_avg: self.strain_avg.mean(),
+            pressure_avg: self.readings.pressure_avg.mean(),
+            strain_avg: self.readings.strain_avg.mean(),
             piston_y,
             piston_velocity,
             ledger,
-            energy_error: if self.max_work > 0.0 {
-                imbalance / self.max_work
+            energy_error: if self.readings.max_work > 0.0 {
+                imbalance / self.readings.max_work
             } else {
                 0.0
             },
@@ -329,8 +341,8 @@ impl Gauge {
 
     /// Largest imbalance over the rows / largest work, 0 before any work.
     fn max_energy_error(&self) -> f64 {
-        if self.max_work > 0.0 {
-            self.max_imbalance / self.max_work
+        if self.readings.max_work > 0.0 {
+            self.readings.max_imbalance / self.readings.max_work
         } else {
             0.0
         }
@@ -404,14 +416,16 @@ pub fn run_from(
     })?;
     let mut gauge = Gauge {
         drive,
-        pressure_avg: TrailingMean::new(resolved.window_steps()),
-        strain_avg: TrailingMean::new(resolved.window_steps()),
         initial_piston_y: resolved.initial_piston_y(),
-        initial_energy: engine.core().ledger().total(),
         width: scene.packing.width,
         radius: law.radius,
-        max_work: 0.0,
-        max_imbalance: 0.0,
+        readings: Readings {
+            pressure_avg: TrailingMean::new(resolved.window_steps()),
+            strain_avg: TrailingMean::new(resolved.window_steps()),
+            initial_energy: engine.core().ledger().total(),
+            max_work: 0.0,
+            max_imbalance: 0.0,
+        },
     };
     let (mut figures, mut averaged) = (Figures::default(), Figures::default());
     let mut earlier_seconds = 0.0;
@@ -447,12 +461,10 @@ pub fn run_from(
             engine
                 .restore(checkpoint.engine)
                 .map_err(|m| refuse(format!("does not fit the scene: {m}")))?;
-            let tally = checkpoint.tally;
-            (gauge.pressure_avg, gauge.strain_avg) = (tally.pressure_avg, tally.strain_avg);
-            gauge.initial_energy = tally.initial_energy;
-            (gauge.max_work, gauge.max_imbalance) = (tally.max_work, tally.max_imbalance);
-            (figures, averaged) = (tally.figures.into(), tally.averaged.into());
-            earlier_seconds = tally.wall_seconds;
+            let state = checkpoint.run;
+            gauge.readings = state.readings;
+            (figures, averaged) = (state.figures.into(), state.averaged.into());
+            earlier_seconds = state.wall_seconds;
             // Observers added after the run's own (a sweep's progress bar) saved nothing.
             for (k, observer) in observers.iter_mut().enumerate() {
                 let saved = checkpoint
@@ -494,12 +506,8 @@ pub fn run_from(
                 || steps == context.total_steps
                 || interrupted;
             if due && !finishing {
-                let tally = Tally {
-                    pressure_avg: gauge.pressure_avg.clone(),
-                    strain_avg: gauge.strain_avg.clone(),
-                    initial_energy: gauge.initial_energy,
-                    max_work: gauge.max_work,
-                    max_imbalance: gauge.max_imbalance,
+                let run = RunState {
+                    readings: gauge.readings.clone(),
                     figures: (&figures).into(),
                     averaged: (&averaged).into(),
                     wall_seconds: earlier_seconds + started.elapsed().as_secs_f64(),
@@ -511,7 +519,7 @@ pub fn run_from(
                 let checkpoint = Checkpoint {
                     scene: scene.to_toml(),
                     engine: engine.save(),
-                    tally,
+                    run,
                     observers: saved,
                 };
                 checkpoint::write(&checkpoints.path, &checkpoint)?;
@@ -527,7 +535,7 @@ pub fn run_from(
             // Written so that a NaN energy stops the run too.
             let balanced = row.energy_error.abs() <= scene.run.max_energy_error;
             let total = row.ledger.total();
-            let checked = time >= 0.05 * drive.duration && gauge.max_work > 0.0;
+            let checked = time >= 0.05 * drive.duration && gauge.readings.max_work > 0.0;
             if !total.is_finite() || (checked && !balanced) {
                 stop_reason = StopReason::EnergyError {
                     error: row.energy_error,
