@@ -45,8 +45,11 @@ pub fn close_pairs(x: &[f64], y: &[f64], cutoff: f64) -> Vec<(u32, u32)> {
         fill[c] += 1;
     }
 
+    // Element by element in order, each one's partners sorted on their own (a handful): the
+    // list comes out sorted without sorting it whole.
     let cutoff_squared = cutoff * cutoff;
     for (i, &(column, row)) in cells.iter().enumerate() {
+        let first = pairs.len();
         for near_row in row.saturating_sub(1)..(row + 2).min(rows) {
             for near_column in column.saturating_sub(1)..(column + 2).min(columns) {
                 let c = near_row * columns + near_column;
@@ -62,8 +65,8 @@ pub fn close_pairs(x: &[f64], y: &[f64], cutoff: f64) -> Vec<(u32, u32)> {
                 }
             }
         }
+        pairs[first..].sort_unstable();
     }
-    pairs.sort_unstable();
     pairs
 }
 

@@ -22,13 +22,12 @@ use super::normal::NormalState;
 use super::ContactLaw;
 
 /// Elastic energy (J) stored in a pair at approach `δ`: `(4/5)C(δ − δ_k)^{5/2}`.
+///
+/// Without a branch on the sign of `δ − δ_k` (`C·0·0·√0` is the +0 of a pair apart): the ledger
+/// sums it over every candidate, about half of them apart in no predictable order.
 pub fn stored_normal_energy(law: &ContactLaw, approach: f64, state: NormalState) -> f64 {
-    let elastic = approach - state.residual_approach;
-    if elastic > 0.0 {
-        0.8 * law.hertz * elastic * elastic * elastic.sqrt()
-    } else {
-        0.0
-    }
+    let elastic = (approach - state.residual_approach).max(0.0);
+    0.8 * law.hertz * elastic * elastic * elastic.sqrt()
 }
 
 /// Plastic dissipation `D(δ_m)` (J) of a pair loaded to `δ_m`; 0 below `δ_pl` and when elastic.

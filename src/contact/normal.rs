@@ -117,15 +117,17 @@ pub fn normal_force_as<const PLASTIC: bool>(
 ) -> NormalResponse {
     let hertz = |overlap: f64| hertz_force(law, overlap);
     if !PLASTIC {
-        let (force, branch) = if approach > 0.0 {
-            (hertz(approach), Branch::Elastic)
-        } else {
-            (0.0, Branch::Apart)
-        };
+        // Without a branch on the sign of δ: `C·0·√0` is the +0 of the apart case, and a
+        // candidate list is about half apart, half pressed, in no order a processor can predict.
+        let pressed = approach > 0.0;
         return NormalResponse {
-            force,
+            force: hertz(approach.max(0.0)),
             state,
-            branch,
+            branch: if pressed {
+                Branch::Elastic
+            } else {
+                Branch::Apart
+            },
         };
     }
     if approach <= state.residual_approach {

@@ -188,14 +188,17 @@ pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool
     }
 
     let touching = response.force > 0.0;
-    if touching {
-        state.separation = None;
-    } else if PLASTIC && MEMORY && state.touching && state.normal.residual_approach > 0.0 {
-        state.separation = Some(SeparationPose {
-            angle_i: i.angle,
-            angle_j: j.angle,
-            line_angle: normal.y.atan2(normal.x),
-        });
+    if PLASTIC && MEMORY {
+        // Only a law with memory keeps a pose; the others never branch on it.
+        if touching {
+            state.separation = None;
+        } else if state.touching && state.normal.residual_approach > 0.0 {
+            state.separation = Some(SeparationPose {
+                angle_i: i.angle,
+                angle_j: j.angle,
+                line_angle: normal.y.atan2(normal.x),
+            });
+        }
     }
     if PLASTIC && !MEMORY && !overlapping {
         // Without eq. (6) a pair forgets its flat once the elements are really apart.
@@ -204,9 +207,14 @@ pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool
     state.touching = touching;
     state.overlapping = overlapping;
 
-    let tangent = Vector2::new(-normal.y, normal.x);
+    let force_on_i = if FRICTION {
+        let tangent = Vector2::new(-normal.y, normal.x);
+        normal * response.force + tangent * state.shear_force
+    } else {
+        normal * response.force
+    };
     Ok(PairOutcome {
-        force_on_i: normal * response.force + tangent * state.shear_force,
+        force_on_i,
         torque: -(law.radius - approach) * state.shear_force,
         approach,
         normal_force: response.force,

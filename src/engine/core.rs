@@ -11,7 +11,8 @@ use super::ledger::{Accounts, Ledger};
 use super::pairs::{Pair, PairStore};
 use super::parallel::{on_runs, Parallel};
 use super::phases::{lap, Phases};
-use super::state::{Elements, Piston};
+use super::skin::Skin;
+use super::state::{Drifted, Elements, Piston};
 use super::team::Team;
 use std::sync::Arc;
 use std::time::Instant;
@@ -300,22 +301,46 @@ impl Core {
         lap(&mut self.phases.integration, &mut clock);
     }
 
-    /// `x ← x + v·dt`, `θ ← θ + ω·dt` for the elements, `y ← y + V·dt` for the piston; returns
-    /// the piston's drop `−V·dt`.
-    pub(crate) fn drift(&mut self) -> f64 {
+    /// The first half of a step on the skin: `v ← v + F/m·h` at `time`, then `x ← x + v·dt`,
+    /// `θ ← θ + ω·dt`, for the elements and the piston; the elements in one pass that also
+    /// checks them ([`Run::kick_and_drift`]). Returns the piston's drop `−V·dt` and whether
+    /// `skin` is used up; fails if some element's state is not finite.
+    pub(crate) fn kick_and_drift(
+        &mut self,
+        h: f64,
+        time: f64,
+        skin: &Skin,
+    ) -> Result<(f64, bool), Fault> {
         let mut clock = Instant::now();
-        let dt = self.settings.dt;
-        match self.team_for_elements() {
-            Some(team) => {
-                on_runs(&team, &mut self.elements, |run| run.drift(dt));
+        let (inertia, dt) = (self.inertia, self.settings.dt);
+        let reach_squared = skin.reach_squared(self.settings.margin);
+        let drifted = match self.team_for_elements() {
+            Some(team) => Drifted::of_runs(on_runs(&team, &mut self.elements, |run| {
+                let listed = skin.listed(run.first..run.first + run.x.len());
+                run.kick_and_drift(&inertia, h, dt, listed, reach_squared)
+            })),
+            None => {
+                let n = self.elements.len();
+                let listed = skin.listed(0..n);
+                let mut run = self.elements.run(0..n);
+                run.kick_and_drift(&inertia, h, dt, listed, reach_squared)
             }
-            None => self.elements.drift(dt),
+        };
+        if let Some(b) = &self.boundaries {
+            self.piston.velocity += self.piston_force(time) / b.piston_mass * h;
         }
         let drop = -self.piston.velocity * dt;
         self.piston.y -= drop;
         self.steps += 1;
         lap(&mut self.phases.integration, &mut clock);
-        drop
+        if let Some(element) = drifted.not_finite {
+            return Err(Fault::NotFinite {
+                what: format!("element {element}"),
+                time: self.time(),
+            });
+        }
+        let piston_moved = skin.piston_moved(self.piston.y, self.settings.margin);
+        Ok((drop, drifted.moved || piston_moved))
     }
 
     /// Moves every element to a new position, velocity and spin, keeping angles and memory.

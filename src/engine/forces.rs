@@ -16,7 +16,7 @@ use super::core::Core;
 use super::ledger::Accounts;
 use super::pairs::Pair;
 use super::pairs::PairStore;
-use super::parallel::{block_of, blocks_of, PairForce, Parallel};
+use super::parallel::{block_end, block_of, PairForce, Parallel};
 use super::phases::lap;
 use super::state::Elements;
 use super::Fault;
@@ -138,15 +138,64 @@ impl Tally {
     }
 }
 
-/// Element k as the law sees it.
-#[inline(always)]
-fn element(e: &Elements, k: usize) -> Element {
-    Element {
-        position: Vector2::new(e.x[k], e.y[k]),
-        velocity: Vector2::new(e.vx[k], e.vy[k]),
-        angle: e.angle[k],
-        spin: e.spin[k],
+/// The columns the law reads, each cut to the number of elements: one bounds check on an
+/// index then covers all six.
+#[derive(Clone, Copy)]
+struct Columns<'a> {
+    x: &'a [f64],
+    y: &'a [f64],
+    vx: &'a [f64],
+    vy: &'a [f64],
+    angle: &'a [f64],
+    spin: &'a [f64],
+}
+
+impl<'a> Columns<'a> {
+    #[inline(always)]
+    fn of(
+        x: &'a [f64],
+        y: &'a [f64],
+        vx: &'a [f64],
+        vy: &'a [f64],
+        angle: &'a [f64],
+        spin: &'a [f64],
+    ) -> Self {
+        let n = x.len();
+        Columns {
+            x,
+            y: &y[..n],
+            vx: &vx[..n],
+            vy: &vy[..n],
+            angle: &angle[..n],
+            spin: &spin[..n],
+        }
     }
+
+    /// Element k as the law sees it.
+    #[inline(always)]
+    fn element(&self, k: usize) -> Element {
+        Element {
+            position: Vector2::new(self.x[k], self.y[k]),
+            velocity: Vector2::new(self.vx[k], self.vy[k]),
+            angle: self.angle[k],
+            spin: self.spin[k],
+        }
+    }
+}
+
+impl<'a> From<&'a Elements> for Columns<'a> {
+    fn from(e: &'a Elements) -> Self {
+        Columns::of(&e.x, &e.y, &e.vx, &e.vy, &e.angle, &e.spin)
+    }
+}
+
+/// What every pair of one force pass shares: the law, the elements, the step and the limits.
+#[derive(Clone, Copy)]
+struct Pass<'a, M> {
+    model: M,
+    columns: Columns<'a>,
+    dt: Option<f64>,
+    limits: Limits,
 }
 
 /// The limits a pair is held to.
@@ -154,6 +203,25 @@ fn element(e: &Elements, k: usize) -> Element {
 struct Limits {
     safe_approach: f64,
     loaded_force: f64,
+}
+
+/// Whether a pair exerts a force, normal or (with friction) tangential.
+#[inline(always)]
+fn exerts<M: ContactModel>(out: &PairOutcome) -> bool {
+    out.normal_force != 0.0 || (M::FRICTION && out.force_on_i != Vector2::zeros())
+}
+
+/// Whether the pass skips the pairs that exert nothing (`continue`), or takes them through
+/// without a branch. A pair that exerts nothing adds `±0` to the forces and dissipations,
+/// which leaves every sum as it was (a sum of forces is never `−0`), none of its firsts is
+/// true, and it counts as approach 0 for the largest approach and the overlap limit: the two
+/// give the same bits. About half the candidates are apart, in an order no processor predicts;
+/// where the pair law itself branches on that (a tangential spring, a plastic memory), the skip
+/// saves the rest of the pass, and in Hertz's law alone the branch costs more than it saves
+/// (`dem2d bench`, docs/design.md §9).
+#[inline(always)]
+const fn skips_idle_pairs<M: ContactModel>() -> bool {
+    M::PLASTIC || M::FRICTION
 }
 
 /// What a pair that exerts a force did for the first time at this evaluation, given whether it
@@ -176,32 +244,66 @@ fn firsts<M: ContactModel>(
     (touched, loaded, yielded)
 }
 
-/// Evaluates a block of pairs: writes each pair's last evaluation and what it now remembers
-/// into it, books the block into `tally` and hands each pair that exerts a force to `exert`
-/// with its force, until the end or the first pair that stops the pass.
+/// How evaluating pairs came to halt.
+enum Halt {
+    /// The pairs before this index were evaluated, and they end the block.
+    End(usize),
+    /// The pair at this index did something for the first time; it is evaluated and exerted.
+    Event(usize, Event),
+    /// The pass stops at this pair, which exerted nothing.
+    Stop(Stop),
+}
+
+/// The running sums of a block: its dissipations and its largest approach.
+#[derive(Clone, Copy, Default)]
+struct Sums {
+    friction: f64,
+    plastic: f64,
+    max_approach: f64,
+}
+
+/// Evaluates the pairs of `block` at the start of `pairs` in order, adding to `sums`, writing
+/// each pair's last evaluation and what it now remembers into it and handing each pair's force
+/// to `exert` (with its index and elements), until the block ends, the first event or the first
+/// pair that stops the pass.
+///
+/// The loop makes no call: what an event books (a set insertion) is left to the caller, so that
+/// the optimiser keeps the sums and the columns in registers.
 #[inline(always)]
-fn evaluate_block<M: ContactModel>(
-    model: M,
-    elements: &Elements,
+fn evaluate_until<M: ContactModel>(
+    pass: Pass<M>,
     pairs: &mut [Pair],
-    dt: Option<f64>,
-    limits: Limits,
-    tally: &mut Tally,
-    mut exert: impl FnMut(usize, PairForce),
-) {
-    // Locals, which the optimiser keeps in registers through the loop.
-    let (mut friction, mut plastic, mut max_approach) = (0.0, 0.0, 0.0f64);
-    for (local, pair) in pairs.iter_mut().enumerate() {
+    block: u32,
+    sums: &mut Sums,
+    exert: &mut impl FnMut(usize, usize, usize, PairForce),
+) -> Halt {
+    let Pass {
+        model,
+        columns,
+        dt,
+        limits,
+    } = pass;
+    let Sums {
+        mut friction,
+        mut plastic,
+        mut max_approach,
+    } = *sums;
+    let mut halt = Halt::End(pairs.len());
+    for (k, pair) in pairs.iter_mut().enumerate() {
+        if block_of(pair) != block {
+            halt = Halt::End(k);
+            break;
+        }
         let was_touching = pair.state.touching;
         let (i, j) = (pair.i as usize, pair.j as usize);
         let outcome = model.pair(
-            &element(elements, i),
-            &element(elements, j),
+            &columns.element(i),
+            &columns.element(j),
             dt,
             &mut pair.state,
         );
         let Ok(out) = outcome else {
-            tally.stop = Some(Stop::Coincide(pair.i, pair.j));
+            halt = Halt::Stop(Stop::Coincide(pair.i, pair.j));
             break;
         };
         pair.approach = out.approach;
@@ -210,33 +312,78 @@ fn evaluate_block<M: ContactModel>(
         if M::FRICTION {
             friction += out.friction_dissipation;
         }
-        if out.normal_force == 0.0 && out.force_on_i == Vector2::zeros() {
+        let exerts = exerts::<M>(&out);
+        if skips_idle_pairs::<M>() && !exerts {
             continue;
         }
-        max_approach = max_approach.max(out.approach);
-        if out.approach > limits.safe_approach {
-            tally.stop = Some(Stop::Overlap(pair.i, pair.j, out.approach));
+        let pressing = if exerts { out.approach } else { 0.0 };
+        // Not `f64::max`, whose care for NaN costs four instructions: δ is never NaN here.
+        if pressing > max_approach {
+            max_approach = pressing;
+        }
+        if pressing > limits.safe_approach {
+            halt = Halt::Stop(Stop::Overlap(pair.i, pair.j, out.approach));
             break;
         }
         let (touched, loaded, yielded) = firsts::<M>(pair, was_touching, &out, limits.loaded_force);
+        if M::PLASTIC {
+            plastic += out.plastic_dissipation;
+        }
+        let torque = if M::FRICTION { out.torque } else { 0.0 };
+        exert(k, i, j, [out.force_on_i.x, out.force_on_i.y, torque]);
         if touched || loaded || yielded {
-            tally.events.push(Event {
+            let event = Event {
                 i: pair.i,
                 j: pair.j,
                 touched,
                 loaded,
                 yielded,
-            });
+            };
+            halt = Halt::Event(k, event);
+            break;
         }
-        if M::PLASTIC {
-            plastic += out.plastic_dissipation;
-        }
-        let torque = if M::FRICTION { out.torque } else { 0.0 };
-        exert(local, [out.force_on_i.x, out.force_on_i.y, torque]);
     }
-    tally.friction = friction;
-    tally.plastic = plastic;
-    tally.max_approach = max_approach;
+    *sums = Sums {
+        friction,
+        plastic,
+        max_approach,
+    };
+    halt
+}
+
+/// Evaluates the block of pairs that starts `pairs`: writes each pair's last evaluation and
+/// what it now remembers into it, books the block into `tally` and hands each pair's force to
+/// `exert` (with its index and its elements), until the end of the block or the first pair that
+/// stops the pass. Returns the number of pairs in the block.
+#[inline(always)]
+fn evaluate_block<M: ContactModel>(
+    pass: Pass<M>,
+    pairs: &mut [Pair],
+    tally: &mut Tally,
+    mut exert: impl FnMut(usize, usize, usize, PairForce),
+) -> usize {
+    let block = block_of(&pairs[0]);
+    let mut sums = Sums::default();
+    let mut start = 0;
+    let length = loop {
+        let mut shifted = |k, i, j, force| exert(start + k, i, j, force);
+        let rest = &mut pairs[start..];
+        match evaluate_until(pass, rest, block, &mut sums, &mut shifted) {
+            Halt::End(k) => break start + k,
+            Halt::Event(k, event) => {
+                tally.events.push(event);
+                start += k + 1;
+            }
+            Halt::Stop(stop) => {
+                tally.stop = Some(stop);
+                break block_end(pairs, start);
+            }
+        }
+    };
+    tally.friction = sums.friction;
+    tally.plastic = sums.plastic;
+    tally.max_approach = sums.max_approach;
+    length
 }
 
 /// Takes a block's tally into the accounts and the store (`y`: the elements' heights, for where
@@ -284,94 +431,59 @@ fn serial_pairs<M: ContactModel>(
     pairs: &mut [Pair],
     dt: Option<f64>,
 ) -> Result<(), Fault> {
-    // Written out rather than through `evaluate_block`: this loop is the default pass, and in
-    // this form it runs about 10 % faster (dem2d bench, docs/design.md §8). `tests/threads.rs`
-    // holds the two to the same bits.
     core.elements.clear_forces();
-    let model = *model;
     let limits = limits(core);
-    let (mut friction, mut plastic) = (0.0, 0.0);
-    let mut block = pairs.first().map_or(0, block_of);
-    let mut stop = None;
-    let mut evaluated = 0;
-    for pair in pairs.iter_mut() {
-        evaluated += 1;
-        if block_of(pair) != block {
-            core.accounts.friction += friction;
-            core.accounts.plastic += plastic;
-            (friction, plastic, block) = (0.0, 0.0, block_of(pair));
-        }
-        let (i, j) = (pair.i as usize, pair.j as usize);
-        let was_touching = pair.state.touching;
-        let e = &core.elements;
-        let Ok(out) = model.pair(&element(e, i), &element(e, j), dt, &mut pair.state) else {
-            stop = Some(Stop::Coincide(pair.i, pair.j));
-            break;
-        };
-        pair.approach = out.approach;
-        pair.normal_force = out.normal_force;
-        pair.branch = out.branch;
-        if M::FRICTION {
-            friction += out.friction_dissipation;
-        }
-        if out.normal_force == 0.0 && out.force_on_i == Vector2::zeros() {
-            continue;
-        }
-        let store = &mut core.pairs;
-        store.max_approach = store.max_approach.max(out.approach);
-        if out.approach > limits.safe_approach {
-            stop = Some(Stop::Overlap(pair.i, pair.j, out.approach));
-            break;
-        }
-        let (touched, loaded, yielded) = firsts::<M>(pair, was_touching, &out, limits.loaded_force);
-        let key = (pair.i, pair.j);
-        if touched {
-            store.touched.insert(key);
-        }
-        if loaded {
-            store.loaded.insert(key);
-        }
-        if yielded && store.yielded.insert(key) {
-            let e = &core.elements;
-            store.first_yields.push(0.5 * (e.y[i] + e.y[j]));
-        }
-        if M::PLASTIC {
-            plastic += out.plastic_dissipation;
-        }
-        let e = &mut core.elements;
-        e.fx[i] += out.force_on_i.x;
-        e.fy[i] += out.force_on_i.y;
-        e.fx[j] -= out.force_on_i.x;
-        e.fy[j] -= out.force_on_i.y;
-        if M::FRICTION {
-            e.torque[i] += out.torque;
-            e.torque[j] += out.torque;
-        }
-    }
-    core.accounts.friction += friction;
-    core.accounts.plastic += plastic;
-    let Some(stop) = stop else {
-        return Ok(());
+    let Elements {
+        x,
+        y,
+        vx,
+        vy,
+        angle,
+        spin,
+        fx,
+        fy,
+        torque,
+    } = &mut core.elements;
+    let columns = Columns::of(x, y, vx, vy, angle, spin);
+    let pass = Pass {
+        model: *model,
+        columns,
+        dt,
+        limits,
     };
-    // The threaded pass evaluates every block, each up to its own first stop: so does this
-    // one past the stop, booking nothing, so that the pairs' state after a fault (and the
-    // stored energy the summary reports) does not depend on the number of threads.
-    let later = pairs[evaluated..].partition_point(|p| block_of(p) == block) + evaluated;
-    let rest = &mut pairs[later..];
-    let mut discarded = Tally::default();
-    for range in blocks_of(rest) {
-        discarded.clear();
-        evaluate_block(
-            model,
-            &core.elements,
-            &mut rest[range],
-            dt,
-            limits,
-            &mut discarded,
-            |_, _| {},
-        );
+    let n = columns.x.len();
+    let (fx, fy, torque) = (&mut fx[..n], &mut fy[..n], &mut torque[..n]);
+    let mut tally = Tally::default();
+    let mut stop = None;
+    let mut start = 0;
+    while start < pairs.len() {
+        tally.clear();
+        let rest = &mut pairs[start..];
+        start += if stop.is_some() {
+            // The threaded pass evaluates every block, each up to its own first stop: so does
+            // this one past the stop, booking nothing, so that the pairs' state after a fault
+            // (and the stored energy the summary reports) does not depend on the number of
+            // threads.
+            evaluate_block(pass, rest, &mut tally, |_, _, _, _| {})
+        } else {
+            let length = evaluate_block(pass, rest, &mut tally, |_, i, j, f| {
+                fx[i] += f[0];
+                fy[i] += f[1];
+                fx[j] -= f[0];
+                fy[j] -= f[1];
+                if M::FRICTION {
+                    torque[i] += f[2];
+                    torque[j] += f[2];
+                }
+            });
+            stop = book(&mut core.accounts, &mut core.pairs, columns.y, &tally);
+            length
+        };
     }
-    Err(fault(core, stop))
+    match stop {
+        Some(stop) => Err(fault(core, stop)),
+        None => Ok(()),
+    }
 }
 
 /// The pairs on the threads ([`super::parallel`]): the blocks evaluated at once, booked in block
@@ -388,21 +500,17 @@ fn parallel_pairs<M: ContactModel>(
         parallel.adjacency.rebuild(pairs, core.len());
         parallel.stale = false;
     }
-    let limits = limits(core);
-    let elements = &core.elements;
-    parallel.blocks(pairs, elements.len(), |block, forces, tally| {
-        forces.fill([0.0; 3]);
-        evaluate_block(
-            *model,
-            elements,
-            block,
-            dt,
-            limits,
-            tally,
-            |local, force| {
-                forces[local] = force;
-            },
-        );
+    let columns = Columns::from(&core.elements);
+    let pass = Pass {
+        model: *model,
+        columns,
+        dt,
+        limits: limits(core),
+    };
+    parallel.blocks(pairs, columns.x.len(), |block, forces, tally| {
+        evaluate_block(pass, block, tally, |k, _, _, force| {
+            forces[k] = force;
+        })
     });
     for tally in parallel.tallies.iter().flatten() {
         if let Some(stop) = book(&mut core.accounts, &mut core.pairs, &core.elements.y, tally) {

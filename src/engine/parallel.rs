@@ -31,18 +31,18 @@ pub fn block_of(pair: &Pair) -> u32 {
     pair.i / BLOCK_ELEMENTS as u32
 }
 
-/// Where the blocks of `pairs` (sorted by (i, j)) lie, in order; found by bisection, so that
-/// the pairs are not read once more to cut them.
-pub fn blocks_of(pairs: &[Pair]) -> Vec<std::ops::Range<usize>> {
-    let mut ranges = Vec::new();
-    let mut start = 0;
-    while let Some(first) = pairs.get(start) {
-        let this = block_of(first);
-        let end = start + pairs[start..].partition_point(|p| block_of(p) == this);
-        ranges.push(start..end);
-        start = end;
+/// The end of the block that starts at `start`: found by doubling steps from its start, then
+/// bisection, so that only pairs of the block itself (which the pass reads next) are touched,
+/// not the far parts of a list larger than the cache.
+pub fn block_end(pairs: &[Pair], start: usize) -> usize {
+    let this = block_of(&pairs[start]);
+    let (mut inside, mut step) = (start, 1);
+    while inside + step < pairs.len() && block_of(&pairs[inside + step]) == this {
+        inside += step;
+        step *= 2;
     }
-    ranges
+    let beyond = (inside + step).min(pairs.len());
+    inside + 1 + pairs[inside + 1..beyond].partition_point(|p| block_of(p) == this)
 }
 
 /// The force of one pair: on i, `(F_x, F_y)` and the torque `τ`; j receives `(−F_x, −F_y)` and
@@ -185,13 +185,14 @@ impl Parallel {
     }
 
     /// Runs `block` on every block of `pairs` (of `elements` elements), each member on the
-    /// blocks of the elements it owns: the block's pairs, its slots in [`Parallel::forces`] and
-    /// its [`Tally`] (in [`Parallel::tallies`], member by member, block by block).
+    /// blocks of the elements it owns: the pairs from the block's first on, their slots in
+    /// [`Parallel::forces`] and the block's [`Tally`] (in [`Parallel::tallies`], member by
+    /// member, block by block); `block` returns the number of pairs in its block.
     pub fn blocks(
         &mut self,
         pairs: &mut [Pair],
         elements: usize,
-        block: impl Fn(&mut [Pair], &mut [PairForce], &mut Tally) + Sync,
+        block: impl Fn(&mut [Pair], &mut [PairForce], &mut Tally) -> usize + Sync,
     ) {
         let lengths = self.pair_shares(pairs, elements);
         self.forces.resize(pairs.len(), [0.0; 3]);
@@ -204,12 +205,19 @@ impl Parallel {
             let mut pairs = pairs[k].lock().expect("a member's own pairs");
             let mut forces = forces[k].lock().expect("a member's own forces");
             let mut tallies = tallies[k].lock().expect("a member's own tallies");
-            let ranges = blocks_of(&pairs);
-            tallies.resize_with(ranges.len(), Tally::default);
-            for (range, tally) in ranges.into_iter().zip(tallies.iter_mut()) {
+            // A pair the pass skips (it exerts nothing) leaves its slot as it is: zero.
+            forces.fill([0.0; 3]);
+            let (mut start, mut count) = (0, 0);
+            while start < pairs.len() {
+                if count == tallies.len() {
+                    tallies.push(Tally::default());
+                }
+                let tally = &mut tallies[count];
                 tally.clear();
-                block(&mut pairs[range.clone()], &mut forces[range], tally);
+                start += block(&mut pairs[start..], &mut forces[start..], tally);
+                count += 1;
             }
+            tallies.truncate(count);
         });
     }
 
@@ -263,6 +271,45 @@ mod tests {
                 assert_eq!(pair[0].end, pair[1].start);
                 assert!(pair[0].end % BLOCK_ELEMENTS == 0 || pair[0].end == elements);
             }
+        }
+    }
+
+    #[test]
+    fn the_blocks_cut_the_pairs_where_the_block_of_i_changes() {
+        let pair = |i| Pair {
+            i,
+            j: i + 1,
+            state: Default::default(),
+            approach: 0.0,
+            normal_force: 0.0,
+            branch: crate::contact::normal::Branch::Apart,
+            loaded: false,
+            yielded: false,
+        };
+        let b = BLOCK_ELEMENTS as u32;
+        for firsts in [
+            vec![],
+            vec![0],
+            vec![0, 1, 2, b, 3 * b],
+            (0..5 * b).collect::<Vec<_>>(),
+        ] {
+            let pairs: Vec<Pair> = firsts.iter().map(|&i| pair(i)).collect();
+            let mut expected = Vec::new();
+            let mut start = 0;
+            for k in 1..=pairs.len() {
+                if k == pairs.len() || block_of(&pairs[k]) != block_of(&pairs[start]) {
+                    expected.push(start..k);
+                    start = k;
+                }
+            }
+            let mut found = Vec::new();
+            let mut start = 0;
+            while start < pairs.len() {
+                let end = block_end(&pairs, start);
+                found.push(start..end);
+                start = end;
+            }
+            assert_eq!(found, expected, "{firsts:?}");
         }
     }
 

@@ -16,9 +16,11 @@ pub struct Phases {
     pub pairs: f64,
     /// The element–plane contacts.
     pub walls: f64,
-    /// The kicks and the drift of velocity Verlet.
+    /// The kicks and the drift of velocity Verlet; on the skin, with the checks that ride on
+    /// the drift (every element finite, the skin not used up).
     pub integration: f64,
-    /// The checks of a step: finite state, the skin, Rapier's margin and rotation limits.
+    /// The checks of Rapier's every-step pipeline: finite state, its margin and rotation
+    /// limits.
     pub checks: f64,
 }
 

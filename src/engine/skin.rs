@@ -11,7 +11,6 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use super::core::Core;
-use super::parallel::on_runs;
 use super::phases::lap;
 use super::Fault;
 
@@ -31,34 +30,20 @@ impl Skin {
         self.listed_piston_y = core.piston.y;
     }
 
-    /// True when some element, or the piston, moved more than half the margin since the last
-    /// build; the elements are checked on the force pass's threads if it has them.
-    pub fn used_up(&self, core: &mut Core) -> bool {
-        let margin = core.settings.margin;
-        if (core.piston.y - self.listed_piston_y).abs() > 0.5 * margin {
-            return true;
-        }
-        match core.team_for_elements() {
-            Some(team) => on_runs(&team, &mut core.elements, |run| {
-                self.moved(run.first, run.x, run.y, margin)
-            })
-            .contains(&true),
-            None => {
-                let e = &core.elements;
-                self.moved(0, &e.x, &e.y, margin)
-            }
-        }
+    /// The centres of the elements `range` at the last build.
+    pub fn listed(&self, range: std::ops::Range<usize>) -> (&[f64], &[f64]) {
+        (&self.listed_x[range.clone()], &self.listed_y[range])
     }
 
-    /// True when some element of the run starting at `first` with centres `x`, `y` moved more
-    /// than half the margin since the last build.
-    pub fn moved(&self, first: usize, x: &[f64], y: &[f64], margin: f64) -> bool {
-        let limit = 0.25 * margin * margin;
-        (0..x.len()).any(|k| {
-            let dx = x[k] - self.listed_x[first + k];
-            let dy = y[k] - self.listed_y[first + k];
-            dx * dx + dy * dy > limit
-        })
+    /// The square of how far an element may move from where it was at the last build: half
+    /// the margin.
+    pub fn reach_squared(&self, margin: f64) -> f64 {
+        0.25 * margin * margin
+    }
+
+    /// True when the piston's face at `y` moved more than half the margin since the last build.
+    pub fn piston_moved(&self, y: f64, margin: f64) -> bool {
+        (y - self.listed_piston_y).abs() > 0.5 * margin
     }
 }
 
@@ -77,12 +62,8 @@ pub(crate) trait SkinStep {
         let (core, skin, _) = self.parts();
         let dt = core.settings.dt;
         let before = core.time();
-        core.kick(0.5 * dt, before);
-        let drop = core.drift();
-        core.check_finite()?;
+        let (drop, used_up) = core.kick_and_drift(0.5 * dt, before, skin)?;
         let mut clock = Instant::now();
-        let used_up = skin.used_up(core);
-        lap(&mut core.phases.checks, &mut clock);
         if used_up {
             self.rebuild();
             lap(&mut self.parts().0.phases.candidates, &mut clock);

@@ -73,11 +73,6 @@ impl Elements {
         self.run(0..self.len()).kick(inertia, h);
     }
 
-    /// `x ← x + v·dt`, `θ ← θ + ω·dt`.
-    pub fn drift(&mut self, dt: f64) {
-        self.run(0..self.len()).drift(dt);
-    }
-
     /// The elements `range`, to move.
     pub fn run(&mut self, range: std::ops::Range<usize>) -> Run<'_> {
         let Elements {
@@ -227,12 +222,50 @@ impl<'a> Run<'a> {
         }
     }
 
-    /// `x ← x + v·dt`, `θ ← θ + ω·dt`.
-    pub fn drift(&mut self, dt: f64) {
-        for k in 0..self.x.len() {
-            self.x[k] += self.vx[k] * dt;
-            self.y[k] += self.vy[k] * dt;
-            self.angle[k] += self.spin[k] * dt;
+    /// The first half of a velocity-Verlet step in one pass over the run: `v ← v + F/m·h`,
+    /// `ω ← ω + τ/I·h`, then `x ← x + v·dt`, `θ ← θ + ω·dt`, checking on the way that each
+    /// element stays finite and whether one moved farther than `√reach²` from where `listed`
+    /// (the run's centres at the last build of the candidates) has it.
+    ///
+    /// One pass instead of four (kick, drift, and the two checks each reading the columns once
+    /// more): the columns are read once per step from memory. Each element's arithmetic is that
+    /// of a kick followed by a drift.
+    pub fn kick_and_drift(
+        &mut self,
+        inertia: &Inertia,
+        h: f64,
+        dt: f64,
+        listed: (&[f64], &[f64]),
+        reach_squared: f64,
+    ) -> Drifted {
+        let (inv_mass, inv_moment) = (1.0 / inertia.mass, 1.0 / inertia.moment);
+        let n = self.x.len();
+        let (x, y, angle) = (&mut self.x[..n], &mut self.y[..n], &mut self.angle[..n]);
+        let (vx, vy, spin) = (&mut self.vx[..n], &mut self.vy[..n], &mut self.spin[..n]);
+        let (fx, fy, torque) = (&self.fx[..n], &self.fy[..n], &self.torque[..n]);
+        let (listed_x, listed_y) = (&listed.0[..n], &listed.1[..n]);
+        let (mut not_finite, mut moved) = (false, false);
+        for k in 0..n {
+            vx[k] += fx[k] * inv_mass * h;
+            vy[k] += fy[k] * inv_mass * h;
+            spin[k] += torque[k] * inv_moment * h;
+            x[k] += vx[k] * dt;
+            y[k] += vy[k] * dt;
+            angle[k] += spin[k] * dt;
+            // `0·v` is 0 for a finite v and NaN for an infinite or NaN one: floating-point
+            // operations only, which the loop vectorises (an early exit would not).
+            let probe = 0.0 * x[k] + 0.0 * y[k] + 0.0 * vx[k] + 0.0 * vy[k] + 0.0 * spin[k];
+            not_finite |= probe != 0.0;
+            let (dx, dy) = (x[k] - listed_x[k], y[k] - listed_y[k]);
+            moved |= dx * dx + dy * dy > reach_squared;
+        }
+        Drifted {
+            not_finite: if not_finite {
+                self.first_not_finite()
+            } else {
+                None
+            },
+            moved,
         }
     }
 
@@ -247,6 +280,26 @@ impl<'a> Run<'a> {
                     && self.spin[k].is_finite())
             })
             .map(|k| self.first + k)
+    }
+}
+
+/// What [`Run::kick_and_drift`] found.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Drifted {
+    /// The first element (its index among all) whose position, velocity or spin is not finite.
+    pub not_finite: Option<usize>,
+    /// Whether some element moved past the reach since the last build.
+    pub moved: bool,
+}
+
+impl Drifted {
+    /// What the runs found together, taken in run order.
+    pub fn of_runs(runs: impl IntoIterator<Item = Drifted>) -> Drifted {
+        runs.into_iter()
+            .fold(Drifted::default(), |all, run| Drifted {
+                not_finite: all.not_finite.or(run.not_finite),
+                moved: all.moved | run.moved,
+            })
     }
 }
 
