@@ -13,6 +13,8 @@ use super::{Grid, Rng01};
 
 /// Largest number of events (falls and rolls) one drop may take before it is redrawn.
 const MAX_EVENTS: usize = 10_000;
+/// Relative distance within which two discs count as touching.
+const TOUCHING: f64 = 1e-9;
 /// Largest number of redraws in a row before the generator gives up.
 const MAX_REDRAWS: usize = 1_000;
 
@@ -87,7 +89,10 @@ fn settle(
                         continue;
                     }
                     let y = yk + (diameter * diameter - dx * dx).sqrt();
-                    if y <= from_y && best.is_none_or(|(_, b)| y > b) {
+                    // A disc the drop touches as it starts falling (it rolled off a pivot's
+                    // equator onto it) may lie a rounding error above the start: it is met at
+                    // once, not fallen through.
+                    if y <= from_y + TOUCHING * diameter && best.is_none_or(|(_, b)| y > b) {
                         best = Some((k, y));
                     }
                 }
@@ -127,8 +132,11 @@ fn settle(
                 let heading = [side * start.cos(), -start.sin()];
                 let wall_x = if side > 0.0 { width - radius } else { radius };
                 let reach = side * (wall_x - px) / diameter;
-                if (0.0..=1.0).contains(&reach) && reach.asin() >= start {
-                    consider(reach.asin(), None);
+                if (0.0..=1.0).contains(&reach) {
+                    // A disc that starts at the wall (dropped at x = W − r, or handed on there by
+                    // a roll) may find the wall's angle a rounding error behind its own: it
+                    // meets the wall at once, instead of rolling on through it.
+                    consider(reach.asin().max(start), None);
                 }
                 for k in grid.near(px, py, 2.0 * diameter) {
                     if k == pivot {
@@ -136,7 +144,7 @@ fn settle(
                     }
                     let [kx, ky] = centres[k];
                     let away = [at[0] - kx, at[1] - ky];
-                    if away[0].hypot(away[1]) <= diameter * (1.0 + 1e-9) {
+                    if away[0].hypot(away[1]) <= diameter * (1.0 + TOUCHING) {
                         // Touching already: an event now if the roll presses into it.
                         if away[0] * heading[0] + away[1] * heading[1] < 0.0 {
                             consider(start, Some(k));

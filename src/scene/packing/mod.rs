@@ -262,6 +262,32 @@ mod tests {
     }
 
     #[test]
+    fn deposition_keeps_every_disc_inside_the_box_and_apart() {
+        // Each of these once failed the packing check. Seed 2 at W = 0.5 m rolled a disc
+        // through the right wall: it started a roll at the wall and found the wall's angle a
+        // rounding error behind its own. Seeds 22 at W = 0.37 m and 11 at 0.5 m dropped a disc
+        // through one it touched as it rolled off a pivot's equator, its contact height a
+        // rounding error above the start of the fall.
+        for (seed, width) in [
+            (2, "0.5"),
+            (11, "0.5"),
+            (22, "0.37"),
+            (23, "0.37"),
+            (26, "1.0"),
+        ] {
+            for seed in [seed, seed + 100] {
+                let settings = [
+                    "packing.count=800".to_string(),
+                    format!("packing.width={width}"),
+                    format!("packing.seed={seed}"),
+                ];
+                let settings: Vec<&str> = settings.iter().map(String::as_str).collect();
+                assert_eq!(packed(&settings).len(), 800, "{settings:?}");
+            }
+        }
+    }
+
+    #[test]
     fn loose_and_lattice_packings_fill_as_asked() {
         let loose = packed(&[
             "packing.kind=loose",
