@@ -89,18 +89,25 @@ pub struct CentresCoincide {
     pub distance: f64,
 }
 
-/// Unit normal from j to i, distance and half-overlap approach δ = r − d/2 (eq. 1).
+/// Unit normal from j to i and half-overlap approach δ = r − d/2 (eq. 1).
 fn line_of_centres(
     law: &ContactLaw,
     xi: Vector2<f64>,
     xj: Vector2<f64>,
 ) -> Result<(Vector2<f64>, f64), CentresCoincide> {
+    let (offset, distance) = separation(xi, xj)?;
+    Ok((offset / distance, approach(law, distance)))
+}
+
+/// The offset `x_i − x_j` and its length `d`, which must be positive and finite.
+#[inline(always)]
+fn separation(xi: Vector2<f64>, xj: Vector2<f64>) -> Result<(Vector2<f64>, f64), CentresCoincide> {
     let offset = xi - xj;
     let distance = offset.norm();
     if distance.is_nan() || distance <= 0.0 || distance.is_infinite() {
         return Err(CentresCoincide { distance });
     }
-    Ok((offset / distance, approach(law, distance)))
+    Ok((offset, distance))
 }
 
 /// The paper's approach, the half overlap `δ = r − d/2` of two elements whose centres are `d`
@@ -140,8 +147,40 @@ pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool
     dt: Option<f64>,
     state: &mut PairState,
 ) -> Result<PairOutcome, CentresCoincide> {
-    let (normal, approach) = line_of_centres(law, i.position, j.position)?;
+    let (offset, distance) = separation(i.position, j.position)?;
+    let approach = approach(law, distance);
     let overlapping = approach > 0.0;
+    // A pair apart that carries no spring and did not press at the last evaluation exerts
+    // nothing, dissipates nothing and keeps what it kept: the line of centres, the normal law
+    // and the spring are not needed. About half the candidates are such pairs, in no order a
+    // processor predicts: Hertz's law alone is faster without this branch (docs/design.md §9).
+    let spring_free = !FRICTION || state.shear_force == 0.0;
+    let pose_kept = PLASTIC && MEMORY && state.touching;
+    if (PLASTIC || FRICTION) && !overlapping && spring_free && !pose_kept {
+        if PLASTIC && !MEMORY {
+            // Without eq. (6) a pair forgets its flat once the elements are really apart.
+            state.normal = NormalState::default();
+        }
+        state.touching = false;
+        state.overlapping = false;
+        // The zero force and torque of the full evaluation, to the sign of each zero: the
+        // offset points as the unit normal does.
+        let force_on_i = if FRICTION {
+            offset * 0.0 + Vector2::new(-offset.y, offset.x) * state.shear_force
+        } else {
+            offset * 0.0
+        };
+        return Ok(PairOutcome {
+            force_on_i,
+            torque: -(law.radius - approach) * state.shear_force,
+            approach,
+            normal_force: 0.0,
+            branch: Branch::Apart,
+            plastic_dissipation: 0.0,
+            friction_dissipation: 0.0,
+        });
+    }
+    let normal = offset / distance;
     if PLASTIC && MEMORY && overlapping && !state.overlapping {
         // The elements meet again: do the flats still face each other (eq. 6)?
         if let Some(pose) = state.separation {

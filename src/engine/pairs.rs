@@ -47,6 +47,10 @@ pub struct PairStore {
     /// Height (m) of the contact point of each pair when it first yielded, in the order they did.
     pub(super) first_yields: Vec<f64>,
     pub(super) max_approach: f64,
+    /// The storage of the list before the last, kept for the next [`PairStore::relist`]: a
+    /// fresh list of a few MB each time would be fresh pages, each a page fault.
+    #[serde(skip)]
+    spare: Vec<Pair>,
 }
 
 impl PairStore {
@@ -115,8 +119,11 @@ impl PairStore {
     /// state over; a pair that leaves with something to remember waits in the dormant map. A
     /// spring released on the way is booked into `friction` (J).
     pub fn relist(&mut self, candidates: &[(u32, u32)], law: &ContactLaw, friction: &mut f64) {
-        let mut old = std::mem::take(&mut self.listed).into_iter().peekable();
-        let mut listed = Vec::with_capacity(candidates.len());
+        let mut previous = std::mem::take(&mut self.listed);
+        let mut old = previous.drain(..).peekable();
+        let mut listed = std::mem::take(&mut self.spare);
+        listed.clear();
+        listed.reserve(candidates.len());
         for &(i, j) in candidates {
             while let Some(p) = old.next_if(|p| (p.i, p.j) < (i, j)) {
                 self.retire(p, law, friction);
@@ -137,6 +144,7 @@ impl PairStore {
             self.retire(p, law, friction);
         }
         self.listed = listed;
+        self.spare = previous;
     }
 
     fn retire(&mut self, mut pair: Pair, law: &ContactLaw, friction: &mut f64) {
