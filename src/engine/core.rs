@@ -273,10 +273,10 @@ impl Core {
         2.0 * self.law.radius + self.settings.margin
     }
 
-    /// True when element k lies within `r` plus the margin of plane `wall`.
-    pub(crate) fn within_reach(&self, k: usize, wall: usize) -> bool {
+    /// True when element k lies within `r + margin` of plane `wall`.
+    pub(crate) fn within_reach(&self, k: usize, wall: usize, margin: f64) -> bool {
         self.boundaries.as_ref().is_some_and(|b| {
-            forces::wall_distances(self, b.width, k)[wall] < self.law.radius + self.settings.margin
+            forces::wall_distances(self, b.width, k)[wall] < self.law.radius + margin
         })
     }
 

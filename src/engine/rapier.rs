@@ -4,13 +4,14 @@
 //! [`crate::contact`] supplies every force. Two pipelines (`run.rapier_pipeline`):
 //!
 //! **`skin` (default): Rapier finds the pairs, we integrate.** A step is the reference engine's
-//! velocity Verlet on the shared state; Rapier's collision detection runs only when the skin is
-//! used up ([`super::skin`]: an element or the piston moved more than half the margin since the
-//! last detection), on the bodies moved to the current positions. The narrow phase then lists
-//! every pair whose bounding boxes, loosened by the prediction distance (the margin), overlap: a
-//! superset of the pairs closer than the margin, so the list holds every contact until the next
-//! detection. Rapier's `step()` is never called, so neither its speed cap nor its rotation clamp
-//! (π/4 per step) can touch the motion.
+//! velocity Verlet on the shared state; the candidates are rebuilt when the skin is used up
+//! ([`super::skin`]: an element or the piston moved more than half the margin `s` since the last
+//! rebuild), from Rapier's pairs. Rapier's narrow phase lists every pair whose bounding boxes,
+//! loosened by the prediction distance `P = 5s`, overlap, a superset of the pairs closer than
+//! `P`; a rebuild keeps of them those within the margin, and Rapier's collision detection runs
+//! again, on the bodies moved to the current positions, only once something has moved `(P − s)/2`
+//! since it last ran (about every fourth rebuild). Rapier's `step()` is never called, so neither
+//! its speed cap nor its rotation clamp (π/4 per step) can touch the motion.
 //!
 //! **`every_step`: Rapier steps the bodies.** Exact velocity Verlet through Rapier's symplectic
 //! Euler: with one solver iteration a Rapier step is `v ← v + F/m·dt; x ← x + v·dt`, so the
@@ -63,6 +64,10 @@ pub enum Response {
     Sensors,
 }
 
+/// The skin pipeline's prediction distance, in margins: Rapier lists every pair closer than
+/// this, and its list serves the rebuilds of the margin's list until an element or the piston
+/// has moved half the difference (see [`Rapier::detect`]).
+const PREDICTION_OVER_MARGIN: f64 = 5.0;
 /// The margin check's safety factor on `2·v_max·dt ≤ prediction`.
 const MARGIN_SAFETY: f64 = 1.25;
 /// `user_data` of a wall collider: this tag plus the plane's index; elements carry their index.
@@ -131,6 +136,13 @@ pub struct Rapier {
     skin: Skin,
     candidates: Vec<(u32, u32)>,
     wall_candidates: Vec<(u32, u8)>,
+    /// The skin pipeline: Rapier's pairs at its last detection, within the prediction distance
+    /// (sorted), the positions they were found at, and whether they still serve (false until
+    /// the first detection and after a restore).
+    predicted: Vec<(u32, u32)>,
+    predicted_walls: Vec<(u32, u8)>,
+    predicted_at: Skin,
+    predicted_valid: bool,
     /// The narrow phase's pairs at the last collection, as raw collider indices, in its order.
     raw_pairs: Vec<(u32, u32)>,
     /// Reused buffer for the next collection.
@@ -162,7 +174,11 @@ impl Rapier {
         params.dt = settings.dt;
         params.num_solver_iterations = 1;
         params.length_unit = law.radius;
-        params.normalized_prediction_distance = settings.margin / law.radius;
+        let prediction = match options.pipeline {
+            Pipeline::Skin => PREDICTION_OVER_MARGIN * settings.margin,
+            Pipeline::EveryStep => settings.margin,
+        };
+        params.normalized_prediction_distance = prediction / law.radius;
         params.normalized_max_linear_velocity = Real::MAX;
         params.max_ccd_substeps = 0;
         let response = options.response;
@@ -270,6 +286,10 @@ impl Rapier {
             skin: Skin::default(),
             candidates: Vec::new(),
             wall_candidates: Vec::new(),
+            predicted: Vec::new(),
+            predicted_walls: Vec::new(),
+            predicted_at: Skin::default(),
+            predicted_valid: false,
             raw_pairs: Vec::new(),
             scratch: Vec::new(),
             tags,
@@ -281,20 +301,37 @@ impl Rapier {
         Ok(engine)
     }
 
-    /// Moves the bodies to the current positions, runs Rapier's collision detection and
-    /// relists the candidates (the skin pipeline).
+    /// The skin pipeline's rebuild: the candidates within the margin, taken from Rapier's pairs
+    /// within the prediction distance `P`. Those were found at Rapier's last detection and hold
+    /// every pair within the margin `s` now as long as no element and not the piston has moved
+    /// more than `(P − s)/2` since: a pair now closer than `2r + s` was then closer than
+    /// `2r + s + 2·(P − s)/2 = 2r + P`, and an element now within `r + s` of a plane was then
+    /// within `r + P` of it. Past that, the bodies are moved to the current positions and
+    /// Rapier's collision detection runs again. What is kept is exactly the reference engine's
+    /// list, whenever Rapier last ran.
     fn detect(&mut self) {
-        let started = std::time::Instant::now();
-        let e = &self.core.elements;
-        for (k, &handle) in self.bodies.iter().enumerate() {
-            self.world.bodies[handle].set_translation(Vector::new(e.x[k], e.y[k]), false);
+        let margin = self.core.settings.margin;
+        let reach = (PREDICTION_OVER_MARGIN - 1.0) * margin;
+        if !self.predicted_valid || self.predicted_at.used_up(&self.core, reach) {
+            let started = std::time::Instant::now();
+            let e = &self.core.elements;
+            for (k, &handle) in self.bodies.iter().enumerate() {
+                self.world.bodies[handle].set_translation(Vector::new(e.x[k], e.y[k]), false);
+            }
+            self.place_piston_body();
+            let hooks = self.hooks();
+            self.world.detect_collisions(hooks, &());
+            self.rapier_seconds += started.elapsed().as_secs_f64();
+            self.collect_candidates();
+            self.keep_within(PREDICTION_OVER_MARGIN * margin);
+            std::mem::swap(&mut self.predicted, &mut self.candidates);
+            std::mem::swap(&mut self.predicted_walls, &mut self.wall_candidates);
+            self.predicted_at.record(&self.core);
+            self.predicted_valid = true;
         }
-        self.place_piston_body();
-        let hooks = self.hooks();
-        self.world.detect_collisions(hooks, &());
-        self.rapier_seconds += started.elapsed().as_secs_f64();
-        self.collect_candidates();
-        self.keep_within_margin();
+        self.candidates.clone_from(&self.predicted);
+        self.wall_candidates.clone_from(&self.predicted_walls);
+        self.keep_within(margin);
         self.relist();
         self.skin.record(&self.core);
     }
@@ -389,14 +426,14 @@ impl Rapier {
         true
     }
 
-    /// Keeps of the broad phase's candidates those within the margin now: element pairs whose
-    /// centres are closer than `2r + margin`, element–plane pairs closer than `r + margin`.
-    /// Rapier's list is a superset (its leaves' boxes are loosened further by its own change
-    /// detection), and what is kept is then exactly the reference engine's list.
-    fn keep_within_margin(&mut self) {
+    /// Keeps of the candidates those within `margin` now: element pairs whose centres are closer
+    /// than `2r + margin`, element–plane pairs closer than `r + margin`. Rapier's list is a
+    /// superset (its leaves' boxes are loosened further by its own change detection); with the
+    /// margin of the force pass, what is kept is exactly the reference engine's list.
+    fn keep_within(&mut self, margin: f64) {
         let core = &self.core;
         let e = &core.elements;
-        let cutoff = core.pair_cutoff();
+        let cutoff = 2.0 * core.law.radius + margin;
         let cutoff_squared = cutoff * cutoff;
         self.candidates.retain(|&(i, j)| {
             let (i, j) = (i as usize, j as usize);
@@ -404,7 +441,7 @@ impl Rapier {
             dx * dx + dy * dy < cutoff_squared
         });
         self.wall_candidates
-            .retain(|&(k, wall)| core.within_reach(k as usize, wall as usize));
+            .retain(|&(k, wall)| core.within_reach(k as usize, wall as usize, margin));
     }
 
     /// Hands the candidates to the core unless they are the pairs it already lists.
@@ -565,6 +602,8 @@ impl Engine for Rapier {
         }
         self.core.restore(state.core)?;
         self.skin = saved.skin;
+        // The rebuilt world has found no pairs yet: the next rebuild runs its detection.
+        self.predicted_valid = false;
         self.candidates = saved.candidates;
         self.wall_candidates = saved.wall_candidates;
         self.relists = saved.relists;

@@ -73,7 +73,7 @@ impl Reference {
         self.walls.clear();
         for k in 0..core.len() {
             for wall in 0..WALLS {
-                if core.within_reach(k, wall) {
+                if core.within_reach(k, wall, core.settings.margin) {
                     self.walls.push((k as u32, wall as u8));
                 }
             }

@@ -30,6 +30,18 @@ impl Skin {
         self.listed_piston_y = core.piston.y;
     }
 
+    /// True when some element of `core`, or the piston, moved more than half of `margin` since
+    /// the last build.
+    pub fn used_up(&self, core: &Core, margin: f64) -> bool {
+        let reach_squared = self.reach_squared(margin);
+        let (x, y) = (&core.elements.x, &core.elements.y);
+        let moved = (0..x.len()).any(|k| {
+            let (dx, dy) = (x[k] - self.listed_x[k], y[k] - self.listed_y[k]);
+            dx * dx + dy * dy > reach_squared
+        });
+        moved || self.piston_moved(core.piston.y, margin)
+    }
+
     /// The centres of the elements `range` at the last build.
     pub fn listed(&self, range: std::ops::Range<usize>) -> (&[f64], &[f64]) {
         (&self.listed_x[range.clone()], &self.listed_y[range])
