@@ -273,6 +273,12 @@ impl Core {
         2.0 * self.law.radius + self.settings.margin
     }
 
+    /// Whether a torque can act: only a tangential spring, between elements or against a wall,
+    /// exerts one. Without, the spins never change and the kicks leave them alone.
+    pub(crate) fn turning(&self) -> bool {
+        self.law.has_friction() || self.law.has_wall_friction()
+    }
+
     /// True when element k lies within `r + margin` of plane `wall`.
     pub(crate) fn within_reach(&self, k: usize, wall: usize, margin: f64) -> bool {
         self.boundaries.as_ref().is_some_and(|b| {
@@ -288,12 +294,14 @@ impl Core {
     /// `v ← v + F/m·h` for every element and the piston, at `time`.
     pub(crate) fn kick(&mut self, h: f64, time: f64) {
         let mut clock = Instant::now();
-        let inertia = self.inertia;
+        let (inertia, turning) = (self.inertia, self.turning());
         match self.team_for_elements() {
             Some(team) => {
-                on_runs(&team, &mut self.elements, |run| run.kick(&inertia, h));
+                on_runs(&team, &mut self.elements, |run| {
+                    run.kick(&inertia, h, turning)
+                });
             }
-            None => self.elements.kick(&inertia, h),
+            None => self.elements.kick(&inertia, h, turning),
         }
         if let Some(b) = &self.boundaries {
             self.piston.velocity += self.piston_force(time) / b.piston_mass * h;
@@ -312,18 +320,18 @@ impl Core {
         skin: &Skin,
     ) -> Result<(f64, bool), Fault> {
         let mut clock = Instant::now();
-        let (inertia, dt) = (self.inertia, self.settings.dt);
+        let (inertia, dt, turning) = (self.inertia, self.settings.dt, self.turning());
         let reach_squared = skin.reach_squared(self.settings.margin);
         let drifted = match self.team_for_elements() {
             Some(team) => Drifted::of_runs(on_runs(&team, &mut self.elements, |run| {
                 let listed = skin.listed(run.first..run.first + run.x.len());
-                run.kick_and_drift(&inertia, h, dt, listed, reach_squared)
+                run.kick_and_drift(&inertia, h, dt, listed, reach_squared, turning)
             })),
             None => {
                 let n = self.elements.len();
                 let listed = skin.listed(0..n);
                 let mut run = self.elements.run(0..n);
-                run.kick_and_drift(&inertia, h, dt, listed, reach_squared)
+                run.kick_and_drift(&inertia, h, dt, listed, reach_squared, turning)
             }
         };
         if let Some(b) = &self.boundaries {

@@ -431,7 +431,8 @@ fn serial_pairs<M: ContactModel>(
     pairs: &mut [Pair],
     dt: Option<f64>,
 ) -> Result<(), Fault> {
-    core.elements.clear_forces();
+    let turning = core.turning();
+    core.elements.clear_forces(turning);
     let limits = limits(core);
     let Elements {
         x,

@@ -91,13 +91,13 @@ impl PairStore {
 
     /// Pairs pressing now, and those of them on the plastic branch.
     pub fn contacts(&self) -> (usize, usize) {
-        let touching = self.listed.iter().filter(|p| p.state.touching).count();
-        let plastic = self
-            .listed
-            .iter()
-            .filter(|p| p.branch == Branch::Plastic)
-            .count();
-        (touching, plastic)
+        // One pass: the list is a few MB, read at every recorded row.
+        self.listed.iter().fold((0, 0), |(touching, plastic), p| {
+            (
+                touching + usize::from(p.state.touching),
+                plastic + usize::from(p.branch == Branch::Plastic),
+            )
+        })
     }
 
     /// Largest approach δ (m) of any pair so far.

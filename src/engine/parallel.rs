@@ -274,18 +274,22 @@ mod tests {
         }
     }
 
-    #[test]
-    fn the_blocks_cut_the_pairs_where_the_block_of_i_changes() {
-        let pair = |i| Pair {
+    /// A fresh candidate pair (i, j).
+    fn pair(i: u32, j: u32) -> Pair {
+        Pair {
             i,
-            j: i + 1,
+            j,
             state: Default::default(),
             approach: 0.0,
             normal_force: 0.0,
             branch: crate::contact::normal::Branch::Apart,
             loaded: false,
             yielded: false,
-        };
+        }
+    }
+
+    #[test]
+    fn the_blocks_cut_the_pairs_where_the_block_of_i_changes() {
         let b = BLOCK_ELEMENTS as u32;
         for firsts in [
             vec![],
@@ -293,7 +297,7 @@ mod tests {
             vec![0, 1, 2, b, 3 * b],
             (0..5 * b).collect::<Vec<_>>(),
         ] {
-            let pairs: Vec<Pair> = firsts.iter().map(|&i| pair(i)).collect();
+            let pairs: Vec<Pair> = firsts.iter().map(|&i| pair(i, i + 1)).collect();
             let mut expected = Vec::new();
             let mut start = 0;
             for k in 1..=pairs.len() {
@@ -315,16 +319,6 @@ mod tests {
 
     #[test]
     fn each_element_lists_its_pairs_in_pair_order() {
-        let pair = |i, j| Pair {
-            i,
-            j,
-            state: Default::default(),
-            approach: 0.0,
-            normal_force: 0.0,
-            branch: crate::contact::normal::Branch::Apart,
-            loaded: false,
-            yielded: false,
-        };
         let pairs = [pair(0, 1), pair(0, 3), pair(1, 2), pair(2, 3)];
         let mut adjacency = Adjacency::default();
         adjacency.rebuild(&pairs, 4);

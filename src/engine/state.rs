@@ -68,9 +68,9 @@ impl Elements {
         }
     }
 
-    /// `v ← v + F/m·h`, `ω ← ω + τ/I·h`.
-    pub fn kick(&mut self, inertia: &Inertia, h: f64) {
-        self.run(0..self.len()).kick(inertia, h);
+    /// `v ← v + F/m·h`, and `ω ← ω + τ/I·h` when `turning`.
+    pub fn kick(&mut self, inertia: &Inertia, h: f64, turning: bool) {
+        self.run(0..self.len()).kick(inertia, h, turning);
     }
 
     /// The elements `range`, to move.
@@ -114,11 +114,13 @@ impl Elements {
         runs
     }
 
-    /// Sets every force and torque to zero.
-    pub fn clear_forces(&mut self) {
+    /// Sets every force to zero, and every torque when `turning` (without, none is ever set).
+    pub fn clear_forces(&mut self, turning: bool) {
         self.fx.fill(0.0);
         self.fy.fill(0.0);
-        self.torque.fill(0.0);
+        if turning {
+            self.torque.fill(0.0);
+        }
     }
 
     /// The first element whose position, velocity or spin is not finite.
@@ -212,20 +214,26 @@ impl<'a> Run<'a> {
         )
     }
 
-    /// `v ← v + F/m·h`, `ω ← ω + τ/I·h`.
-    pub fn kick(&mut self, inertia: &Inertia, h: f64) {
+    /// `v ← v + F/m·h`, and `ω ← ω + τ/I·h` when `turning`: a scene without tangential
+    /// springs has no torque, and its spins do not change.
+    pub fn kick(&mut self, inertia: &Inertia, h: f64, turning: bool) {
         let (inv_mass, inv_moment) = (1.0 / inertia.mass, 1.0 / inertia.moment);
         for k in 0..self.x.len() {
             self.vx[k] += self.fx[k] * inv_mass * h;
             self.vy[k] += self.fy[k] * inv_mass * h;
-            self.spin[k] += self.torque[k] * inv_moment * h;
+        }
+        if turning {
+            for k in 0..self.x.len() {
+                self.spin[k] += self.torque[k] * inv_moment * h;
+            }
         }
     }
 
     /// The first half of a velocity-Verlet step in one pass over the run: `v ← v + F/m·h`,
     /// `ω ← ω + τ/I·h`, then `x ← x + v·dt`, `θ ← θ + ω·dt`, checking on the way that each
     /// element stays finite and whether one moved farther than `√reach²` from where `listed`
-    /// (the run's centres at the last build of the candidates) has it.
+    /// (the run's centres at the last build of the candidates) has it. Without `turning` (no
+    /// tangential spring, so no torque) the spins are left as they are.
     ///
     /// One pass instead of four (kick, drift, and the two checks each reading the columns once
     /// more): the columns are read once per step from memory. Each element's arithmetic is that
@@ -237,6 +245,7 @@ impl<'a> Run<'a> {
         dt: f64,
         listed: (&[f64], &[f64]),
         reach_squared: f64,
+        turning: bool,
     ) -> Drifted {
         let (inv_mass, inv_moment) = (1.0 / inertia.mass, 1.0 / inertia.moment);
         let n = self.x.len();
@@ -245,10 +254,14 @@ impl<'a> Run<'a> {
         let (fx, fy, torque) = (&self.fx[..n], &self.fy[..n], &self.torque[..n]);
         let (listed_x, listed_y) = (&listed.0[..n], &listed.1[..n]);
         let (mut not_finite, mut moved) = (false, false);
+        if turning {
+            for k in 0..n {
+                spin[k] += torque[k] * inv_moment * h;
+            }
+        }
         for k in 0..n {
             vx[k] += fx[k] * inv_mass * h;
             vy[k] += fy[k] * inv_mass * h;
-            spin[k] += torque[k] * inv_moment * h;
             x[k] += vx[k] * dt;
             y[k] += vy[k] * dt;
             angle[k] += spin[k] * dt;
