@@ -235,9 +235,11 @@ impl<'a> Run<'a> {
     /// (the run's centres at the last build of the candidates) has it. Without `turning` (no
     /// tangential spring, so no torque) the spins are left as they are.
     ///
-    /// One pass instead of four (kick, drift, and the two checks each reading the columns once
-    /// more): the columns are read once per step from memory. Each element's arithmetic is that
-    /// of a kick followed by a drift.
+    /// One pass for the kick, the drift and both checks (the spins, when they turn, in a short
+    /// pass of their own before), where there were four. The checks are folds without an early
+    /// exit, which vectorise: as `find` and `any` they had cost as much as the kick and the drift
+    /// together (docs/design.md §9). Each element's arithmetic is that of a kick followed by a
+    /// drift.
     pub fn kick_and_drift(
         &mut self,
         inertia: &Inertia,
