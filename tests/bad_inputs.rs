@@ -52,7 +52,129 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
     std::fs::write(not_a_run.join("notes.txt"), "mine").unwrap();
     let not_a_run = not_a_run.to_str().unwrap().to_string();
 
-    let cases: Vec<(Vec<String>, i32, Vec<&str>)> = vec![
+    // `dem2d run small --set S` for one bad setting S, refused with exit 2 naming these words.
+    let settings: &[(&str, &[&str])] = &[
+        // --set syntax.
+        ("nokey", &["--set", "KEY=VALUE"]),
+        ("=3", &["--set", "dotted key"]),
+        ("run=3", &["--set", "run"]),
+        ("material={radius=0.02}", &["--set", "material", "table"]),
+        ("packing.colour=1", &["--set", "colour"]),
+        ("version=2", &["--set", "version", "1"]),
+        // [material]
+        (
+            "material.radius=-0.01",
+            &["--set", "material.radius", "> 0"],
+        ),
+        ("material.radius=big", &["--set", "material.radius"]),
+        (
+            "material.youngs_modulus=inf",
+            &["material.youngs_modulus", "finite"],
+        ),
+        ("material.density=nan", &["material.density", "NaN"]),
+        (
+            "material.poisson_ratio=0.7",
+            &["material.poisson_ratio", "(-1, 0.5)"],
+        ),
+        ("material.shape=\"cube\"", &["material.shape", "disc"]),
+        ("material.thickness=0.01", &["material.thickness", "disc"]),
+        // [contact]
+        ("contact.p_pl=0", &["contact.p_pl", "inf"]),
+        ("contact.p_pl=-1e9", &["contact.p_pl", "> 0"]),
+        ("contact.p_pl=\"soft\"", &["contact.p_pl"]),
+        (
+            "contact.hertz_constant=\"exact\"",
+            &["contact.hertz_constant", "textbook"],
+        ),
+        ("contact.friction=-0.1", &["contact.friction", "≥ 0"]),
+        (
+            "contact.shear_stiffness=0",
+            &["contact.shear_stiffness", "> 0"],
+        ),
+        (
+            "contact.memory=\"maybe\"",
+            &["contact.memory", "true or false"],
+        ),
+        ("contact.poisson=1", &["--set", "poisson"]),
+        // [walls], [piston]
+        ("walls.friction=-1", &["walls.friction", "≥ 0"]),
+        ("piston.f0=-1", &["piston.f0", "≥ 0"]),
+        ("piston.t_max=0", &["piston.t_max", "> 0"]),
+        ("piston.mass=0", &["piston.mass", "auto"]),
+        // [packing]
+        ("packing.kind=\"crystal\"", &["packing.kind", "lattice"]),
+        ("packing.count=0", &["packing.count", "10000000"]),
+        ("packing.count=1e8", &["packing.count", "whole number"]),
+        ("packing.count=many", &["packing.count"]),
+        ("packing.seed=-1", &["packing.seed", "≥ 0"]),
+        ("packing.width=0", &["packing.width", "> 0"]),
+        ("packing.jitter=0.5", &["packing.jitter", "[0, 0.5)"]),
+        ("packing.height=0.2", &["packing.count", "0.2"]),
+        (
+            "packing.file=\"x.csv\"",
+            &["packing.file", "kind = \"file\""],
+        ),
+        ("packing.kind=\"file\"", &["packing.file", "required"]),
+        ("packing.top=\"level\"", &["packing.top", "flat"]),
+        // [run]
+        ("run.engine=\"bullet\"", &["run.engine", "reference"]),
+        (
+            "run.rapier_response=\"none\"",
+            &["run.rapier_response", "hook"],
+        ),
+        (
+            "run.rapier_pipeline=\"never\"",
+            &["run.rapier_pipeline", "every_step"],
+        ),
+        ("run.accuracy=\"perfect\"", &["run.accuracy", "fine"]),
+        ("run.dt=1e-4", &["run.dt", "stability"]),
+        ("run.dt=-1", &["run.dt", "> 0"]),
+        ("run.dt=1e-300", &["run.dt", "steps"]),
+        (
+            "contact.shear_stiffness=1e300",
+            &["run.dt", "contact.shear_stiffness"],
+        ),
+        ("material.density=1e-300", &["run.dt", "material.density"]),
+        ("piston.mass=1e-300", &["run.dt", "piston.mass"]),
+        ("run.t_end=0", &["run.t_end", "> 0"]),
+        ("run.t_end=inf", &["run.t_end", "finite"]),
+        (
+            "run.max_approach_over_r=1",
+            &["run.max_approach_over_r", "(0, 1)"],
+        ),
+        (
+            "run.max_approach_over_r=1e-300",
+            &["run.max_approach_over_r"],
+        ),
+        ("run.record_interval=0", &["run.record_interval", "> 0"]),
+        (
+            "run.record_interval=1e-300",
+            &["run.record_interval", "rows"],
+        ),
+        (
+            "run.pressure_window=1e300",
+            &["run.pressure_window", "run.t_end"],
+        ),
+        ("run.checkpoint_interval=-1", &["run.checkpoint_interval"]),
+        (
+            "run.checkpoint_interval=1e-9",
+            &["run.checkpoint_interval", "1e5"],
+        ),
+        // [record]
+        ("record.vtk_interval=-1", &["record.vtk_interval"]),
+        (
+            "record.vtk_interval=1e-12",
+            &["record.vtk_interval", "1e5 frames"],
+        ),
+        ("record.pairs=[[1, 100000]]", &["record.pairs", "499"]),
+        ("record.pairs=[[3, 4], [4, 3]]", &["record.pairs", "twice"]),
+        ("record.pairs=\"sometimes\"", &["record.pairs", "auto"]),
+        (
+            "record.force_chains=1",
+            &["record.force_chains", "true or false"],
+        ),
+    ];
+    let mut cases: Vec<(Vec<String>, i32, Vec<&str>)> = vec![
         // The scene file.
         (
             words(&["run", &syntax, "--out", NOWHERE]),
@@ -79,162 +201,10 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
             2,
             vec!["no-such-scene", "cannot read"],
         ),
-        // --set syntax.
-        (run_small(&["nokey"]), 2, vec!["--set", "KEY=VALUE"]),
-        (run_small(&["=3"]), 2, vec!["--set", "dotted key"]),
-        (run_small(&["run=3"]), 2, vec!["--set", "run"]),
-        (
-            run_small(&["material={radius=0.02}"]),
-            2,
-            vec!["--set", "material", "table"],
-        ),
-        (run_small(&["packing.colour=1"]), 2, vec!["--set", "colour"]),
-        (run_small(&["version=2"]), 2, vec!["--set", "version", "1"]),
-        // [material]
-        (
-            run_small(&["material.radius=-0.01"]),
-            2,
-            vec!["--set", "material.radius", "> 0"],
-        ),
-        (
-            run_small(&["material.radius=big"]),
-            2,
-            vec!["--set", "material.radius"],
-        ),
-        (
-            run_small(&["material.youngs_modulus=inf"]),
-            2,
-            vec!["material.youngs_modulus", "finite"],
-        ),
-        (
-            run_small(&["material.density=nan"]),
-            2,
-            vec!["material.density", "NaN"],
-        ),
-        (
-            run_small(&["material.poisson_ratio=0.7"]),
-            2,
-            vec!["material.poisson_ratio", "(-1, 0.5)"],
-        ),
-        (
-            run_small(&["material.shape=\"cube\""]),
-            2,
-            vec!["material.shape", "disc"],
-        ),
-        (
-            run_small(&["material.thickness=0.01"]),
-            2,
-            vec!["material.thickness", "disc"],
-        ),
-        // [contact]
-        (
-            run_small(&["contact.p_pl=0"]),
-            2,
-            vec!["contact.p_pl", "inf"],
-        ),
-        (
-            run_small(&["contact.p_pl=-1e9"]),
-            2,
-            vec!["contact.p_pl", "> 0"],
-        ),
-        (
-            run_small(&["contact.p_pl=\"soft\""]),
-            2,
-            vec!["contact.p_pl"],
-        ),
-        (
-            run_small(&["contact.hertz_constant=\"exact\""]),
-            2,
-            vec!["contact.hertz_constant", "textbook"],
-        ),
-        (
-            run_small(&["contact.friction=-0.1"]),
-            2,
-            vec!["contact.friction", "≥ 0"],
-        ),
-        (
-            run_small(&["contact.shear_stiffness=0"]),
-            2,
-            vec!["contact.shear_stiffness", "> 0"],
-        ),
-        (
-            run_small(&["contact.memory=\"maybe\""]),
-            2,
-            vec!["contact.memory", "true or false"],
-        ),
-        (
-            run_small(&["contact.poisson=1"]),
-            2,
-            vec!["--set", "poisson"],
-        ),
-        // [walls], [piston]
-        (
-            run_small(&["walls.friction=-1"]),
-            2,
-            vec!["walls.friction", "≥ 0"],
-        ),
-        (run_small(&["piston.f0=-1"]), 2, vec!["piston.f0", "≥ 0"]),
-        (
-            run_small(&["piston.t_max=0"]),
-            2,
-            vec!["piston.t_max", "> 0"],
-        ),
-        (
-            run_small(&["piston.mass=0"]),
-            2,
-            vec!["piston.mass", "auto"],
-        ),
-        // [packing]
-        (
-            run_small(&["packing.kind=\"crystal\""]),
-            2,
-            vec!["packing.kind", "lattice"],
-        ),
-        (
-            run_small(&["packing.count=0"]),
-            2,
-            vec!["packing.count", "10000000"],
-        ),
-        (
-            run_small(&["packing.count=1e8"]),
-            2,
-            vec!["packing.count", "whole number"],
-        ),
-        (run_small(&["packing.count=many"]), 2, vec!["packing.count"]),
-        (
-            run_small(&["packing.seed=-1"]),
-            2,
-            vec!["packing.seed", "≥ 0"],
-        ),
-        (
-            run_small(&["packing.width=0"]),
-            2,
-            vec!["packing.width", "> 0"],
-        ),
-        (
-            run_small(&["packing.jitter=0.5"]),
-            2,
-            vec!["packing.jitter", "[0, 0.5)"],
-        ),
         (
             run_small(&["packing.kind=\"loose\"", "packing.fraction=1e-9"]),
             2,
             vec!["packing.fraction", "0.001"],
-        ),
-        (
-            run_small(&["packing.height=0.2"]),
-            2,
-            vec!["packing.count", "0.2"],
-        ),
-        (
-            run_small(&["packing.file=\"x.csv\""]),
-            2,
-            vec!["packing.file", "kind = \"file\""],
-        ),
-        (
-            run_small(&["packing.kind=\"file\""]),
-            2,
-            vec!["packing.file", "required"],
         ),
         (
             packing("/nonexistent/p.csv"),
@@ -260,69 +230,9 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
             vec!["packing.top", "rough"],
         ),
         (
-            run_small(&["packing.top=\"level\""]),
-            2,
-            vec!["packing.top", "flat"],
-        ),
-        // [run]
-        (
-            run_small(&["run.engine=\"bullet\""]),
-            2,
-            vec!["run.engine", "reference"],
-        ),
-        (
-            run_small(&["run.rapier_response=\"none\""]),
-            2,
-            vec!["run.rapier_response", "hook"],
-        ),
-        (
-            run_small(&["run.rapier_pipeline=\"never\""]),
-            2,
-            vec!["run.rapier_pipeline", "every_step"],
-        ),
-        (
-            run_small(&["run.accuracy=\"perfect\""]),
-            2,
-            vec!["run.accuracy", "fine"],
-        ),
-        (run_small(&["run.dt=1e-4"]), 2, vec!["run.dt", "stability"]),
-        (run_small(&["run.dt=-1"]), 2, vec!["run.dt", "> 0"]),
-        (run_small(&["run.dt=1e-300"]), 2, vec!["run.dt", "steps"]),
-        (
-            run_small(&["contact.shear_stiffness=1e300"]),
-            2,
-            vec!["run.dt", "contact.shear_stiffness"],
-        ),
-        (
-            run_small(&["material.density=1e-300"]),
-            2,
-            vec!["run.dt", "material.density"],
-        ),
-        (
-            run_small(&["piston.mass=1e-300"]),
-            2,
-            vec!["run.dt", "piston.mass"],
-        ),
-        (run_small(&["run.t_end=0"]), 2, vec!["run.t_end", "> 0"]),
-        (
-            run_small(&["run.t_end=inf"]),
-            2,
-            vec!["run.t_end", "finite"],
-        ),
-        (
             run_small(&["run.t_end=1e300", "run.dt=1e-7"]),
             2,
             vec!["run.dt", "1e10"],
-        ),
-        (
-            run_small(&["run.max_approach_over_r=1"]),
-            2,
-            vec!["run.max_approach_over_r", "(0, 1)"],
-        ),
-        (
-            run_small(&["run.max_approach_over_r=1e-300"]),
-            2,
-            vec!["run.max_approach_over_r"],
         ),
         (
             run_small(&["run.max_energy_error=0"]),
@@ -330,65 +240,9 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
             vec!["run.max_energy_error", "(0, 1]"],
         ),
         (
-            run_small(&["run.record_interval=0"]),
-            2,
-            vec!["run.record_interval", "> 0"],
-        ),
-        (
-            run_small(&["run.record_interval=1e-300"]),
-            2,
-            vec!["run.record_interval", "rows"],
-        ),
-        (
-            run_small(&["run.pressure_window=1e300"]),
-            2,
-            vec!["run.pressure_window", "run.t_end"],
-        ),
-        (
-            run_small(&["run.checkpoint_interval=-1"]),
-            2,
-            vec!["run.checkpoint_interval"],
-        ),
-        (
-            run_small(&["run.checkpoint_interval=1e-9"]),
-            2,
-            vec!["run.checkpoint_interval", "1e5"],
-        ),
-        // [record]
-        (
-            run_small(&["record.vtk_interval=-1"]),
-            2,
-            vec!["record.vtk_interval"],
-        ),
-        (
-            run_small(&["record.vtk_interval=1e-12"]),
-            2,
-            vec!["record.vtk_interval", "1e5 frames"],
-        ),
-        (
             run_small(&["record.pairs=[[1, 1]]"]),
             2,
             vec!["record.pairs", "[1, 1]"],
-        ),
-        (
-            run_small(&["record.pairs=[[1, 100000]]"]),
-            2,
-            vec!["record.pairs", "499"],
-        ),
-        (
-            run_small(&["record.pairs=[[3, 4], [4, 3]]"]),
-            2,
-            vec!["record.pairs", "twice"],
-        ),
-        (
-            run_small(&["record.pairs=\"sometimes\""]),
-            2,
-            vec!["record.pairs", "auto"],
-        ),
-        (
-            run_small(&["record.force_chains=1"]),
-            2,
-            vec!["record.force_chains", "true or false"],
         ),
         // Flags and folders.
         (
@@ -598,6 +452,11 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
             vec!["/dev/null/p.csv"],
         ),
     ];
+    cases.extend(
+        settings
+            .iter()
+            .map(|(setting, names)| (run_small(&[setting]), 2, names.to_vec())),
+    );
     assert!(cases.len() >= 60, "{} cases", cases.len());
     let mut failures = Vec::new();
     for (args, code, names) in &cases {

@@ -121,13 +121,8 @@ fn gas_energy_errors(dt: f64) -> Vec<f64> {
         "contact.p_pl=inf",
     ]);
     let (law, inertia) = (steel.contact_law(), steel.inertia());
-    let mut seed = 12345u64;
-    let mut random = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    let mut uniform = common::uniform(12345);
+    let mut random = || uniform() * 2.0 - 1.0;
     let placements: Vec<Placement> = (0..20)
         .map(|k| Placement {
             position: [0.02 + 0.04 * (k % 5) as f64, 0.02 + 0.04 * (k / 5) as f64],

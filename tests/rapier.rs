@@ -4,6 +4,8 @@ use std::path::Path;
 
 use std::sync::Arc;
 
+mod common;
+
 use dem2d::engine::rapier::{Options, Pipeline, Rapier, Response};
 use dem2d::engine::{build, Choice, Engine, Fault, Placement};
 use dem2d::harness::collide::{Collider, Impact};
@@ -229,13 +231,8 @@ fn fast_loose_scene() -> (Scene, Vec<Placement>, f64) {
         ],
     );
     let centres = dem2d::scene::packing::generate(&scene, Path::new("small.toml")).unwrap();
-    let mut seed = 7u64;
-    let mut next = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    let mut uniform = common::uniform(7);
+    let mut next = || uniform() * 2.0 - 1.0;
     let placements = centres
         .iter()
         .map(|&position| Placement {

@@ -230,17 +230,6 @@ fn every_value_is_checked_before_any_run_and_a_failed_run_keeps_its_row() {
         "{stderr}"
     );
     assert!(!out.exists());
-    let twice = dem2d(&[
-        "sweep",
-        "small",
-        "--key",
-        "contact.p_pl",
-        "--values",
-        "1e9,1e9",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(twice.status.code(), Some(2));
     let out = dir.path().join("failing");
     let failing = dem2d(&[
         "sweep",

@@ -95,13 +95,8 @@ fn a_pass_that_stops_in_an_early_block_leaves_the_same_state_on_any_number_of_th
     let (scene, _) = Scene::load("small", &[]).unwrap();
     let (law, inertia) = (scene.contact_law(), scene.inertia());
     let r = law.radius;
-    let mut seed = 7u64;
-    let mut random = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut uniform = common::uniform(7);
+    let mut random = || uniform() - 0.5;
     let placements: Vec<Placement> = (0..3000)
         .map(|k| {
             let (column, row) = ((k % 60) as f64, (k / 60) as f64);

@@ -43,3 +43,14 @@ pub fn resolved(name: &str, settings: &[&str]) -> Resolved {
     let (scene, path) = Scene::load(name, &settings).unwrap();
     Resolved::new(&scene, &path).unwrap()
 }
+
+/// Uniform deviates in [0, 1) from a 64-bit linear congruential generator started at `seed`:
+/// the same numbers on every machine, for tests that scatter elements.
+pub fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
