@@ -612,19 +612,23 @@ impl WithModel for StoredEnergy<'_> {
 
     fn apply<M: ContactModel>(self, model: M) -> f64 {
         let core = self.core;
-        let mut potential: f64 = core
+        let mut potential = core
             .pairs
             .pairs()
             .iter()
-            .map(|p| model.pair_energy(p.approach, &p.state))
-            .sum();
+            .fold(0.0, |sum, p| sum + model.pair_energy(p.approach, &p.state));
+        // A plane stores energy only where an element presses on it or a spring holds it, a few
+        // hundred of the 4n element–plane pairs: the others, whose energy is exactly +0, are
+        // not added, which leaves the sum as it was and spares a chain of 4n additions.
         if let Some(b) = &core.boundaries {
             let radius = core.law.radius;
             for k in 0..core.elements.len() {
                 let distances = wall_distances(core, b.width, k);
                 for (wall, distance) in distances.iter().enumerate() {
-                    potential += model.wall_energy(radius - distance);
-                    if M::WALL_FRICTION {
+                    if *distance < radius {
+                        potential += model.wall_energy(radius - distance);
+                    }
+                    if M::WALL_FRICTION && core.wall_shear[k][wall] != 0.0 {
                         potential += model.spring_energy(core.wall_shear[k][wall]);
                     }
                 }
