@@ -9,7 +9,8 @@
 /// All pairs (i, j), i < j, with `|x_i − x_j| < cutoff`, sorted.
 pub fn close_pairs(x: &[f64], y: &[f64], cutoff: f64) -> Vec<(u32, u32)> {
     let count = x.len();
-    let mut pairs = Vec::new();
+    // A dense packing in the plane has about three partners above each element.
+    let mut pairs = Vec::with_capacity(3 * count);
     if count < 2 {
         return pairs;
     }
@@ -39,32 +40,35 @@ pub fn close_pairs(x: &[f64], y: &[f64], cutoff: f64) -> Vec<(u32, u32)> {
     }
     let mut fill = start.clone();
     let mut members = vec![0u32; count];
+    let (mut member_x, mut member_y) = (vec![0.0; count], vec![0.0; count]);
     for (k, &(column, row)) in cells.iter().enumerate() {
         let c = row * columns + column;
         members[fill[c]] = k as u32;
+        (member_x[fill[c]], member_y[fill[c]]) = (x[k], y[k]);
         fill[c] += 1;
     }
 
     // Element by element in order, each one's partners sorted on their own (a handful): the
-    // list comes out sorted without sorting it whole.
+    // list comes out sorted without sorting it whole. The three cells of a row of neighbours
+    // are consecutive in `members`, one run each. Every member of a run is written and kept
+    // only if it is above i and close enough: a branch on either would be mispredicted about
+    // every other time.
     let cutoff_squared = cutoff * cutoff;
     for (i, &(column, row)) in cells.iter().enumerate() {
+        let (left, right) = (column.saturating_sub(1), (column + 2).min(columns));
         let first = pairs.len();
+        let mut kept = first;
         for near_row in row.saturating_sub(1)..(row + 2).min(rows) {
-            for near_column in column.saturating_sub(1)..(column + 2).min(columns) {
-                let c = near_row * columns + near_column;
-                for &j in &members[start[c]..start[c + 1]] {
-                    let j = j as usize;
-                    if j <= i {
-                        continue;
-                    }
-                    let (dx, dy) = (x[i] - x[j], y[i] - y[j]);
-                    if dx * dx + dy * dy < cutoff_squared {
-                        pairs.push((i as u32, j as u32));
-                    }
-                }
+            let run = start[near_row * columns + left]..start[near_row * columns + right];
+            pairs.resize(kept + run.len(), (0, 0));
+            for m in run {
+                let j = members[m];
+                let (dx, dy) = (x[i] - member_x[m], y[i] - member_y[m]);
+                pairs[kept] = (i as u32, j);
+                kept += usize::from((j as usize > i) & (dx * dx + dy * dy < cutoff_squared));
             }
         }
+        pairs.truncate(kept);
         pairs[first..].sort_unstable();
     }
     pairs
