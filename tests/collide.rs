@@ -169,9 +169,11 @@ fn infinite_and_huge_plastic_limits_agree_exactly() {
         angle_degrees: 35.0,
         spin: 40.0,
     };
-    let elastic = collide_once(&scene(&["contact.p_pl=inf"]), impact);
-    let huge = collide_once(&scene(&["contact.p_pl=1e30"]), impact);
-    assert_eq!(elastic, huge);
+    for friction in ["contact.friction=0.1", "contact.friction=0"] {
+        let elastic = collide_once(&scene(&["contact.p_pl=inf", friction]), impact);
+        let huge = collide_once(&scene(&["contact.p_pl=1e30", friction]), impact);
+        assert_eq!(elastic, huge, "{friction}");
+    }
 }
 
 fn oblique(

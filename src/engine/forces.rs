@@ -16,7 +16,7 @@ use super::core::Core;
 use super::ledger::Accounts;
 use super::pairs::Pair;
 use super::pairs::PairStore;
-use super::parallel::{block_end, block_of, PairForce, Parallel};
+use super::parallel::{PairForce, Parallel};
 use super::phases::lap;
 use super::state::Elements;
 use super::Fault;
@@ -70,20 +70,20 @@ impl WithModel for ForcePass<'_, '_> {
     fn apply<M: ContactModel>(self, model: M) -> Result<(), Fault> {
         let ForcePass { core, dt, walls } = self;
         let mut clock = Instant::now();
-        let mut pairs = std::mem::take(&mut core.pairs.listed);
+        let (mut pairs, blocks) = core.pairs.take_listed();
         let parallel = core.parallel.take();
         let outcome = match parallel {
             Some(mut parallel) if parallel.worth(pairs.len()) => {
-                let outcome = parallel_pairs(core, &model, &mut parallel, &mut pairs, dt);
+                let outcome = parallel_pairs(core, &model, &mut parallel, &mut pairs, &blocks, dt);
                 core.parallel = Some(parallel);
                 outcome
             }
             other => {
                 core.parallel = other;
-                serial_pairs(core, &model, &mut pairs, dt)
+                serial_pairs(core, &model, &mut pairs, &blocks, dt)
             }
         };
-        core.pairs.listed = pairs;
+        core.pairs.put_back(pairs, blocks);
         lap(&mut core.phases.pairs, &mut clock);
         outcome?;
         let Some(width) = core.boundaries.as_ref().map(|b| b.width) else {
@@ -244,10 +244,25 @@ fn firsts<M: ContactModel>(
     (touched, loaded, yielded)
 }
 
+/// Whether [`firsts`] finds anything, without marking the pair: one flag for the loop, the
+/// three of the event only on the rare path that books one.
+#[inline(always)]
+fn is_fresh<M: ContactModel>(
+    pair: &Pair,
+    was_touching: bool,
+    out: &PairOutcome,
+    loaded_force: f64,
+) -> bool {
+    let yields = M::PLASTIC && out.branch == Branch::Plastic;
+    (!was_touching & pair.state.touching)
+        | (!pair.loaded & ((out.normal_force > loaded_force) | yields))
+        | (yields & !pair.yielded)
+}
+
 /// How evaluating pairs came to halt.
 enum Halt {
-    /// The pairs before this index were evaluated, and they end the block.
-    End(usize),
+    /// Every pair was evaluated.
+    End,
     /// The pair at this index did something for the first time; it is evaluated and exerted.
     Event(usize, Event),
     /// The pass stops at this pair, which exerted nothing.
@@ -273,7 +288,6 @@ struct Sums {
 fn evaluate_until<M: ContactModel>(
     pass: Pass<M>,
     pairs: &mut [Pair],
-    block: u32,
     sums: &mut Sums,
     exert: &mut impl FnMut(usize, usize, usize, PairForce),
 ) -> Halt {
@@ -288,12 +302,8 @@ fn evaluate_until<M: ContactModel>(
         mut plastic,
         mut max_approach,
     } = *sums;
-    let mut halt = Halt::End(pairs.len());
+    let mut halt = Halt::End;
     for (k, pair) in pairs.iter_mut().enumerate() {
-        if block_of(pair) != block {
-            halt = Halt::End(k);
-            break;
-        }
         let was_touching = pair.state.touching;
         let (i, j) = (pair.i as usize, pair.j as usize);
         let outcome = model.pair(
@@ -325,13 +335,14 @@ fn evaluate_until<M: ContactModel>(
             halt = Halt::Stop(Stop::Overlap(pair.i, pair.j, out.approach));
             break;
         }
-        let (touched, loaded, yielded) = firsts::<M>(pair, was_touching, &out, limits.loaded_force);
         if M::PLASTIC {
             plastic += out.plastic_dissipation;
         }
         let torque = if M::FRICTION { out.torque } else { 0.0 };
         exert(k, i, j, [out.force_on_i.x, out.force_on_i.y, torque]);
-        if touched || loaded || yielded {
+        if is_fresh::<M>(pair, was_touching, &out, limits.loaded_force) {
+            let (touched, loaded, yielded) =
+                firsts::<M>(pair, was_touching, &out, limits.loaded_force);
             let event = Event {
                 i: pair.i,
                 j: pair.j,
@@ -351,39 +362,35 @@ fn evaluate_until<M: ContactModel>(
     halt
 }
 
-/// Evaluates the block of pairs that starts `pairs`: writes each pair's last evaluation and
-/// what it now remembers into it, books the block into `tally` and hands each pair's force to
-/// `exert` (with its index and its elements), until the end of the block or the first pair that
-/// stops the pass. Returns the number of pairs in the block.
+/// Evaluates the block `pairs`: writes each pair's last evaluation and what it now remembers
+/// into it, books the block into `tally` and hands each pair's force to `exert` (with its index
+/// and its elements), until the end of the block or the first pair that stops the pass.
 #[inline(always)]
 fn evaluate_block<M: ContactModel>(
     pass: Pass<M>,
     pairs: &mut [Pair],
     tally: &mut Tally,
     mut exert: impl FnMut(usize, usize, usize, PairForce),
-) -> usize {
-    let block = block_of(&pairs[0]);
+) {
     let mut sums = Sums::default();
     let mut start = 0;
-    let length = loop {
+    loop {
         let mut shifted = |k, i, j, force| exert(start + k, i, j, force);
-        let rest = &mut pairs[start..];
-        match evaluate_until(pass, rest, block, &mut sums, &mut shifted) {
-            Halt::End(k) => break start + k,
+        match evaluate_until(pass, &mut pairs[start..], &mut sums, &mut shifted) {
+            Halt::End => break,
             Halt::Event(k, event) => {
                 tally.events.push(event);
                 start += k + 1;
             }
             Halt::Stop(stop) => {
                 tally.stop = Some(stop);
-                break block_end(pairs, start);
+                break;
             }
         }
-    };
+    }
     tally.friction = sums.friction;
     tally.plastic = sums.plastic;
     tally.max_approach = sums.max_approach;
-    length
 }
 
 /// Takes a block's tally into the accounts and the store (`y`: the elements' heights, for where
@@ -429,6 +436,7 @@ fn serial_pairs<M: ContactModel>(
     core: &mut Core,
     model: &M,
     pairs: &mut [Pair],
+    blocks: &[usize],
     dt: Option<f64>,
 ) -> Result<(), Fault> {
     let turning = core.turning();
@@ -457,17 +465,18 @@ fn serial_pairs<M: ContactModel>(
     let mut tally = Tally::default();
     let mut stop = None;
     let mut start = 0;
-    while start < pairs.len() {
+    for &length in blocks {
         tally.clear();
-        let rest = &mut pairs[start..];
-        start += if stop.is_some() {
+        let block = &mut pairs[start..start + length];
+        start += length;
+        if stop.is_some() {
             // The threaded pass evaluates every block, each up to its own first stop: so does
             // this one past the stop, booking nothing, so that the pairs' state after a fault
             // (and the stored energy the summary reports) does not depend on the number of
             // threads.
-            evaluate_block(pass, rest, &mut tally, |_, _, _, _| {})
+            evaluate_block(pass, block, &mut tally, |_, _, _, _| {});
         } else {
-            let length = evaluate_block(pass, rest, &mut tally, |_, i, j, f| {
+            evaluate_block(pass, block, &mut tally, |_, i, j, f| {
                 fx[i] += f[0];
                 fy[i] += f[1];
                 fx[j] -= f[0];
@@ -478,8 +487,7 @@ fn serial_pairs<M: ContactModel>(
                 }
             });
             stop = book(&mut core.accounts, &mut core.pairs, columns.y, &tally);
-            length
-        };
+        }
     }
     match stop {
         Some(stop) => Err(fault(core, stop)),
@@ -495,6 +503,7 @@ fn parallel_pairs<M: ContactModel>(
     model: &M,
     parallel: &mut Parallel,
     pairs: &mut [Pair],
+    blocks: &[usize],
     dt: Option<f64>,
 ) -> Result<(), Fault> {
     if parallel.stale {
@@ -508,10 +517,10 @@ fn parallel_pairs<M: ContactModel>(
         dt,
         limits: limits(core),
     };
-    parallel.blocks(pairs, columns.x.len(), |block, forces, tally| {
+    parallel.blocks(pairs, blocks, columns.x.len(), |block, forces, tally| {
         evaluate_block(pass, block, tally, |k, _, _, force| {
             forces[k] = force;
-        })
+        });
     });
     for tally in parallel.tallies.iter().flatten() {
         if let Some(stop) = book(&mut core.accounts, &mut core.pairs, &core.elements.y, tally) {

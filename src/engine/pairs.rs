@@ -9,6 +9,7 @@ use std::collections::{BTreeMap, HashSet};
 
 use serde::{Deserialize, Serialize};
 
+use super::parallel::block_lengths;
 use crate::contact::energy::spring_energy;
 use crate::contact::normal::Branch;
 use crate::contact::pair::PairState;
@@ -51,12 +52,34 @@ pub struct PairStore {
     /// fresh list of a few MB each time would be fresh pages, each a page fault.
     #[serde(skip)]
     spare: Vec<Pair>,
+    /// The lengths of the blocks of `listed` ([`block_lengths`]), found at each relist; empty
+    /// in a store just read back, until [`PairStore::take_listed`] finds them again.
+    #[serde(skip)]
+    blocks: Vec<usize>,
 }
 
 impl PairStore {
     /// The candidate pairs, sorted by (i, j).
     pub fn pairs(&self) -> &[Pair] {
         &self.listed
+    }
+
+    /// Takes the candidate pairs out, with the lengths of their blocks ([`block_lengths`]), for
+    /// a pass that needs the rest of the store; [`PairStore::put_back`] returns them.
+    pub(super) fn take_listed(&mut self) -> (Vec<Pair>, Vec<usize>) {
+        if self.blocks.is_empty() && !self.listed.is_empty() {
+            self.blocks = block_lengths(&self.listed);
+        }
+        (
+            std::mem::take(&mut self.listed),
+            std::mem::take(&mut self.blocks),
+        )
+    }
+
+    /// Returns what [`PairStore::take_listed`] took.
+    pub(super) fn put_back(&mut self, listed: Vec<Pair>, blocks: Vec<usize>) {
+        self.listed = listed;
+        self.blocks = blocks;
     }
 
     /// Candidate pair (i, j), i < j, if listed.
@@ -143,6 +166,7 @@ impl PairStore {
         for p in old {
             self.retire(p, law, friction);
         }
+        self.blocks = block_lengths(&listed);
         self.listed = listed;
         self.spare = previous;
     }

@@ -31,18 +31,13 @@ pub fn block_of(pair: &Pair) -> u32 {
     pair.i / BLOCK_ELEMENTS as u32
 }
 
-/// The end of the block that starts at `start`: found by doubling steps from its start, then
-/// bisection, so that only pairs of the block itself (which the pass reads next) are touched,
-/// not the far parts of a list larger than the cache.
-pub fn block_end(pairs: &[Pair], start: usize) -> usize {
-    let this = block_of(&pairs[start]);
-    let (mut inside, mut step) = (start, 1);
-    while inside + step < pairs.len() && block_of(&pairs[inside + step]) == this {
-        inside += step;
-        step *= 2;
-    }
-    let beyond = (inside + step).min(pairs.len());
-    inside + 1 + pairs[inside + 1..beyond].partition_point(|p| block_of(p) == this)
+/// The lengths of the runs of `pairs` (sorted by (i, j)) that each lie in one block, in order:
+/// found once per list, so that the pass takes whole blocks without testing each pair.
+pub fn block_lengths(pairs: &[Pair]) -> Vec<usize> {
+    pairs
+        .chunk_by(|a, b| block_of(a) == block_of(b))
+        .map(<[Pair]>::len)
+        .collect()
 }
 
 /// The force of one pair: on i, `(F_x, F_y)` and the torque `τ`; j receives `(−F_x, −F_y)` and
@@ -184,21 +179,35 @@ impl Parallel {
             .collect()
     }
 
-    /// Runs `block` on every block of `pairs` (of `elements` elements), each member on the
-    /// blocks of the elements it owns: the pairs from the block's first on, their slots in
-    /// [`Parallel::forces`] and the block's [`Tally`] (in [`Parallel::tallies`], member by
-    /// member, block by block); `block` returns the number of pairs in its block.
+    /// Runs `block` on every block of `pairs` (of `elements` elements; `lengths` from
+    /// [`block_lengths`]), each member on the blocks of the elements it owns: the block's pairs,
+    /// their slots in [`Parallel::forces`] and the block's [`Tally`] (in [`Parallel::tallies`],
+    /// member by member, block by block).
     pub fn blocks(
         &mut self,
         pairs: &mut [Pair],
+        lengths: &[usize],
         elements: usize,
-        block: impl Fn(&mut [Pair], &mut [PairForce], &mut Tally) -> usize + Sync,
+        block: impl Fn(&mut [Pair], &mut [PairForce], &mut Tally) + Sync,
     ) {
-        let lengths = self.pair_shares(pairs, elements);
+        let shares_of_pairs = self.pair_shares(pairs, elements);
+        // The members own whole blocks: each share is a run of consecutive blocks.
+        let mut next = 0;
+        let blocks_of_members: Vec<std::ops::Range<usize>> = shares_of_pairs
+            .iter()
+            .map(|&share| {
+                let (first, mut total) = (next, 0);
+                while total < share {
+                    total += lengths[next];
+                    next += 1;
+                }
+                first..next
+            })
+            .collect();
         self.forces.resize(pairs.len(), [0.0; 3]);
-        self.tallies.resize_with(lengths.len(), Vec::new);
-        let pairs = shares(pairs, lengths.iter().copied());
-        let forces = shares(&mut self.forces, lengths.iter().copied());
+        self.tallies.resize_with(shares_of_pairs.len(), Vec::new);
+        let pairs = shares(pairs, shares_of_pairs.iter().copied());
+        let forces = shares(&mut self.forces, shares_of_pairs.iter().copied());
         let tallies: Vec<Mutex<&mut Vec<Tally>>> =
             self.tallies.iter_mut().map(Mutex::new).collect();
         self.team.run(&|k| {
@@ -207,17 +216,15 @@ impl Parallel {
             let mut tallies = tallies[k].lock().expect("a member's own tallies");
             // A pair the pass skips (it exerts nothing) leaves its slot as it is: zero.
             forces.fill([0.0; 3]);
-            let (mut start, mut count) = (0, 0);
-            while start < pairs.len() {
-                if count == tallies.len() {
-                    tallies.push(Tally::default());
-                }
-                let tally = &mut tallies[count];
+            let lengths = &lengths[blocks_of_members[k].clone()];
+            tallies.resize_with(lengths.len(), Tally::default);
+            let mut start = 0;
+            for (&length, tally) in lengths.iter().zip(tallies.iter_mut()) {
+                let range = start..start + length;
                 tally.clear();
-                start += block(&mut pairs[start..], &mut forces[start..], tally);
-                count += 1;
+                block(&mut pairs[range.clone()], &mut forces[range], tally);
+                start += length;
             }
-            tallies.truncate(count);
         });
     }
 
@@ -308,10 +315,9 @@ mod tests {
             }
             let mut found = Vec::new();
             let mut start = 0;
-            while start < pairs.len() {
-                let end = block_end(&pairs, start);
-                found.push(start..end);
-                start = end;
+            for length in block_lengths(&pairs) {
+                found.push(start..start + length);
+                start += length;
             }
             assert_eq!(found, expected, "{firsts:?}");
         }
