@@ -107,6 +107,16 @@ pub fn normal_force(law: &ContactLaw, approach: f64, state: NormalState) -> Norm
     }
 }
 
+/// The branch of the elastic law (eq. 2) at approach `δ`: pressed while the elements overlap.
+#[inline(always)]
+pub fn elastic_branch(approach: f64) -> Branch {
+    if approach > 0.0 {
+        Branch::Elastic
+    } else {
+        Branch::Apart
+    }
+}
+
 /// [`normal_force`] compiled for a law known to be plastic (`PLASTIC`, `P_pl` finite) or
 /// elastic; the contact models of [`super::model`] call it with their variant's constant.
 #[inline(always)]
@@ -119,15 +129,10 @@ pub fn normal_force_as<const PLASTIC: bool>(
     if !PLASTIC {
         // Without a branch on the sign of δ: `C·0·√0` is the +0 of the apart case, and a
         // candidate list is about half apart, half pressed, in no order a processor can predict.
-        let pressed = approach > 0.0;
         return NormalResponse {
             force: hertz(approach.max(0.0)),
             state,
-            branch: if pressed {
-                Branch::Elastic
-            } else {
-                Branch::Apart
-            },
+            branch: elastic_branch(approach),
         };
     }
     if approach <= state.residual_approach {

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use super::energy::plastic_dissipation;
 use super::memory::{recall, SeparationPose};
-use super::normal::{normal_force_as, Branch, NormalState};
+use super::normal::{elastic_branch, normal_force_as, Branch, NormalState};
 use super::tangential::{slip_velocity, tangential_force};
 use super::ContactLaw;
 
@@ -104,10 +104,65 @@ fn line_of_centres(
 fn separation(xi: Vector2<f64>, xj: Vector2<f64>) -> Result<(Vector2<f64>, f64), CentresCoincide> {
     let offset = xi - xj;
     let distance = offset.norm();
-    if distance.is_nan() || distance <= 0.0 || distance.is_infinite() {
+    if !has_direction(distance) {
         return Err(CentresCoincide { distance });
     }
     Ok((offset, distance))
+}
+
+/// Whether centres `d` apart define a line of centres: `d` positive and finite.
+#[inline(always)]
+pub fn has_direction(distance: f64) -> bool {
+    !(distance.is_nan() || distance <= 0.0 || distance.is_infinite())
+}
+
+/// What Hertz's law alone (elastic, frictionless) makes of a pair's geometry: all of its
+/// evaluation that does not depend on the pair's state. A pass over many pairs finds these for
+/// a run of pairs at once, on packed registers, before [`hertz_outcome`] takes each into its
+/// pair (docs/design.md §9); [`evaluate`] composes the two for one pair.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HertzContact {
+    /// Approach δ (eq. 1) (m).
+    pub approach: f64,
+    /// `F_n = C·max(δ, 0)^{3/2}` (eq. 2) (N).
+    pub normal_force: f64,
+    /// `F_n·n` (N).
+    pub force_on_i: Vector2<f64>,
+}
+
+/// The [`HertzContact`] of centres `offset = x_i − x_j` apart, `distance = |offset|` (which
+/// [`has_direction`]).
+#[inline(always)]
+pub fn hertz_contact(law: &ContactLaw, offset: Vector2<f64>, distance: f64) -> HertzContact {
+    let approach = approach(law, distance);
+    let normal = offset / distance;
+    let normal_force = normal_force_as::<false>(law, approach, NormalState::default()).force;
+    HertzContact {
+        approach,
+        normal_force,
+        force_on_i: normal * normal_force,
+    }
+}
+
+/// The evaluation of a pair under Hertz's law alone, from its [`HertzContact`]; updates its
+/// state (whether it presses, whether the elements overlap).
+#[inline(always)]
+pub fn hertz_outcome(
+    law: &ContactLaw,
+    contact: HertzContact,
+    state: &mut PairState,
+) -> PairOutcome {
+    state.touching = contact.normal_force > 0.0;
+    state.overlapping = contact.approach > 0.0;
+    PairOutcome {
+        force_on_i: contact.force_on_i,
+        torque: -(law.radius - contact.approach) * state.shear_force,
+        approach: contact.approach,
+        normal_force: contact.normal_force,
+        branch: elastic_branch(contact.approach),
+        plastic_dissipation: 0.0,
+        friction_dissipation: 0.0,
+    }
 }
 
 /// The paper's approach, the half overlap `δ = r − d/2` of two elements whose centres are `d`
@@ -148,6 +203,13 @@ pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool
     state: &mut PairState,
 ) -> Result<PairOutcome, CentresCoincide> {
     let (offset, distance) = separation(i.position, j.position)?;
+    if !PLASTIC && !FRICTION {
+        return Ok(hertz_outcome(
+            law,
+            hertz_contact(law, offset, distance),
+            state,
+        ));
+    }
     let approach = approach(law, distance);
     let overlapping = approach > 0.0;
     // A pair apart that carries no spring and did not press at the last evaluation exerts

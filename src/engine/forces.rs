@@ -22,8 +22,12 @@ use super::state::Elements;
 use super::Fault;
 use crate::contact::model::{with_model, ContactModel, WithModel};
 use crate::contact::normal::Branch;
-use crate::contact::pair::{Element, PairOutcome};
+use crate::contact::pair::{
+    has_direction, hertz_contact, hertz_outcome, CentresCoincide, Element, HertzContact,
+    PairOutcome,
+};
 use crate::contact::wall::WallSlip;
+use crate::contact::ContactLaw;
 
 /// The planes of the box, in the order the force pass takes them.
 pub const WALLS: usize = 4;
@@ -277,26 +281,21 @@ struct Sums {
     max_approach: f64,
 }
 
-/// Evaluates the pairs of `block` at the start of `pairs` in order, adding to `sums`, writing
-/// each pair's last evaluation and what it now remembers into it and handing each pair's force
-/// to `exert` (with its index and elements), until the block ends, the first event or the first
-/// pair that stops the pass.
+/// Evaluates `pairs` in order, each by `evaluate` (given its index and the pair), adding to
+/// `sums`, writing each pair's last evaluation and what it now remembers into it and handing
+/// each pair's force to `exert` (with its index and elements), until the end, the first event
+/// or the first pair that stops the pass.
 ///
 /// The loop makes no call: what an event books (a set insertion) is left to the caller, so that
 /// the optimiser keeps the sums and the columns in registers.
 #[inline(always)]
 fn evaluate_until<M: ContactModel>(
-    pass: Pass<M>,
+    limits: Limits,
     pairs: &mut [Pair],
     sums: &mut Sums,
+    evaluate: &mut impl FnMut(usize, &mut Pair) -> Result<PairOutcome, CentresCoincide>,
     exert: &mut impl FnMut(usize, usize, usize, PairForce),
 ) -> Halt {
-    let Pass {
-        model,
-        columns,
-        dt,
-        limits,
-    } = pass;
     let Sums {
         mut friction,
         mut plastic,
@@ -306,12 +305,7 @@ fn evaluate_until<M: ContactModel>(
     for (k, pair) in pairs.iter_mut().enumerate() {
         let was_touching = pair.state.touching;
         let (i, j) = (pair.i as usize, pair.j as usize);
-        let outcome = model.pair(
-            &columns.element(i),
-            &columns.element(j),
-            dt,
-            &mut pair.state,
-        );
+        let outcome = evaluate(k, pair);
         let Ok(out) = outcome else {
             halt = Halt::Stop(Stop::Coincide(pair.i, pair.j));
             break;
@@ -365,6 +359,10 @@ fn evaluate_until<M: ContactModel>(
 /// Evaluates the block `pairs`: writes each pair's last evaluation and what it now remembers
 /// into it, books the block into `tally` and hands each pair's force to `exert` (with its index
 /// and its elements), until the end of the block or the first pair that stops the pass.
+///
+/// Under Hertz's law alone the pairs go in runs of [`RUN`], whose contacts are found first, all
+/// at once ([`HertzRun`]), then taken into their pairs one by one: the same arithmetic, pair by
+/// pair, in the same order.
 #[inline(always)]
 fn evaluate_block<M: ContactModel>(
     pass: Pass<M>,
@@ -372,18 +370,57 @@ fn evaluate_block<M: ContactModel>(
     tally: &mut Tally,
     mut exert: impl FnMut(usize, usize, usize, PairForce),
 ) {
+    let Pass {
+        model,
+        columns,
+        dt,
+        limits,
+    } = pass;
     let mut sums = Sums::default();
-    let mut start = 0;
-    loop {
-        let mut shifted = |k, i, j, force| exert(start + k, i, j, force);
-        match evaluate_until(pass, &mut pairs[start..], &mut sums, &mut shifted) {
-            Halt::End => break,
-            Halt::Event(k, event) => {
-                tally.events.push(event);
-                start += k + 1;
-            }
-            Halt::Stop(stop) => {
-                tally.stop = Some(stop);
+    let mut one_by_one = |_: usize, pair: &mut Pair| {
+        let (i, j) = (pair.i as usize, pair.j as usize);
+        model.pair(
+            &columns.element(i),
+            &columns.element(j),
+            dt,
+            &mut pair.state,
+        )
+    };
+    if M::PLASTIC || M::FRICTION {
+        evaluate_run::<M>(
+            limits,
+            pairs,
+            0,
+            &mut sums,
+            tally,
+            &mut one_by_one,
+            &mut exert,
+        );
+    } else {
+        let law = *model.law();
+        let mut run = HertzRun::default();
+        for (r, pairs) in pairs.chunks_mut(RUN).enumerate() {
+            let first = r * RUN;
+            // A run with a pair whose centres coincide goes one by one, which reports it.
+            let stopped = if run.find(&law, &columns, pairs) {
+                let mut found = |k: usize, pair: &mut Pair| {
+                    Ok(hertz_outcome(&law, run.contact(k), &mut pair.state))
+                };
+                evaluate_run::<M>(
+                    limits, pairs, first, &mut sums, tally, &mut found, &mut exert,
+                )
+            } else {
+                evaluate_run::<M>(
+                    limits,
+                    pairs,
+                    first,
+                    &mut sums,
+                    tally,
+                    &mut one_by_one,
+                    &mut exert,
+                )
+            };
+            if stopped {
                 break;
             }
         }
@@ -391,6 +428,105 @@ fn evaluate_block<M: ContactModel>(
     tally.friction = sums.friction;
     tally.plastic = sums.plastic;
     tally.max_approach = sums.max_approach;
+}
+
+/// [`evaluate_until`] over `pairs` (the first of them the `first`-th of its block), resumed after
+/// each event, which it books into `tally`; true if a pair stopped the pass.
+#[inline(always)]
+fn evaluate_run<M: ContactModel>(
+    limits: Limits,
+    pairs: &mut [Pair],
+    first: usize,
+    sums: &mut Sums,
+    tally: &mut Tally,
+    evaluate: &mut impl FnMut(usize, &mut Pair) -> Result<PairOutcome, CentresCoincide>,
+    exert: &mut impl FnMut(usize, usize, usize, PairForce),
+) -> bool {
+    let mut start = 0;
+    loop {
+        let mut shifted_evaluate = |k, pair: &mut Pair| evaluate(start + k, pair);
+        let mut shifted_exert = |k, i, j, force| exert(first + start + k, i, j, force);
+        match evaluate_until::<M>(
+            limits,
+            &mut pairs[start..],
+            sums,
+            &mut shifted_evaluate,
+            &mut shifted_exert,
+        ) {
+            Halt::End => return false,
+            Halt::Event(k, event) => {
+                tally.events.push(event);
+                start += k + 1;
+            }
+            Halt::Stop(stop) => {
+                tally.stop = Some(stop);
+                return true;
+            }
+        }
+    }
+}
+
+/// Pairs whose Hertz contacts are found at once.
+const RUN: usize = 32;
+
+/// The [`HertzContact`]s of a run of at most [`RUN`] pairs, column by column, so that the loop
+/// that finds them (two square roots and two divisions a pair) runs on packed registers.
+struct HertzRun {
+    approach: [f64; RUN],
+    normal_force: [f64; RUN],
+    fx: [f64; RUN],
+    fy: [f64; RUN],
+}
+
+impl Default for HertzRun {
+    fn default() -> Self {
+        HertzRun {
+            approach: [0.0; RUN],
+            normal_force: [0.0; RUN],
+            fx: [0.0; RUN],
+            fy: [0.0; RUN],
+        }
+    }
+}
+
+impl HertzRun {
+    /// Finds the contacts of `pairs`; false if the centres of one of them coincide.
+    #[inline(always)]
+    fn find(&mut self, law: &ContactLaw, columns: &Columns, pairs: &[Pair]) -> bool {
+        let n = pairs.len();
+        let (mut dx, mut dy) = ([0.0; RUN], [0.0; RUN]);
+        let (dx, dy) = (&mut dx[..n], &mut dy[..n]);
+        for (k, pair) in pairs.iter().enumerate() {
+            let (i, j) = (pair.i as usize, pair.j as usize);
+            dx[k] = columns.x[i] - columns.x[j];
+            dy[k] = columns.y[i] - columns.y[j];
+        }
+        let approach = &mut self.approach[..n];
+        let normal_force = &mut self.normal_force[..n];
+        let (fx, fy) = (&mut self.fx[..n], &mut self.fy[..n]);
+        let mut directed = true;
+        for k in 0..n {
+            let offset = Vector2::new(dx[k], dy[k]);
+            let distance = offset.norm();
+            directed &= has_direction(distance);
+            let contact = hertz_contact(law, offset, distance);
+            approach[k] = contact.approach;
+            normal_force[k] = contact.normal_force;
+            fx[k] = contact.force_on_i.x;
+            fy[k] = contact.force_on_i.y;
+        }
+        directed
+    }
+
+    /// The contact of the run's `k`-th pair.
+    #[inline(always)]
+    fn contact(&self, k: usize) -> HertzContact {
+        HertzContact {
+            approach: self.approach[k],
+            normal_force: self.normal_force[k],
+            force_on_i: Vector2::new(self.fx[k], self.fy[k]),
+        }
+    }
 }
 
 /// Takes a block's tally into the accounts and the store (`y`: the elements' heights, for where
@@ -644,5 +780,89 @@ impl WithModel for StoredEnergy<'_> {
             }
         }
         potential
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cells::close_pairs;
+    use crate::contact::pair::{evaluate, PairState};
+    use crate::contact::tests::paper_law;
+    use crate::engine::{Inertia, Placement, Settings};
+
+    /// Hertz's law alone over runs of pairs found at once gives, pair by pair, what [`evaluate`]
+    /// gives one pair at a time: the same states and forces to the bit, with events (first
+    /// touches) in the middle of runs and more pairs than several runs hold.
+    #[test]
+    fn hertz_runs_agree_with_the_pair_by_pair_law() {
+        let law = ContactLaw {
+            friction: 0.0,
+            ..paper_law(f64::INFINITY)
+        };
+        let r = law.radius;
+        let mut seed = 7u64;
+        let mut jitter = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.02 * r
+        };
+        let placements: Vec<Placement> = (0..600)
+            .map(|k| Placement {
+                position: [
+                    (k % 30) as f64 * 1.99 * r + jitter(),
+                    (k / 30) as f64 * 1.99 * r + jitter(),
+                ],
+                velocity: [jitter(), jitter()],
+                spin: 0.0,
+            })
+            .collect();
+        let settings = Settings {
+            dt: 1e-7,
+            margin: 0.2 * r,
+            max_approach_over_r: 0.5,
+            loaded_force: 1e-3,
+            threads: 1,
+        };
+        let inertia = Inertia {
+            mass: 1.0,
+            moment: 1.0,
+        };
+        let mut core = Core::new(law, inertia, settings, &placements, None);
+        let e = &core.elements;
+        let candidates = close_pairs(&e.x, &e.y, core.pair_cutoff());
+        assert!(candidates.len() > 20 * RUN);
+        core.relist(&candidates);
+        compute_forces(&mut core, Some(1e-7), &[]).unwrap();
+
+        let e = &core.elements;
+        let element = |k: usize| Element {
+            position: Vector2::new(e.x[k], e.y[k]),
+            velocity: Vector2::new(e.vx[k], e.vy[k]),
+            angle: e.angle[k],
+            spin: e.spin[k],
+        };
+        let (mut fx, mut fy) = (vec![0.0; e.len()], vec![0.0; e.len()]);
+        let mut touching = 0;
+        for (&(i, j), pair) in candidates.iter().zip(core.pairs.pairs()) {
+            let (i, j) = (i as usize, j as usize);
+            let mut state = PairState::default();
+            let out = evaluate(&law, &element(i), &element(j), Some(1e-7), &mut state).unwrap();
+            assert_eq!(pair.state, state);
+            assert_eq!(pair.approach.to_bits(), out.approach.to_bits());
+            assert_eq!(pair.normal_force.to_bits(), out.normal_force.to_bits());
+            assert_eq!(pair.branch, out.branch);
+            fx[i] += out.force_on_i.x;
+            fy[i] += out.force_on_i.y;
+            fx[j] -= out.force_on_i.x;
+            fy[j] -= out.force_on_i.y;
+            touching += usize::from(state.touching);
+        }
+        assert!(touching > 100 && touching < candidates.len() - 100);
+        assert_eq!(core.pair_counts().0, touching);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&e.fx), bits(&fx));
+        assert_eq!(bits(&e.fy), bits(&fy));
     }
 }
