@@ -12,7 +12,7 @@ use super::pairs::{Pair, PairStore};
 use super::parallel::{on_runs, Parallel};
 use super::phases::{lap, Phases};
 use super::skin::Skin;
-use super::state::{Drifted, Elements, Piston};
+use super::state::{Drifted, Elements, Piston, Rotation};
 use super::team::Team;
 use std::sync::Arc;
 use std::time::Instant;
@@ -60,6 +60,9 @@ pub struct Core {
     pub(crate) phases: Phases,
     /// The threads of the force pass, with `settings.threads` above 1.
     pub(crate) parallel: Option<Parallel>,
+    /// Whether some element's spin is not zero, as placed or restored (without a torque, the
+    /// spins never change).
+    spinning: bool,
 }
 
 impl Core {
@@ -91,6 +94,7 @@ impl Core {
             },
             phases: Phases::default(),
             parallel: (settings.threads > 1).then(|| Parallel::new(settings.threads)),
+            spinning: placements.iter().any(|p| p.spin != 0.0),
         }
     }
 
@@ -134,6 +138,7 @@ impl Core {
         self.accounts = state.accounts;
         self.wall_shear = state.wall_shear;
         self.phases = state.phases;
+        self.spinning = self.elements.spins();
         self.candidates_changed();
         Ok(())
     }
@@ -279,6 +284,18 @@ impl Core {
         self.law.has_friction() || self.law.has_wall_friction()
     }
 
+    /// What the first half of a step does to the spins and the angles: without a torque the
+    /// spins never change, and where none spins the angles stay.
+    pub(crate) fn rotation(&self) -> Rotation {
+        if self.turning() {
+            Rotation::Torqued
+        } else if self.spinning {
+            Rotation::Coasting
+        } else {
+            Rotation::Still
+        }
+    }
+
     /// True when element k lies within `r + margin` of plane `wall`.
     pub(crate) fn within_reach(&self, k: usize, wall: usize, margin: f64) -> bool {
         self.boundaries.as_ref().is_some_and(|b| {
@@ -320,18 +337,18 @@ impl Core {
         skin: &Skin,
     ) -> Result<(f64, bool), Fault> {
         let mut clock = Instant::now();
-        let (inertia, dt, turning) = (self.inertia, self.settings.dt, self.turning());
+        let (inertia, dt, rotation) = (self.inertia, self.settings.dt, self.rotation());
         let reach_squared = skin.reach_squared(self.settings.margin);
         let drifted = match self.team_for_elements() {
             Some(team) => Drifted::of_runs(on_runs(&team, &mut self.elements, |run| {
                 let listed = skin.listed(run.first..run.first + run.x.len());
-                run.kick_and_drift(&inertia, h, dt, listed, reach_squared, turning)
+                run.kick_and_drift(&inertia, h, dt, listed, reach_squared, rotation)
             })),
             None => {
                 let n = self.elements.len();
                 let listed = skin.listed(0..n);
                 let mut run = self.elements.run(0..n);
-                run.kick_and_drift(&inertia, h, dt, listed, reach_squared, turning)
+                run.kick_and_drift(&inertia, h, dt, listed, reach_squared, rotation)
             }
         };
         if let Some(b) = &self.boundaries {
@@ -354,6 +371,7 @@ impl Core {
     /// Moves every element to a new position, velocity and spin, keeping angles and memory.
     pub(crate) fn place(&mut self, placements: &[Placement]) {
         self.elements.place(placements);
+        self.spinning = self.elements.spins();
     }
 
     /// Forces at the current positions (see [`forces`]); `dt` is the step just taken.

@@ -53,6 +53,11 @@ impl Elements {
         self.x.len()
     }
 
+    /// Whether some element's spin is not zero.
+    pub fn spins(&self) -> bool {
+        self.spin.iter().any(|&w| w != 0.0)
+    }
+
     /// True when there are none.
     pub fn is_empty(&self) -> bool {
         self.x.is_empty()
@@ -232,11 +237,11 @@ impl<'a> Run<'a> {
     /// The first half of a velocity-Verlet step in one pass over the run: `v ← v + F/m·h`,
     /// `ω ← ω + τ/I·h`, then `x ← x + v·dt`, `θ ← θ + ω·dt`, checking on the way that each
     /// element stays finite and whether one moved farther than `√reach²` from where `listed`
-    /// (the run's centres at the last build of the candidates) has it. Without `turning` (no
-    /// tangential spring, so no torque) the spins are left as they are.
+    /// (the run's centres at the last build of the candidates) has it. What happens to the
+    /// spins and the angles is `rotation`'s.
     ///
-    /// One pass for the kick, the drift and both checks (the spins, when they turn, in a short
-    /// pass of their own before), where there were four. The checks are folds without an early
+    /// One pass for the kick, the drift and both checks (the spins and angles, when they turn,
+    /// in a short pass of their own before), where there were four. The checks are folds without an early
     /// exit, which vectorise: as `find` and `any` they had cost as much as the kick and the drift
     /// together (docs/design.md §9). Each element's arithmetic is that of a kick followed by a
     /// drift.
@@ -247,7 +252,7 @@ impl<'a> Run<'a> {
         dt: f64,
         listed: (&[f64], &[f64]),
         reach_squared: f64,
-        turning: bool,
+        rotation: Rotation,
     ) -> Drifted {
         let (inv_mass, inv_moment) = (1.0 / inertia.mass, 1.0 / inertia.moment);
         let n = self.x.len();
@@ -256,9 +261,15 @@ impl<'a> Run<'a> {
         let (fx, fy, torque) = (&self.fx[..n], &self.fy[..n], &self.torque[..n]);
         let (listed_x, listed_y) = (&listed.0[..n], &listed.1[..n]);
         let (mut not_finite, mut moved) = (false, false);
-        if turning {
+        let torqued = rotation == Rotation::Torqued;
+        if rotation != Rotation::Still {
             for k in 0..n {
-                spin[k] += torque[k] * inv_moment * h;
+                if torqued {
+                    spin[k] += torque[k] * inv_moment * h;
+                }
+                angle[k] += spin[k] * dt;
+                // `0·ω` is 0 for a finite ω and NaN for an infinite or NaN one.
+                not_finite |= 0.0 * spin[k] != 0.0;
             }
         }
         for k in 0..n {
@@ -266,10 +277,9 @@ impl<'a> Run<'a> {
             vy[k] += fy[k] * inv_mass * h;
             x[k] += vx[k] * dt;
             y[k] += vy[k] * dt;
-            angle[k] += spin[k] * dt;
             // `0·v` is 0 for a finite v and NaN for an infinite or NaN one: floating-point
             // operations only, which the loop vectorises (an early exit would not).
-            let probe = 0.0 * x[k] + 0.0 * y[k] + 0.0 * vx[k] + 0.0 * vy[k] + 0.0 * spin[k];
+            let probe = 0.0 * x[k] + 0.0 * y[k] + 0.0 * vx[k] + 0.0 * vy[k];
             not_finite |= probe != 0.0;
             let (dx, dy) = (x[k] - listed_x[k], y[k] - listed_y[k]);
             moved |= dx * dx + dy * dy > reach_squared;
@@ -296,6 +306,18 @@ impl<'a> Run<'a> {
             })
             .map(|k| self.first + k)
     }
+}
+
+/// What the first half of a step does to the spins and the angles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rotation {
+    /// Torques act (a tangential spring, between elements or against a wall): the spins are
+    /// kicked, the angles turn.
+    Torqued,
+    /// No torque acts, but some element spins: the spins stay, the angles turn.
+    Coasting,
+    /// No torque acts and no element spins: spins and angles stay as they are.
+    Still,
 }
 
 /// What [`Run::kick_and_drift`] found.
@@ -327,4 +349,37 @@ pub struct Piston {
     pub velocity: f64,
     /// Force of the elements on it (N, up positive).
     pub reaction: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_first_half_step_turns_what_the_rotation_says() {
+        let placements = [Placement {
+            position: [0.0, 0.0],
+            velocity: [1.0, 0.0],
+            spin: 3.0,
+        }];
+        let inertia = Inertia {
+            mass: 2.0,
+            moment: 0.5,
+        };
+        let origin = (vec![0.0], vec![0.0]);
+        let step = |rotation: Rotation| {
+            let mut elements = Elements::new(&placements);
+            elements.torque[0] = 1.0;
+            let listed = (&origin.0[..], &origin.1[..]);
+            let drifted = elements
+                .run(0..1)
+                .kick_and_drift(&inertia, 0.5, 1.0, listed, 4.0, rotation);
+            assert_eq!(drifted, Drifted::default());
+            (elements.spin[0], elements.angle[0], elements.x[0])
+        };
+        // ω ← 3 + 1/0.5·0.5 = 4, θ ← 0 + 4·1; without torque θ ← 3; still, nothing turns.
+        assert_eq!(step(Rotation::Torqued), (4.0, 4.0, 1.0));
+        assert_eq!(step(Rotation::Coasting), (3.0, 3.0, 1.0));
+        assert_eq!(step(Rotation::Still), (3.0, 0.0, 1.0));
+    }
 }
