@@ -142,28 +142,35 @@ impl PairStore {
     /// state over; a pair that leaves with something to remember waits in the dormant map. A
     /// spring released on the way is booked into `friction` (J).
     pub fn relist(&mut self, candidates: &[(u32, u32)], law: &ContactLaw, friction: &mut f64) {
-        let mut previous = std::mem::take(&mut self.listed);
-        let mut old = previous.drain(..).peekable();
+        let previous = std::mem::take(&mut self.listed);
         let mut listed = std::mem::take(&mut self.spare);
         listed.clear();
         listed.reserve(candidates.len());
+        // A merge of two sorted lists by index: most candidates were listed before, and are
+        // copied once.
+        let mut next = 0;
         for &(i, j) in candidates {
-            while let Some(p) = old.next_if(|p| (p.i, p.j) < (i, j)) {
-                self.retire(p, law, friction);
+            while next < previous.len() && (previous[next].i, previous[next].j) < (i, j) {
+                self.retire(previous[next], law, friction);
+                next += 1;
             }
-            let carried = old.next_if(|p| (p.i, p.j) == (i, j));
-            listed.push(carried.unwrap_or_else(|| Pair {
-                i,
-                j,
-                state: self.dormant.remove(&(i, j)).unwrap_or_default(),
-                approach: 0.0,
-                normal_force: 0.0,
-                branch: Branch::Apart,
-                loaded: false,
-                yielded: false,
-            }));
+            if next < previous.len() && (previous[next].i, previous[next].j) == (i, j) {
+                listed.push(previous[next]);
+                next += 1;
+            } else {
+                listed.push(Pair {
+                    i,
+                    j,
+                    state: self.dormant.remove(&(i, j)).unwrap_or_default(),
+                    approach: 0.0,
+                    normal_force: 0.0,
+                    branch: Branch::Apart,
+                    loaded: false,
+                    yielded: false,
+                });
+            }
         }
-        for p in old {
+        for &p in &previous[next..] {
             self.retire(p, law, friction);
         }
         self.blocks = block_lengths(&listed);
