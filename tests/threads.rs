@@ -89,10 +89,21 @@ fn any_number_of_threads_writes_the_same_files() {
 
 #[test]
 fn a_pass_that_stops_in_an_early_block_leaves_the_same_state_on_any_number_of_threads() {
+    // The full law of `small`, and Hertz's law alone (whose pass takes the pairs in runs).
+    for settings in [&[][..], &["contact.friction=0", "contact.p_pl=inf"][..]] {
+        stops_alike(settings);
+    }
+}
+
+fn stops_alike(settings: &[&str]) {
     // 3000 elements on a square lattice, just touching, with small random velocities, so that
     // every block holds pairs whose state changes each step; elements 0 and 1, in the first
     // block, are sent at each other fast enough to pass the overlap limit.
-    let (scene, _) = Scene::load("small", &[]).unwrap();
+    let (scene, _) = Scene::load(
+        "small",
+        &settings.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+    )
+    .unwrap();
     let (law, inertia) = (scene.contact_law(), scene.inertia());
     let r = law.radius;
     let mut uniform = common::uniform(7);
@@ -141,7 +152,7 @@ fn a_pass_that_stops_in_an_early_block_leaves_the_same_state_on_any_number_of_th
     for other in &stopped[1..] {
         assert!(
             other == &stopped[0],
-            "the state after the stop depends on the threads"
+            "the state after the stop depends on the threads ({settings:?})"
         );
     }
 }
