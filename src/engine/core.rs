@@ -250,13 +250,18 @@ impl Core {
 
     /// Every energy of the ledger at the current, synchronised state.
     pub fn ledger(&self) -> Ledger {
+        self.ledger_and_contacts().0
+    }
+
+    /// [`Core::ledger`] and [`Core::contacts`], from one pass over the pairs.
+    pub fn ledger_and_contacts(&self) -> (Ledger, (usize, usize)) {
         let kinetic = self.elements.kinetic_energy(self.inertia.mass);
         let rotational = self.elements.rotational_energy(self.inertia.moment);
-        let potential = forces::stored_energy(self);
+        let (potential, contacts) = forces::stored_energy(self);
         let piston = self.boundaries.as_ref().map_or(0.0, |b| {
             0.5 * b.piston_mass * self.piston.velocity * self.piston.velocity
         });
-        Ledger {
+        let ledger = Ledger {
             kinetic,
             rotational,
             potential,
@@ -264,7 +269,8 @@ impl Core {
             friction: self.accounts.friction,
             piston,
             external_work: self.accounts.external_work,
-        }
+        };
+        (ledger, contacts)
     }
 
     /// Net force on the piston (N, upwards positive) at `time`: the elements' push minus the

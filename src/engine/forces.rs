@@ -50,8 +50,10 @@ pub(crate) fn compute_forces(
     with_model(&law, ForcePass { core, dt, walls })
 }
 
-/// Elastic energy stored in every pair, wall contact and spring (J), the `E_p` of the ledger.
-pub(crate) fn stored_energy(core: &Core) -> f64 {
+/// Elastic energy stored in every pair, wall contact and spring (J), the `E_p` of the ledger,
+/// and the pairs pressing now with those of them on the plastic branch: one pass over the
+/// pairs for both, which a recorded row reads together (the list is a few MB).
+pub(crate) fn stored_energy(core: &Core) -> (f64, (usize, usize)) {
     let law = core.law;
     with_model(&law, StoredEnergy { core })
 }
@@ -753,15 +755,16 @@ struct StoredEnergy<'a> {
 }
 
 impl WithModel for StoredEnergy<'_> {
-    type Output = f64;
+    type Output = (f64, (usize, usize));
 
-    fn apply<M: ContactModel>(self, model: M) -> f64 {
+    fn apply<M: ContactModel>(self, model: M) -> Self::Output {
         let core = self.core;
-        let mut potential = core
-            .pairs
-            .pairs()
-            .iter()
-            .fold(0.0, |sum, p| sum + model.pair_energy(p.approach, &p.state));
+        let (mut potential, mut contacts) = (0.0, (0, 0));
+        for p in core.pairs.pairs() {
+            potential += model.pair_energy(p.approach, &p.state);
+            let (pressing, plastic) = p.contact();
+            contacts = (contacts.0 + pressing, contacts.1 + plastic);
+        }
         // A plane stores energy only where an element presses on it or a spring holds it, a few
         // hundred of the 4n element–plane pairs: the others, whose energy is exactly +0, are
         // not added, which leaves the sum as it was and spares a chain of 4n additions.
@@ -779,7 +782,7 @@ impl WithModel for StoredEnergy<'_> {
                 }
             }
         }
-        potential
+        (potential, contacts)
     }
 }
 

@@ -37,6 +37,16 @@ pub struct Pair {
     pub yielded: bool,
 }
 
+impl Pair {
+    /// Whether the pair presses now, and whether it is on the plastic branch, as counts (0 or 1).
+    pub fn contact(&self) -> (usize, usize) {
+        (
+            usize::from(self.state.touching),
+            usize::from(self.branch == Branch::Plastic),
+        )
+    }
+}
+
 /// Candidate pairs, dormant memories and history.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct PairStore {
@@ -114,12 +124,9 @@ impl PairStore {
 
     /// Pairs pressing now, and those of them on the plastic branch.
     pub fn contacts(&self) -> (usize, usize) {
-        // One pass: the list is a few MB, read at every recorded row.
         self.listed.iter().fold((0, 0), |(touching, plastic), p| {
-            (
-                touching + usize::from(p.state.touching),
-                plastic + usize::from(p.branch == Branch::Plastic),
-            )
+            let (pressing, yielding) = p.contact();
+            (touching + pressing, plastic + yielding)
         })
     }
 

@@ -311,9 +311,8 @@ impl Gauge {
 
     /// The row of the current state; books the work and the imbalance.
     fn row(&mut self, core: &Core) -> Row {
-        let ledger = core.ledger();
+        let (ledger, (contacts, plastic_contacts)) = core.ledger_and_contacts();
         self.readings.max_work = self.readings.max_work.max(ledger.external_work);
-        let (contacts, plastic_contacts) = core.contacts();
         let (piston_y, piston_velocity) = core.piston();
         let time = core.time();
         let imbalance = ledger.imbalance(self.readings.initial_energy);
