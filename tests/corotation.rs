@@ -14,7 +14,7 @@ fn rigidly_corotating_pair_feels_no_tangential_force() {
     let at = |time: f64, sign: f64| {
         Vector2::new((omega * time).cos(), (omega * time).sin()) * (sign * 0.5 * distance)
     };
-    let mut state = PairState::default();
+    let (mut state, mut pose) = (PairState::default(), None);
     let mut cap = 0.0;
     for step in 1..=2000 {
         let (before, after) = ((step - 1) as f64 * dt, step as f64 * dt);
@@ -25,7 +25,15 @@ fn rigidly_corotating_pair_feels_no_tangential_force() {
             angle: omega * after,
             spin: omega,
         };
-        let out = evaluate(&law, &element(1.0), &element(-1.0), Some(dt), &mut state).unwrap();
+        let out = evaluate(
+            &law,
+            &element(1.0),
+            &element(-1.0),
+            Some(dt),
+            &mut state,
+            &mut pose,
+        )
+        .unwrap();
         cap = law.friction * out.normal_force;
     }
     // Without the rotation term the spring would load by C_s·Ωd·dt ≈ 1.6e-3 N per step. What is

@@ -124,7 +124,7 @@ proptest! {
             ..PairState::default()
         };
         // The centres are at least 0.01 r apart: the geometry is always defined.
-        let out = evaluate(&law, &i, &j, dt, &mut state).unwrap();
+        let out = evaluate(&law, &i, &j, dt, &mut state, &mut None).unwrap();
         prop_assert!(out.force_on_i.x.is_finite() && out.force_on_i.y.is_finite());
         prop_assert!(out.torque.is_finite() && out.normal_force >= 0.0);
         prop_assert!(out.plastic_dissipation >= 0.0 && out.friction_dissipation.is_finite());

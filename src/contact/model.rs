@@ -19,7 +19,7 @@
 use nalgebra::Vector2;
 
 use super::energy::{spring_energy, stored_normal_energy, wall_energy};
-use super::pair::{evaluate_as, CentresCoincide, Element, PairOutcome, PairState};
+use super::pair::{evaluate_as, CentresCoincide, Element, PairOutcome, PairState, Pose};
 use super::wall::{wall_contact_as, WallOutcome, WallSlip};
 use super::ContactLaw;
 
@@ -45,6 +45,7 @@ pub trait ContactModel: Copy + Send + Sync {
         j: &Element,
         dt: Option<f64>,
         state: &mut PairState,
+        pose: &mut Pose,
     ) -> Result<PairOutcome, CentresCoincide>;
 
     /// One element against a plane, as [`super::wall::wall_contact`].
@@ -108,8 +109,9 @@ impl<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool, const WALL_F
         j: &Element,
         dt: Option<f64>,
         state: &mut PairState,
+        pose: &mut Pose,
     ) -> Result<PairOutcome, CentresCoincide> {
-        evaluate_as::<PLASTIC, FRICTION, MEMORY>(&self.law, i, j, dt, state)
+        evaluate_as::<PLASTIC, FRICTION, MEMORY>(&self.law, i, j, dt, state, pose)
     }
 
     #[inline(always)]
@@ -215,12 +217,14 @@ mod tests {
             (law.radius * 1.02, 0.3),
             (deep, 0.3),
         ];
-        let mut state = PairState::default();
+        let (mut state, mut pose) = (PairState::default(), None);
         let mut out = Vec::new();
         for (half, turn) in steps {
             let i = at(half, -1.0, turn, 3.0);
             let j = at(-half, 1.0, -turn, 5.0);
-            let r = model.pair(&i, &j, Some(1e-7), &mut state).unwrap();
+            let r = model
+                .pair(&i, &j, Some(1e-7), &mut state, &mut pose)
+                .unwrap();
             // What the pair does to the elements and the ledger (the bookkeeping of a feature
             // that is off, such as δ_m of an elastic law, is not kept at all).
             out.push(format!(

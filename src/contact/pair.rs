@@ -48,9 +48,12 @@ pub struct PairState {
     pub touching: bool,
     /// Whether the elements overlapped geometrically (δ > 0) at the last evaluation.
     pub overlapping: bool,
-    /// Orientation at the last separation of a pair that keeps a plastic flat.
-    pub separation: Option<SeparationPose>,
 }
+
+/// The orientation at the last separation of a pair that keeps a plastic flat (eq. 6), kept
+/// beside its [`PairState`]: only a law with memory reads or writes it, and only when the pair
+/// separates or meets again, so a pass over many pairs need not carry it.
+pub type Pose = Option<SeparationPose>;
 
 impl PairState {
     /// True when nothing needs to be remembered: the pair can be forgotten.
@@ -180,14 +183,15 @@ pub fn evaluate(
     j: &Element,
     dt: Option<f64>,
     state: &mut PairState,
+    pose: &mut Pose,
 ) -> Result<PairOutcome, CentresCoincide> {
     match (law.is_plastic(), law.has_friction(), law.memory) {
-        (false, false, _) => evaluate_as::<false, false, false>(law, i, j, dt, state),
-        (false, true, _) => evaluate_as::<false, true, false>(law, i, j, dt, state),
-        (true, false, false) => evaluate_as::<true, false, false>(law, i, j, dt, state),
-        (true, false, true) => evaluate_as::<true, false, true>(law, i, j, dt, state),
-        (true, true, false) => evaluate_as::<true, true, false>(law, i, j, dt, state),
-        (true, true, true) => evaluate_as::<true, true, true>(law, i, j, dt, state),
+        (false, false, _) => evaluate_as::<false, false, false>(law, i, j, dt, state, pose),
+        (false, true, _) => evaluate_as::<false, true, false>(law, i, j, dt, state, pose),
+        (true, false, false) => evaluate_as::<true, false, false>(law, i, j, dt, state, pose),
+        (true, false, true) => evaluate_as::<true, false, true>(law, i, j, dt, state, pose),
+        (true, true, false) => evaluate_as::<true, true, false>(law, i, j, dt, state, pose),
+        (true, true, true) => evaluate_as::<true, true, true>(law, i, j, dt, state, pose),
     }
 }
 
@@ -201,6 +205,7 @@ pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool
     j: &Element,
     dt: Option<f64>,
     state: &mut PairState,
+    pose: &mut Pose,
 ) -> Result<PairOutcome, CentresCoincide> {
     let (offset, distance) = separation(i.position, j.position)?;
     if !PLASTIC && !FRICTION {
@@ -245,15 +250,15 @@ pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool
     let normal = offset / distance;
     if PLASTIC && MEMORY && overlapping && !state.overlapping {
         // The elements meet again: do the flats still face each other (eq. 6)?
-        if let Some(pose) = state.separation {
+        if let Some(then) = *pose {
             let now = SeparationPose {
                 angle_i: i.angle,
                 angle_j: j.angle,
                 line_angle: normal.y.atan2(normal.x),
             };
-            state.normal = recall(law, state.normal, pose, now);
+            state.normal = recall(law, state.normal, then, now);
             if state.normal == NormalState::default() {
-                state.separation = None;
+                *pose = None;
             }
         }
     }
@@ -292,9 +297,14 @@ pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool
     if PLASTIC && MEMORY {
         // Only a law with memory keeps a pose; the others never branch on it.
         if touching {
-            state.separation = None;
+            // A pose is dropped when the pair presses again, and none is taken while it
+            // presses: a pair that pressed before has none to drop, and the pose column is left
+            // alone.
+            if !state.touching {
+                *pose = None;
+            }
         } else if state.touching && state.normal.residual_approach > 0.0 {
-            state.separation = Some(SeparationPose {
+            *pose = Some(SeparationPose {
                 angle_i: i.angle,
                 angle_j: j.angle,
                 line_angle: normal.y.atan2(normal.x),
@@ -369,9 +379,10 @@ mod tests {
             angle: 0.0,
             spin: 50.0,
         };
-        let mut out = evaluate(&law, &i, &j, Some(1e-6), &mut state).unwrap();
+        let mut pose = None;
+        let mut out = evaluate(&law, &i, &j, Some(1e-6), &mut state, &mut pose).unwrap();
         for _ in 0..3 {
-            out = evaluate(&law, &i, &j, Some(1e-6), &mut state).unwrap();
+            out = evaluate(&law, &i, &j, Some(1e-6), &mut state, &mut pose).unwrap();
         }
         assert!(
             state.shear_force.abs() > 1e-3 * out.normal_force,
@@ -392,7 +403,7 @@ mod tests {
         let mut probe = state;
         let i = at(0.5 * distance, 0.0, 0.0);
         let j = at(-0.5 * distance, 0.0, 0.0);
-        let out = evaluate(law, &i, &j, None, &mut probe).unwrap();
+        let out = evaluate(law, &i, &j, None, &mut probe, &mut None).unwrap();
         let energy = stored_normal_energy(law, out.approach, state.normal);
         (out.normal_force, energy)
     }
@@ -408,6 +419,7 @@ mod tests {
             &at(-deep / 2.0, 0.0, 0.0),
             None,
             &mut loaded,
+            &mut None,
         )
         .unwrap();
         assert!(loaded.normal.residual_approach > 0.0);
@@ -432,21 +444,22 @@ mod tests {
 
     #[test]
     fn without_memory_a_pair_apart_reloads_as_new_and_with_memory_on_its_flat() {
-        let press = |law: &ContactLaw, state: &mut PairState, approach: f64| {
+        let press = |law: &ContactLaw, (state, pose): &mut (PairState, Pose), approach: f64| {
             let half = law.radius - approach;
-            evaluate(law, &at(half, 0.0, 0.0), &at(-half, 0.0, 0.0), None, state).unwrap()
+            let (i, j) = (at(half, 0.0, 0.0), at(-half, 0.0, 0.0));
+            evaluate(law, &i, &j, None, state, pose).unwrap()
         };
         for memory in [true, false] {
             let law = ContactLaw {
                 memory,
                 ..steel_law(1e9)
             };
-            let mut state = PairState::default();
+            let mut state = (PairState::default(), None);
             press(&law, &mut state, 4.0 * law.yield_approach());
-            let residual = state.normal.residual_approach;
+            let residual = state.0.normal.residual_approach;
             // Unloaded but still overlapping: both laws keep the flat.
             press(&law, &mut state, 0.5 * residual);
-            assert_eq!(state.normal.residual_approach, residual);
+            assert_eq!(state.0.normal.residual_approach, residual);
             // Apart, then pressed again to 2δ_k.
             press(&law, &mut state, -1e-6);
             let again = press(&law, &mut state, 2.0 * residual);
@@ -467,13 +480,13 @@ mod tests {
         let law = paper_law(1e9);
         let mut state = PairState::default();
         let e = at(0.0, 0.0, 0.0);
-        assert!(evaluate(&law, &e, &e, None, &mut state).is_err());
+        assert!(evaluate(&law, &e, &e, None, &mut state, &mut None).is_err());
     }
 
     #[test]
     fn a_plastic_pair_remembers_its_flat_after_separation() {
         let law = steel_law(1e9);
-        let mut state = PairState::default();
+        let (mut state, mut pose) = (PairState::default(), None);
         let deep = 2.0 * (law.radius - 3.0 * law.yield_approach());
         evaluate(
             &law,
@@ -481,6 +494,7 @@ mod tests {
             &at(-deep / 2.0, 0.0, 0.0),
             None,
             &mut state,
+            &mut pose,
         )
         .unwrap();
         assert!(state.normal.residual_approach > 0.0);
@@ -491,9 +505,10 @@ mod tests {
             &at(-apart / 2.0, 0.0, 0.0),
             None,
             &mut state,
+            &mut pose,
         )
         .unwrap();
-        assert!(!state.touching && state.separation.is_some());
+        assert!(!state.touching && pose.is_some());
         assert!(state.normal.residual_approach > 0.0);
     }
 }

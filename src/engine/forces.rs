@@ -15,7 +15,7 @@ use nalgebra::Vector2;
 use super::core::Core;
 use super::ledger::Accounts;
 use super::pairs::Pair;
-use super::pairs::PairStore;
+use super::pairs::{Listed, PairStore};
 use super::parallel::{PairForce, Parallel};
 use super::phases::lap;
 use super::state::Elements;
@@ -24,7 +24,7 @@ use crate::contact::model::{with_model, ContactModel, WithModel};
 use crate::contact::normal::Branch;
 use crate::contact::pair::{
     has_direction, hertz_contact, hertz_outcome, CentresCoincide, Element, HertzContact,
-    PairOutcome,
+    PairOutcome, Pose,
 };
 use crate::contact::wall::WallSlip;
 use crate::contact::ContactLaw;
@@ -76,20 +76,20 @@ impl WithModel for ForcePass<'_, '_> {
     fn apply<M: ContactModel>(self, model: M) -> Result<(), Fault> {
         let ForcePass { core, dt, walls } = self;
         let mut clock = Instant::now();
-        let (mut pairs, blocks) = core.pairs.take_listed();
+        let mut listed = core.pairs.take_listed();
         let parallel = core.parallel.take();
         let outcome = match parallel {
-            Some(mut parallel) if parallel.worth(pairs.len()) => {
-                let outcome = parallel_pairs(core, &model, &mut parallel, &mut pairs, &blocks, dt);
+            Some(mut parallel) if parallel.worth(listed.pairs.len()) => {
+                let outcome = parallel_pairs(core, &model, &mut parallel, &mut listed, dt);
                 core.parallel = Some(parallel);
                 outcome
             }
             other => {
                 core.parallel = other;
-                serial_pairs(core, &model, &mut pairs, &blocks, dt)
+                serial_pairs(core, &model, &mut listed, dt)
             }
         };
-        core.pairs.put_back(pairs, blocks);
+        core.pairs.put_back(listed);
         lap(&mut core.phases.pairs, &mut clock);
         outcome?;
         let Some(width) = core.boundaries.as_ref().map(|b| b.width) else {
@@ -294,8 +294,9 @@ struct Sums {
 fn evaluate_until<M: ContactModel>(
     limits: Limits,
     pairs: &mut [Pair],
+    poses: &mut [Pose],
     sums: &mut Sums,
-    evaluate: &mut impl FnMut(usize, &mut Pair) -> Result<PairOutcome, CentresCoincide>,
+    evaluate: &mut impl FnMut(usize, &mut Pair, &mut Pose) -> Result<PairOutcome, CentresCoincide>,
     exert: &mut impl FnMut(usize, usize, usize, PairForce),
 ) -> Halt {
     let Sums {
@@ -304,10 +305,10 @@ fn evaluate_until<M: ContactModel>(
         mut max_approach,
     } = *sums;
     let mut halt = Halt::End;
-    for (k, pair) in pairs.iter_mut().enumerate() {
+    for (k, (pair, pose)) in pairs.iter_mut().zip(poses.iter_mut()).enumerate() {
         let was_touching = pair.state.touching;
         let (i, j) = (pair.i as usize, pair.j as usize);
-        let outcome = evaluate(k, pair);
+        let outcome = evaluate(k, pair, pose);
         let Ok(out) = outcome else {
             halt = Halt::Stop(Stop::Coincide(pair.i, pair.j));
             break;
@@ -369,6 +370,7 @@ fn evaluate_until<M: ContactModel>(
 fn evaluate_block<M: ContactModel>(
     pass: Pass<M>,
     pairs: &mut [Pair],
+    poses: &mut [Pose],
     tally: &mut Tally,
     mut exert: impl FnMut(usize, usize, usize, PairForce),
 ) {
@@ -379,19 +381,16 @@ fn evaluate_block<M: ContactModel>(
         limits,
     } = pass;
     let mut sums = Sums::default();
-    let mut one_by_one = |_: usize, pair: &mut Pair| {
-        let (i, j) = (pair.i as usize, pair.j as usize);
-        model.pair(
-            &columns.element(i),
-            &columns.element(j),
-            dt,
-            &mut pair.state,
-        )
-    };
     if M::PLASTIC || M::FRICTION {
+        let mut one_by_one = |_: usize, pair: &mut Pair, pose: &mut Pose| {
+            let (i, j) = (pair.i as usize, pair.j as usize);
+            let (ei, ej) = (columns.element(i), columns.element(j));
+            model.pair(&ei, &ej, dt, &mut pair.state, pose)
+        };
         evaluate_run::<M>(
             limits,
             pairs,
+            poses,
             0,
             &mut sums,
             tally,
@@ -399,22 +398,29 @@ fn evaluate_block<M: ContactModel>(
             &mut exert,
         );
     } else {
+        // An elastic pair keeps no pose.
+        let mut one_by_one = |_: usize, pair: &mut Pair, _: &mut Pose| {
+            let (i, j) = (pair.i as usize, pair.j as usize);
+            let (ei, ej) = (columns.element(i), columns.element(j));
+            model.pair(&ei, &ej, dt, &mut pair.state, &mut None)
+        };
         let law = *model.law();
         let mut run = HertzRun::default();
-        for (r, pairs) in pairs.chunks_mut(RUN).enumerate() {
+        for (r, (pairs, poses)) in pairs.chunks_mut(RUN).zip(poses.chunks_mut(RUN)).enumerate() {
             let first = r * RUN;
             // A run with a pair whose centres coincide goes one by one, which reports it.
             let stopped = if run.find(&law, &columns, pairs) {
-                let mut found = |k: usize, pair: &mut Pair| {
+                let mut found = |k: usize, pair: &mut Pair, _: &mut Pose| {
                     Ok(hertz_outcome(&law, run.contact(k), &mut pair.state))
                 };
                 evaluate_run::<M>(
-                    limits, pairs, first, &mut sums, tally, &mut found, &mut exert,
+                    limits, pairs, poses, first, &mut sums, tally, &mut found, &mut exert,
                 )
             } else {
                 evaluate_run::<M>(
                     limits,
                     pairs,
+                    poses,
                     first,
                     &mut sums,
                     tally,
@@ -435,22 +441,26 @@ fn evaluate_block<M: ContactModel>(
 /// [`evaluate_until`] over `pairs` (the first of them the `first`-th of its block), resumed after
 /// each event, which it books into `tally`; true if a pair stopped the pass.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn evaluate_run<M: ContactModel>(
     limits: Limits,
     pairs: &mut [Pair],
+    poses: &mut [Pose],
     first: usize,
     sums: &mut Sums,
     tally: &mut Tally,
-    evaluate: &mut impl FnMut(usize, &mut Pair) -> Result<PairOutcome, CentresCoincide>,
+    evaluate: &mut impl FnMut(usize, &mut Pair, &mut Pose) -> Result<PairOutcome, CentresCoincide>,
     exert: &mut impl FnMut(usize, usize, usize, PairForce),
 ) -> bool {
     let mut start = 0;
     loop {
-        let mut shifted_evaluate = |k, pair: &mut Pair| evaluate(start + k, pair);
+        let mut shifted_evaluate =
+            |k, pair: &mut Pair, pose: &mut Pose| evaluate(start + k, pair, pose);
         let mut shifted_exert = |k, i, j, force| exert(first + start + k, i, j, force);
         match evaluate_until::<M>(
             limits,
             &mut pairs[start..],
+            &mut poses[start..],
             sums,
             &mut shifted_evaluate,
             &mut shifted_exert,
@@ -573,8 +583,7 @@ fn limits(core: &Core) -> Limits {
 fn serial_pairs<M: ContactModel>(
     core: &mut Core,
     model: &M,
-    pairs: &mut [Pair],
-    blocks: &[usize],
+    listed: &mut Listed,
     dt: Option<f64>,
 ) -> Result<(), Fault> {
     let turning = core.turning();
@@ -603,18 +612,19 @@ fn serial_pairs<M: ContactModel>(
     let mut tally = Tally::default();
     let mut stop = None;
     let mut start = 0;
-    for &length in blocks {
+    for &length in &listed.blocks {
         tally.clear();
-        let block = &mut pairs[start..start + length];
+        let range = start..start + length;
+        let (block, poses) = (&mut listed.pairs[range.clone()], &mut listed.poses[range]);
         start += length;
         if stop.is_some() {
             // The threaded pass evaluates every block, each up to its own first stop: so does
             // this one past the stop, booking nothing, so that the pairs' state after a fault
             // (and the stored energy the summary reports) does not depend on the number of
             // threads.
-            evaluate_block(pass, block, &mut tally, |_, _, _, _| {});
+            evaluate_block(pass, block, poses, &mut tally, |_, _, _, _| {});
         } else {
-            evaluate_block(pass, block, &mut tally, |_, i, j, f| {
+            evaluate_block(pass, block, poses, &mut tally, |_, i, j, f| {
                 fx[i] += f[0];
                 fy[i] += f[1];
                 fx[j] -= f[0];
@@ -640,12 +650,11 @@ fn parallel_pairs<M: ContactModel>(
     core: &mut Core,
     model: &M,
     parallel: &mut Parallel,
-    pairs: &mut [Pair],
-    blocks: &[usize],
+    listed: &mut Listed,
     dt: Option<f64>,
 ) -> Result<(), Fault> {
     if parallel.stale {
-        parallel.adjacency.rebuild(pairs, core.len());
+        parallel.adjacency.rebuild(&listed.pairs, core.len());
         parallel.stale = false;
     }
     let columns = Columns::from(&core.elements);
@@ -655,8 +664,8 @@ fn parallel_pairs<M: ContactModel>(
         dt,
         limits: limits(core),
     };
-    parallel.blocks(pairs, blocks, columns.x.len(), |block, forces, tally| {
-        evaluate_block(pass, block, tally, |k, _, _, force| {
+    parallel.blocks(listed, columns.x.len(), |block, poses, forces, tally| {
+        evaluate_block(pass, block, poses, tally, |k, _, _, force| {
             forces[k] = force;
         });
     });
@@ -851,7 +860,8 @@ mod tests {
         for (&(i, j), pair) in candidates.iter().zip(core.pairs.pairs()) {
             let (i, j) = (i as usize, j as usize);
             let mut state = PairState::default();
-            let out = evaluate(&law, &element(i), &element(j), Some(1e-7), &mut state).unwrap();
+            let (ei, ej) = (element(i), element(j));
+            let out = evaluate(&law, &ei, &ej, Some(1e-7), &mut state, &mut None).unwrap();
             assert_eq!(pair.state, state);
             assert_eq!(pair.approach.to_bits(), out.approach.to_bits());
             assert_eq!(pair.normal_force.to_bits(), out.normal_force.to_bits());

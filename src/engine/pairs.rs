@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::parallel::block_lengths;
 use crate::contact::energy::spring_energy;
 use crate::contact::normal::Branch;
-use crate::contact::pair::PairState;
+use crate::contact::pair::{PairState, Pose};
 use crate::contact::ContactLaw;
 
 /// A candidate pair with its state and what its last evaluation found.
@@ -51,7 +51,11 @@ impl Pair {
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct PairStore {
     pub(super) listed: Vec<Pair>,
-    dormant: BTreeMap<(u32, u32), PairState>,
+    /// The separation pose of each listed pair, in list order: beside the list, since a pass
+    /// over the pairs touches it only under a law with memory, when a pair separates or meets
+    /// again; a pair of the list is then 64 bytes, where 96 with it.
+    poses: Vec<Pose>,
+    dormant: BTreeMap<(u32, u32), (PairState, Pose)>,
     pub(super) touched: HashSet<(u32, u32)>,
     pub(super) loaded: HashSet<(u32, u32)>,
     pub(super) yielded: HashSet<(u32, u32)>,
@@ -62,6 +66,9 @@ pub struct PairStore {
     /// fresh list of a few MB each time would be fresh pages, each a page fault.
     #[serde(skip)]
     spare: Vec<Pair>,
+    /// The same for the poses.
+    #[serde(skip)]
+    spare_poses: Vec<Pose>,
     /// The lengths of the blocks of `listed` ([`block_lengths`]), found at each relist; empty
     /// in a store just read back, until [`PairStore::take_listed`] finds them again.
     #[serde(skip)]
@@ -74,22 +81,25 @@ impl PairStore {
         &self.listed
     }
 
-    /// Takes the candidate pairs out, with the lengths of their blocks ([`block_lengths`]), for
-    /// a pass that needs the rest of the store; [`PairStore::put_back`] returns them.
-    pub(super) fn take_listed(&mut self) -> (Vec<Pair>, Vec<usize>) {
+    /// Takes the candidate pairs out, with their poses and the lengths of their blocks
+    /// ([`block_lengths`]), for a pass that needs the rest of the store;
+    /// [`PairStore::put_back`] returns them.
+    pub(super) fn take_listed(&mut self) -> Listed {
         if self.blocks.is_empty() && !self.listed.is_empty() {
             self.blocks = block_lengths(&self.listed);
         }
-        (
-            std::mem::take(&mut self.listed),
-            std::mem::take(&mut self.blocks),
-        )
+        Listed {
+            pairs: std::mem::take(&mut self.listed),
+            poses: std::mem::take(&mut self.poses),
+            blocks: std::mem::take(&mut self.blocks),
+        }
     }
 
     /// Returns what [`PairStore::take_listed`] took.
-    pub(super) fn put_back(&mut self, listed: Vec<Pair>, blocks: Vec<usize>) {
-        self.listed = listed;
-        self.blocks = blocks;
+    pub(super) fn put_back(&mut self, listed: Listed) {
+        self.listed = listed.pairs;
+        self.poses = listed.poses;
+        self.blocks = listed.blocks;
     }
 
     /// Candidate pair (i, j), i < j, if listed.
@@ -104,7 +114,7 @@ impl PairStore {
     pub fn pair_state(&self, i: u32, j: u32) -> Option<PairState> {
         self.pair(i, j)
             .map(|p| p.state)
-            .or_else(|| self.dormant.get(&(i, j)).copied())
+            .or_else(|| self.dormant.get(&(i, j)).map(|&(state, _)| state))
     }
 
     /// Pairs that have ever touched, and those of them that went past `δ_pl`.
@@ -150,49 +160,77 @@ impl PairStore {
     /// spring released on the way is booked into `friction` (J).
     pub fn relist(&mut self, candidates: &[(u32, u32)], law: &ContactLaw, friction: &mut f64) {
         let previous = std::mem::take(&mut self.listed);
+        let previous_poses = std::mem::take(&mut self.poses);
         let mut listed = std::mem::take(&mut self.spare);
         listed.clear();
         listed.reserve(candidates.len());
+        let mut poses = std::mem::take(&mut self.spare_poses);
+        poses.clear();
+        poses.reserve(candidates.len());
         // A merge of two sorted lists by index: most candidates were listed before, and are
         // copied once.
         let mut next = 0;
         for &(i, j) in candidates {
             while next < previous.len() && (previous[next].i, previous[next].j) < (i, j) {
-                self.retire(previous[next], law, friction);
+                self.retire(previous[next], previous_poses[next], law, friction);
                 next += 1;
             }
             if next < previous.len() && (previous[next].i, previous[next].j) == (i, j) {
                 listed.push(previous[next]);
+                poses.push(previous_poses[next]);
                 next += 1;
             } else {
+                let (state, pose) = self.dormant.remove(&(i, j)).unwrap_or_default();
                 listed.push(Pair {
                     i,
                     j,
-                    state: self.dormant.remove(&(i, j)).unwrap_or_default(),
+                    state,
                     approach: 0.0,
                     normal_force: 0.0,
                     branch: Branch::Apart,
                     loaded: false,
                     yielded: false,
                 });
+                poses.push(pose);
             }
         }
-        for &p in &previous[next..] {
-            self.retire(p, law, friction);
+        for (&p, &pose) in previous[next..].iter().zip(&previous_poses[next..]) {
+            self.retire(p, pose, law, friction);
         }
         self.blocks = block_lengths(&listed);
         self.listed = listed;
+        self.poses = poses;
         self.spare = previous;
+        self.spare_poses = previous_poses;
     }
 
-    fn retire(&mut self, mut pair: Pair, law: &ContactLaw, friction: &mut f64) {
+    fn retire(&mut self, mut pair: Pair, pose: Pose, law: &ContactLaw, friction: &mut f64) {
         // A pair leaves the candidates only when apart; a spring it still carries (it separated
         // by more than the margin within one step) is released, its energy dissipated.
         *friction += spring_energy(law, pair.state.shear_force);
         pair.state.shear_force = 0.0;
         pair.state.touching = false;
         if !pair.state.is_blank() {
-            self.dormant.insert((pair.i, pair.j), pair.state);
+            self.dormant.insert((pair.i, pair.j), (pair.state, pose));
         }
+    }
+}
+
+/// The candidate pairs taken out of the store for a pass: the pairs, their poses (in list
+/// order) and the lengths of their blocks.
+pub(super) struct Listed {
+    pub pairs: Vec<Pair>,
+    pub poses: Vec<Pose>,
+    pub blocks: Vec<usize>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_listed_pair_fills_one_cache_line() {
+        // The pose beside the list, not in it: a pass over the pairs reads 64 bytes a pair.
+        assert_eq!(std::mem::size_of::<Pair>(), 64);
     }
 }

@@ -16,9 +16,10 @@
 use std::sync::{Arc, Mutex};
 
 use super::forces::Tally;
-use super::pairs::Pair;
+use super::pairs::{Listed, Pair};
 use super::state::{Elements, Run};
 use super::team::Team;
+use crate::contact::pair::Pose;
 
 /// Elements per block: fixed, since the sums of a block are part of the order of the sums.
 pub const BLOCK_ELEMENTS: usize = 256;
@@ -183,13 +184,17 @@ impl Parallel {
     /// [`block_lengths`]), each member on the blocks of the elements it owns: the block's pairs,
     /// their slots in [`Parallel::forces`] and the block's [`Tally`] (in [`Parallel::tallies`],
     /// member by member, block by block).
-    pub fn blocks(
+    pub(super) fn blocks(
         &mut self,
-        pairs: &mut [Pair],
-        lengths: &[usize],
+        listed: &mut Listed,
         elements: usize,
-        block: impl Fn(&mut [Pair], &mut [PairForce], &mut Tally) + Sync,
+        block: impl Fn(&mut [Pair], &mut [Pose], &mut [PairForce], &mut Tally) + Sync,
     ) {
+        let Listed {
+            pairs,
+            poses,
+            blocks: lengths,
+        } = listed;
         let shares_of_pairs = self.pair_shares(pairs, elements);
         // The members own whole blocks: each share is a run of consecutive blocks.
         let mut next = 0;
@@ -207,11 +212,13 @@ impl Parallel {
         self.forces.resize(pairs.len(), [0.0; 3]);
         self.tallies.resize_with(shares_of_pairs.len(), Vec::new);
         let pairs = shares(pairs, shares_of_pairs.iter().copied());
+        let poses = shares(poses, shares_of_pairs.iter().copied());
         let forces = shares(&mut self.forces, shares_of_pairs.iter().copied());
         let tallies: Vec<Mutex<&mut Vec<Tally>>> =
             self.tallies.iter_mut().map(Mutex::new).collect();
         self.team.run(&|k| {
             let mut pairs = pairs[k].lock().expect("a member's own pairs");
+            let mut poses = poses[k].lock().expect("a member's own poses");
             let mut forces = forces[k].lock().expect("a member's own forces");
             let mut tallies = tallies[k].lock().expect("a member's own tallies");
             // A pair the pass skips (it exerts nothing) leaves its slot as it is: zero.
@@ -222,7 +229,12 @@ impl Parallel {
             for (&length, tally) in lengths.iter().zip(tallies.iter_mut()) {
                 let range = start..start + length;
                 tally.clear();
-                block(&mut pairs[range.clone()], &mut forces[range], tally);
+                block(
+                    &mut pairs[range.clone()],
+                    &mut poses[range.clone()],
+                    &mut forces[range],
+                    tally,
+                );
                 start += length;
             }
         });
