@@ -232,37 +232,21 @@ const fn skips_idle_pairs<M: ContactModel>() -> bool {
 
 /// What a pair that exerts a force did for the first time at this evaluation, given whether it
 /// pressed before: touched, carried a real load (F_n above the threshold, or yielding), yielded.
-/// Marks the pair loaded and yielded accordingly.
+/// Marks nothing: the loop tests the three flags, and only the rare path that books an event
+/// marks the pair.
 #[inline(always)]
 fn firsts<M: ContactModel>(
-    pair: &mut Pair,
-    was_touching: bool,
-    out: &PairOutcome,
-    loaded_force: f64,
-) -> (bool, bool, bool) {
-    let touched = !was_touching && pair.state.touching;
-    // A pair that yields has carried a real load, whatever the threshold.
-    let yields = M::PLASTIC && out.branch == Branch::Plastic;
-    let loaded = !pair.loaded && (out.normal_force > loaded_force || yields);
-    let yielded = yields && !pair.yielded;
-    pair.loaded |= loaded;
-    pair.yielded |= yielded;
-    (touched, loaded, yielded)
-}
-
-/// Whether [`firsts`] finds anything, without marking the pair: one flag for the loop, the
-/// three of the event only on the rare path that books one.
-#[inline(always)]
-fn is_fresh<M: ContactModel>(
     pair: &Pair,
     was_touching: bool,
     out: &PairOutcome,
     loaded_force: f64,
-) -> bool {
+) -> (bool, bool, bool) {
+    let touched = !was_touching & pair.state.touching;
+    // A pair that yields has carried a real load, whatever the threshold.
     let yields = M::PLASTIC && out.branch == Branch::Plastic;
-    (!was_touching & pair.state.touching)
-        | (!pair.loaded & ((out.normal_force > loaded_force) | yields))
-        | (yields & !pair.yielded)
+    let loaded = !pair.loaded & ((out.normal_force > loaded_force) | yields);
+    let yielded = yields & !pair.yielded;
+    (touched, loaded, yielded)
 }
 
 /// How evaluating pairs came to halt.
@@ -337,9 +321,10 @@ fn evaluate_until<M: ContactModel>(
         }
         let torque = if M::FRICTION { out.torque } else { 0.0 };
         exert(k, i, j, [out.force_on_i.x, out.force_on_i.y, torque]);
-        if is_fresh::<M>(pair, was_touching, &out, limits.loaded_force) {
-            let (touched, loaded, yielded) =
-                firsts::<M>(pair, was_touching, &out, limits.loaded_force);
+        let (touched, loaded, yielded) = firsts::<M>(pair, was_touching, &out, limits.loaded_force);
+        if touched | loaded | yielded {
+            pair.loaded |= loaded;
+            pair.yielded |= yielded;
             let event = Event {
                 i: pair.i,
                 j: pair.j,
@@ -381,47 +366,39 @@ fn evaluate_block<M: ContactModel>(
         limits,
     } = pass;
     let mut sums = Sums::default();
+    let mut one_by_one = |_: usize, pair: &mut Pair, pose: &mut Pose| {
+        let (i, j) = (pair.i as usize, pair.j as usize);
+        let (ei, ej) = (columns.element(i), columns.element(j));
+        model.pair(&ei, &ej, dt, &mut pair.state, pose)
+    };
     if M::PLASTIC || M::FRICTION {
-        let mut one_by_one = |_: usize, pair: &mut Pair, pose: &mut Pose| {
-            let (i, j) = (pair.i as usize, pair.j as usize);
-            let (ei, ej) = (columns.element(i), columns.element(j));
-            model.pair(&ei, &ej, dt, &mut pair.state, pose)
-        };
         evaluate_run::<M>(
             limits,
             pairs,
             poses,
-            0,
             &mut sums,
             tally,
             &mut one_by_one,
             &mut exert,
         );
     } else {
-        // An elastic pair keeps no pose.
-        let mut one_by_one = |_: usize, pair: &mut Pair, _: &mut Pose| {
-            let (i, j) = (pair.i as usize, pair.j as usize);
-            let (ei, ej) = (columns.element(i), columns.element(j));
-            model.pair(&ei, &ej, dt, &mut pair.state, &mut None)
-        };
         let law = *model.law();
         let mut run = HertzRun::default();
         for (r, (pairs, poses)) in pairs.chunks_mut(RUN).zip(poses.chunks_mut(RUN)).enumerate() {
-            let first = r * RUN;
+            let mut exert = |k, i, j, force| exert(r * RUN + k, i, j, force);
             // A run with a pair whose centres coincide goes one by one, which reports it.
             let stopped = if run.find(&law, &columns, pairs) {
                 let mut found = |k: usize, pair: &mut Pair, _: &mut Pose| {
                     Ok(hertz_outcome(&law, run.contact(k), &mut pair.state))
                 };
                 evaluate_run::<M>(
-                    limits, pairs, poses, first, &mut sums, tally, &mut found, &mut exert,
+                    limits, pairs, poses, &mut sums, tally, &mut found, &mut exert,
                 )
             } else {
                 evaluate_run::<M>(
                     limits,
                     pairs,
                     poses,
-                    first,
                     &mut sums,
                     tally,
                     &mut one_by_one,
@@ -438,15 +415,13 @@ fn evaluate_block<M: ContactModel>(
     tally.max_approach = sums.max_approach;
 }
 
-/// [`evaluate_until`] over `pairs` (the first of them the `first`-th of its block), resumed after
-/// each event, which it books into `tally`; true if a pair stopped the pass.
+/// [`evaluate_until`] over `pairs` and their `poses`, resumed after each event, which it books
+/// into `tally`; true if a pair stopped the pass.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn evaluate_run<M: ContactModel>(
     limits: Limits,
     pairs: &mut [Pair],
     poses: &mut [Pose],
-    first: usize,
     sums: &mut Sums,
     tally: &mut Tally,
     evaluate: &mut impl FnMut(usize, &mut Pair, &mut Pose) -> Result<PairOutcome, CentresCoincide>,
@@ -456,7 +431,7 @@ fn evaluate_run<M: ContactModel>(
     loop {
         let mut shifted_evaluate =
             |k, pair: &mut Pair, pose: &mut Pose| evaluate(start + k, pair, pose);
-        let mut shifted_exert = |k, i, j, force| exert(first + start + k, i, j, force);
+        let mut shifted_exert = |k, i, j, force| exert(start + k, i, j, force);
         match evaluate_until::<M>(
             limits,
             &mut pairs[start..],
