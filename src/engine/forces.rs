@@ -157,23 +157,17 @@ struct Columns<'a> {
 }
 
 impl<'a> Columns<'a> {
+    /// The same columns, each cut to the length of `x`.
     #[inline(always)]
-    fn of(
-        x: &'a [f64],
-        y: &'a [f64],
-        vx: &'a [f64],
-        vy: &'a [f64],
-        angle: &'a [f64],
-        spin: &'a [f64],
-    ) -> Self {
-        let n = x.len();
+    fn cut(self) -> Self {
+        let n = self.x.len();
         Columns {
-            x,
-            y: &y[..n],
-            vx: &vx[..n],
-            vy: &vy[..n],
-            angle: &angle[..n],
-            spin: &spin[..n],
+            x: self.x,
+            y: &self.y[..n],
+            vx: &self.vx[..n],
+            vy: &self.vy[..n],
+            angle: &self.angle[..n],
+            spin: &self.spin[..n],
         }
     }
 
@@ -191,7 +185,15 @@ impl<'a> Columns<'a> {
 
 impl<'a> From<&'a Elements> for Columns<'a> {
     fn from(e: &'a Elements) -> Self {
-        Columns::of(&e.x, &e.y, &e.vx, &e.vy, &e.angle, &e.spin)
+        Columns {
+            x: &e.x,
+            y: &e.y,
+            vx: &e.vx,
+            vy: &e.vy,
+            angle: &e.angle,
+            spin: &e.spin,
+        }
+        .cut()
     }
 }
 
@@ -575,7 +577,15 @@ fn serial_pairs<M: ContactModel>(
         fy,
         torque,
     } = &mut core.elements;
-    let columns = Columns::of(x, y, vx, vy, angle, spin);
+    let columns = Columns {
+        x,
+        y,
+        vx,
+        vy,
+        angle,
+        spin,
+    }
+    .cut();
     let pass = Pass {
         model: *model,
         columns,
