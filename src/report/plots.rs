@@ -98,12 +98,86 @@ fn draw_on(area: &Area, axes: &Axes, lines: &[Series]) -> Result<(), String> {
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(emptiest_corner(lines, &axes.x, &axes.y).position())
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()
         .map_err(|e| text(&e))?;
     Ok(())
+}
+
+/// A corner of a chart, where its legend goes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Corner {
+    UpperLeft,
+    UpperRight,
+    LowerLeft,
+    LowerRight,
+}
+
+impl Corner {
+    /// In the order a tie is broken.
+    const ALL: [Corner; 4] = [
+        Corner::UpperLeft,
+        Corner::UpperRight,
+        Corner::LowerLeft,
+        Corner::LowerRight,
+    ];
+
+    /// Whether the point `(u, v)`, in fractions of the axes' ranges, lies in the box of this
+    /// corner that a legend of a few entries covers (two fifths of each axis).
+    fn holds(self, u: f64, v: f64) -> bool {
+        let (right, upper) = match self {
+            Corner::UpperLeft => (false, true),
+            Corner::UpperRight => (true, true),
+            Corner::LowerLeft => (false, false),
+            Corner::LowerRight => (true, false),
+        };
+        let inside = |t: f64, high: bool| if high { t > 0.6 } else { t < 0.4 };
+        inside(u, right) && inside(v, upper)
+    }
+
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Corner::UpperRight => SeriesLabelPosition::UpperRight,
+            Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+            Corner::LowerRight => SeriesLabelPosition::LowerRight,
+        }
+    }
+}
+
+/// The points of `line` and eight points along each of its segments.
+fn traced(line: &Series) -> impl Iterator<Item = (f64, f64)> + '_ {
+    const STEPS: usize = 8;
+    let segments = line.points.windows(2).flat_map(|w| {
+        let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+        (0..STEPS).map(move |s| {
+            let t = s as f64 / STEPS as f64;
+            (x0 + t * (x1 - x0), y0 + t * (y1 - y0))
+        })
+    });
+    segments.chain(line.points.last().copied())
+}
+
+/// The corner whose legend box the lines cross least (the upper left first on a tie), each
+/// line taken as [`traced`].
+fn emptiest_corner(lines: &[Series], x: &std::ops::Range<f64>, y: &std::ops::Range<f64>) -> Corner {
+    let points: Vec<(f64, f64)> = lines
+        .iter()
+        .flat_map(traced)
+        .map(|(px, py)| {
+            (
+                (px - x.start) / (x.end - x.start),
+                (py - y.start) / (y.end - y.start),
+            )
+        })
+        .collect();
+    let crossings = |corner: &Corner| points.iter().filter(|&&(u, v)| corner.holds(u, v)).count();
+    Corner::ALL
+        .into_iter()
+        .min_by_key(crossings)
+        .unwrap_or(Corner::UpperLeft)
 }
 
 fn ranges(lines: &[&Series]) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
@@ -112,7 +186,8 @@ fn ranges(lines: &[&Series]) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
     (range(xs), range(ys))
 }
 
-/// Draws `lines` on common axes into the SVG file `path`, the legend in the upper left.
+/// Draws `lines` on common axes into the SVG file `path`, the legend in the corner they cross
+/// least.
 pub fn line_chart(
     path: &Path,
     title: &str,
@@ -262,4 +337,34 @@ pub fn segments(
             .map_err(|e| fail(&e))?;
     }
     root.present().map_err(|e| fail(&e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(points: &[(f64, f64)]) -> Series {
+        Series {
+            label: "line".into(),
+            colour: PALETTE[0],
+            width: 1,
+            points: points.to_vec(),
+        }
+    }
+
+    #[test]
+    fn the_legend_goes_where_the_lines_are_not() {
+        let unit = (0.0..1.0, 0.0..1.0);
+        let corner = |lines: &[Series]| emptiest_corner(lines, &unit.0, &unit.1);
+        // A falling front, as of deviation against wall time: the upper left is crossed.
+        let falling = line(&[(0.0, 1.0), (0.5, 0.3), (1.0, 0.0)]);
+        assert_eq!(corner(std::slice::from_ref(&falling)), Corner::UpperRight);
+        // A rising curve leaves the upper left free, which wins its tie with the lower right.
+        let rising = line(&[(0.0, 0.0), (1.0, 1.0)]);
+        assert_eq!(corner(&[rising]), Corner::UpperLeft);
+        // Only two points, but their segment crosses the upper left.
+        let sparse = line(&[(0.05, 0.95), (0.35, 0.65)]);
+        assert_eq!(corner(&[sparse, falling]), Corner::UpperRight);
+        assert_eq!(corner(&[]), Corner::UpperLeft);
+    }
 }
