@@ -362,9 +362,9 @@ mod tests {
         // A rising curve leaves the upper left free, which wins its tie with the lower right.
         let rising = line(&[(0.0, 0.0), (1.0, 1.0)]);
         assert_eq!(corner(&[rising]), Corner::UpperLeft);
-        // Only two points, but their segment crosses the upper left.
-        let sparse = line(&[(0.05, 0.95), (0.35, 0.65)]);
-        assert_eq!(corner(&[sparse, falling]), Corner::UpperRight);
+        // Two points outside every corner's box, but their segment crosses the upper left.
+        let sparse = line(&[(0.5, 1.0), (0.0, 0.5)]);
+        assert_eq!(corner(&[sparse]), Corner::UpperRight);
         assert_eq!(corner(&[]), Corner::UpperLeft);
     }
 }
