@@ -183,18 +183,36 @@ impl<'a> Columns<'a> {
     }
 }
 
-impl<'a> From<&'a Elements> for Columns<'a> {
-    fn from(e: &'a Elements) -> Self {
-        Columns {
-            x: &e.x,
-            y: &e.y,
-            vx: &e.vx,
-            vy: &e.vy,
-            angle: &e.angle,
-            spin: &e.spin,
-        }
-        .cut()
+/// The force columns a pass adds to: `fx`, `fy`, torque.
+type ForceColumns<'a> = (&'a mut [f64], &'a mut [f64], &'a mut [f64]);
+
+/// The columns the law reads and the force columns the pass adds to, borrowed apart, each cut
+/// to the number of elements.
+#[inline(always)]
+fn split(e: &mut Elements) -> (Columns<'_>, ForceColumns<'_>) {
+    let Elements {
+        x,
+        y,
+        vx,
+        vy,
+        angle,
+        spin,
+        fx,
+        fy,
+        torque,
+    } = e;
+    let n = x.len();
+    let forces = (&mut fx[..n], &mut fy[..n], &mut torque[..n]);
+    let columns = Columns {
+        x,
+        y,
+        vx,
+        vy,
+        angle,
+        spin,
     }
+    .cut();
+    (columns, forces)
 }
 
 /// What every pair of one force pass shares: the law, the elements, the step and the limits.
@@ -566,34 +584,13 @@ fn serial_pairs<M: ContactModel>(
     let turning = core.turning();
     core.elements.clear_forces(turning);
     let limits = limits(core);
-    let Elements {
-        x,
-        y,
-        vx,
-        vy,
-        angle,
-        spin,
-        fx,
-        fy,
-        torque,
-    } = &mut core.elements;
-    let columns = Columns {
-        x,
-        y,
-        vx,
-        vy,
-        angle,
-        spin,
-    }
-    .cut();
+    let (columns, (fx, fy, torque)) = split(&mut core.elements);
     let pass = Pass {
         model: *model,
         columns,
         dt,
         limits,
     };
-    let n = columns.x.len();
-    let (fx, fy, torque) = (&mut fx[..n], &mut fy[..n], &mut torque[..n]);
     let mut tally = Tally::default();
     let mut stop = None;
     let mut start = 0;
@@ -642,12 +639,13 @@ fn parallel_pairs<M: ContactModel>(
         parallel.adjacency.rebuild(&listed.pairs, core.len());
         parallel.stale = false;
     }
-    let columns = Columns::from(&core.elements);
+    let limits = limits(core);
+    let (columns, (fx, fy, torque)) = split(&mut core.elements);
     let pass = Pass {
         model: *model,
         columns,
         dt,
-        limits: limits(core),
+        limits,
     };
     parallel.blocks(listed, columns.x.len(), |block, poses, forces, tally| {
         evaluate_block(pass, block, poses, tally, |k, _, _, force| {
@@ -655,12 +653,11 @@ fn parallel_pairs<M: ContactModel>(
         });
     });
     for tally in parallel.tallies.iter().flatten() {
-        if let Some(stop) = book(&mut core.accounts, &mut core.pairs, &core.elements.y, tally) {
+        if let Some(stop) = book(&mut core.accounts, &mut core.pairs, columns.y, tally) {
             return Err(fault(core, stop));
         }
     }
-    let e = &mut core.elements;
-    parallel.gather(&mut e.fx, &mut e.fy, &mut e.torque);
+    parallel.gather(fx, fy, torque);
     Ok(())
 }
 

@@ -241,10 +241,10 @@ impl<'a> Run<'a> {
     /// spins and the angles is `rotation`'s.
     ///
     /// One pass for the kick, the drift and both checks (the spins and angles, when they turn,
-    /// in a short pass of their own before), where there were four. The checks are folds without an early
-    /// exit, which vectorise: as `find` and `any` they had cost as much as the kick and the drift
-    /// together (docs/design.md §9). Each element's arithmetic is that of a kick followed by a
-    /// drift.
+    /// in a short pass of their own before), where there were four. The checks are folds
+    /// without an early exit, which vectorise: as `find` and `any` they had cost as much as the
+    /// kick and the drift together (docs/design.md §9). Each element's arithmetic is that of a
+    /// kick followed by a drift.
     pub fn kick_and_drift(
         &mut self,
         inertia: &Inertia,
