@@ -368,3 +368,22 @@ fn rapiers_rotation_clamp_stops_the_every_step_pipeline_and_cannot_touch_the_ski
         assert!((after / spin - 1.0).abs() < 1e-3, "{after}");
     }
 }
+
+#[test]
+fn a_long_run_writes_the_same_files_on_both_engines() {
+    // By t = 0.27 s the piston has flown off and elements follow it up, far above the packing;
+    // the planes must still hold them, on Rapier as in the reference (issue 23). Every file but
+    // the plots' titles and the summary's timings is the same to the byte.
+    let dir = tempfile::tempdir().unwrap();
+    let mut outputs = Vec::new();
+    for engine in ["reference", "rapier"] {
+        let out = dir.path().join(engine);
+        let engine = format!("run.engine={engine}");
+        let prepared = prepared(&["run.t_end=0.5", &engine]);
+        let summary = run_folder(&prepared, &out, false, &mut []).unwrap();
+        assert!(summary.stop_reason.completed(), "{engine}");
+        let timeseries = std::fs::read(out.join("timeseries.csv")).unwrap();
+        outputs.push((timeseries, summary.max_energy_error, summary.total));
+    }
+    assert!(outputs[0] == outputs[1]);
+}

@@ -99,6 +99,12 @@ pub struct Options {
 /// `dynamics/solver/.../worker.rs`, not configurable.
 const MAX_ROTATION: f64 = std::f64::consts::FRAC_PI_4;
 
+/// The half-space behind a plane through its body's position, with `normal` (a unit vector) the
+/// plane's outward normal: the reference engine's wall or piston, unbounded along the plane.
+fn half_space(normal: Vector) -> ColliderBuilder {
+    ColliderBuilder::halfspace(rapier2d_f64::na::Unit::new_unchecked(normal))
+}
+
 /// The contact hook: Rapier lists the pair but computes no response for it.
 struct NoResponse;
 
@@ -129,8 +135,6 @@ pub struct Rapier {
     world: PhysicsWorld,
     bodies: Vec<RigidBodyHandle>,
     piston: Option<RigidBodyHandle>,
-    /// Thickness of the piston plate (m): its body sits at `face + thickness/2`.
-    piston_thickness: f64,
     response: Response,
     pipeline: Pipeline,
     skin: Skin,
@@ -211,40 +215,26 @@ impl Rapier {
             bodies.push(handle);
         }
         let mut piston = None;
-        let mut piston_thickness = 0.0;
         if let Some((width, piston_y, piston_mass)) = piston_box {
-            // Plates far thicker than any step; side walls far taller than the packing.
-            let thickness = width.max(10.0 * law.radius);
-            let height = 2.0 * piston_y + thickness;
+            // The walls and the piston are half-spaces, the reference engine's planes: an
+            // element is listed with a plane wherever it is along it.
             let walls = [
-                (
-                    Vector::new(-0.5 * thickness, 0.5 * height),
-                    0.5 * thickness,
-                    0.5 * height,
-                ),
-                (
-                    Vector::new(width + 0.5 * thickness, 0.5 * height),
-                    0.5 * thickness,
-                    0.5 * height,
-                ),
-                (
-                    Vector::new(0.5 * width, -0.5 * thickness),
-                    0.5 * width + thickness,
-                    0.5 * thickness,
-                ),
+                (Vector::ZERO, Vector::X),
+                (Vector::new(width, 0.0), -Vector::X),
+                (Vector::ZERO, Vector::Y),
             ];
-            for (wall, (centre, hx, hy)) in walls.into_iter().enumerate() {
+            for (wall, (point, normal)) in walls.into_iter().enumerate() {
                 let handle = world
                     .bodies
-                    .insert(RigidBodyBuilder::fixed().translation(centre).build());
+                    .insert(RigidBodyBuilder::fixed().translation(point).build());
                 world.colliders.insert_with_parent(
-                    collider(ColliderBuilder::cuboid(hx, hy), WALL_TAG + wall as u128),
+                    collider(half_space(normal), WALL_TAG + wall as u128),
                     handle,
                     &mut world.bodies,
                 );
             }
             let body = RigidBodyBuilder::dynamic()
-                .translation(Vector::new(0.5 * width, piston_y + 0.5 * thickness))
+                .translation(Vector::new(0.5 * width, piston_y))
                 .lock_rotations()
                 .enabled_translations(false, true)
                 .can_sleep(false)
@@ -257,15 +247,11 @@ impl Rapier {
                 .build();
             let handle = world.bodies.insert(body);
             world.colliders.insert_with_parent(
-                collider(
-                    ColliderBuilder::cuboid(0.5 * width, 0.5 * thickness),
-                    PISTON_TAG,
-                ),
+                collider(half_space(-Vector::Y), PISTON_TAG),
                 handle,
                 &mut world.bodies,
             );
             piston = Some(handle);
-            piston_thickness = thickness;
         }
         let mut tags = Vec::new();
         for (handle, collider) in world.colliders.iter() {
@@ -280,7 +266,6 @@ impl Rapier {
             world,
             bodies,
             piston,
-            piston_thickness,
             response,
             pipeline: options.pipeline,
             skin: Skin::default(),
@@ -340,11 +325,8 @@ impl Rapier {
     fn place_piston_body(&mut self) -> Option<RigidBodyHandle> {
         let handle = self.piston?;
         let body = &mut self.world.bodies[handle];
-        let centre = Vector::new(
-            body.translation().x,
-            self.core.piston.y + 0.5 * self.piston_thickness,
-        );
-        body.set_translation(centre, false);
+        let face = Vector::new(body.translation().x, self.core.piston.y);
+        body.set_translation(face, false);
         Some(handle)
     }
 
@@ -500,7 +482,7 @@ impl Rapier {
         }
         if let Some(handle) = self.piston {
             let body = &self.world.bodies[handle];
-            self.core.piston.y = body.translation().y - 0.5 * self.piston_thickness;
+            self.core.piston.y = body.translation().y;
             self.core.piston.velocity = body.linvel().y;
         }
     }
