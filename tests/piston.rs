@@ -6,7 +6,7 @@ use std::path::Path;
 use dem2d::engine::reference::Reference;
 use dem2d::engine::{Engine, Placement};
 use dem2d::harness::observers::run_folder;
-use dem2d::harness::run::Summary;
+use dem2d::harness::run::{StopReason, Summary, ENERGY_CHECK_STEPS};
 use dem2d::scene::packing::{check, generate};
 use dem2d::scene::{Resolved, Scene};
 
@@ -345,4 +345,40 @@ fn deposition_fills_boxes_one_or_two_elements_wide() {
         })
         .unwrap();
     }
+}
+
+#[test]
+fn the_energy_balance_is_checked_between_sparse_rows() {
+    // Rows only at t = 0 and t_end: a balance past the limit must still stop the run within
+    // ENERGY_CHECK_STEPS steps of the first check past 5 % of t_max (issue 23).
+    let dir = tempfile::tempdir().unwrap();
+    let scene = load(
+        "small",
+        &[
+            "run.engine=reference",
+            "run.record_interval=3e-3",
+            "run.max_energy_error=1e-9",
+        ],
+    );
+    let resolved = Resolved::new(&scene, Path::new("experiments/small.toml")).unwrap();
+    let summary = run_folder(&resolved, dir.path(), false, &mut []).unwrap();
+    let checked_from = (0.05 * scene.piston.t_max / resolved.dt).ceil() as u64;
+    let first_check = checked_from.div_ceil(ENERGY_CHECK_STEPS) * ENERGY_CHECK_STEPS;
+    assert!(
+        matches!(summary.stop_reason, StopReason::EnergyError { .. }),
+        "{:?}",
+        summary.stop_reason
+    );
+    assert!(
+        summary.steps.is_multiple_of(ENERGY_CHECK_STEPS),
+        "{}",
+        summary.steps
+    );
+    assert!(summary.steps < resolved.total_steps(), "{}", summary.steps);
+    assert!(
+        summary.steps >= first_check,
+        "{} {first_check}",
+        summary.steps
+    );
+    assert!(summary.max_energy_error > 1e-9);
 }

@@ -10,7 +10,8 @@
 //! stops early, with its [`StopReason`] in the summary, when the engine faults (a non-finite
 //! state, an overlap past `run.max_approach_over_r`, a step too long for Rapier's candidates) or
 //! the energy error exceeds `run.max_energy_error` (checked from 5 % of t_max on, once the drive
-//! has done work). The observers are told of the end either way.
+//! has done work, at every row and, between sparse rows, every [`ENERGY_CHECK_STEPS`] steps).
+//! The observers are told of the end either way.
 //!
 //! ```
 //! use dem2d::harness::run::run;
@@ -141,7 +142,7 @@ pub enum StopReason {
     Interrupted,
     /// The energy balance failed past `run.max_energy_error`.
     EnergyError {
-        /// `energy_error` of the row that failed.
+        /// `energy_error` of the row or the check that failed.
         error: f64,
         /// `run.max_energy_error`.
         limit: f64,
@@ -214,8 +215,8 @@ pub struct Summary {
     /// `E_total` at the end (J).
     #[serde(rename = "E_total")]
     pub total: f64,
-    /// Largest |W_ext − E_total + E_0| over the recorded rows divided by the largest W_ext of
-    /// the run.
+    /// Largest |W_ext − E_total + E_0| over the recorded rows and the checks between them
+    /// (every [`ENERGY_CHECK_STEPS`] steps) divided by the largest W_ext of the run.
     pub max_energy_error: f64,
     /// Pairs that ever touched (F_n > 0).
     pub touched_pairs: usize,
@@ -275,11 +276,16 @@ pub struct Readings {
     pub strain_avg: TrailingMean,
     /// `E_total` at t = 0 (J).
     pub initial_energy: f64,
-    /// Largest `W_ext` over the rows (J).
+    /// Largest `W_ext` over the rows and the checks between them (J).
     pub max_work: f64,
-    /// Largest |imbalance| over the rows (J).
+    /// Largest |imbalance| over the rows and the checks between them (J).
     pub max_imbalance: f64,
 }
+
+/// Steps between two bookings of the energy balance when no row falls between them: a run
+/// whose rows are sparse still stops within this many steps of passing `run.max_energy_error`.
+/// A booking is one pass over the pairs, about a step's pair pass without its forces.
+pub const ENERGY_CHECK_STEPS: u64 = 100;
 
 /// Turns the engine's state into rows.
 struct Gauge {
@@ -309,14 +315,25 @@ impl Gauge {
         )
     }
 
+    /// Books the largest work and imbalance with `ledger`'s; returns its energy error, the
+    /// imbalance over the largest work so far (0 before any work).
+    fn book(&mut self, ledger: &Ledger) -> f64 {
+        self.readings.max_work = self.readings.max_work.max(ledger.external_work);
+        let imbalance = ledger.imbalance(self.readings.initial_energy);
+        self.readings.max_imbalance = self.readings.max_imbalance.max(imbalance.abs());
+        if self.readings.max_work > 0.0 {
+            imbalance / self.readings.max_work
+        } else {
+            0.0
+        }
+    }
+
     /// The row of the current state; books the work and the imbalance.
     fn row(&mut self, core: &Core) -> Row {
         let (ledger, (contacts, plastic_contacts)) = core.ledger_and_contacts();
-        self.readings.max_work = self.readings.max_work.max(ledger.external_work);
+        let energy_error = self.book(&ledger);
         let (piston_y, piston_velocity) = core.piston();
         let time = core.time();
-        let imbalance = ledger.imbalance(self.readings.initial_energy);
-        self.readings.max_imbalance = self.readings.max_imbalance.max(imbalance.abs());
         Row {
             t: time,
             strain: self.strain(core),
@@ -327,18 +344,14 @@ impl Gauge {
             piston_y,
             piston_velocity,
             ledger,
-            energy_error: if self.readings.max_work > 0.0 {
-                imbalance / self.readings.max_work
-            } else {
-                0.0
-            },
+            energy_error,
             contacts,
             plastic_contacts,
             max_approach_over_r: core.max_approach() / self.radius,
         }
     }
 
-    /// Largest imbalance over the rows / largest work, 0 before any work.
+    /// Largest imbalance over the rows and checks / largest work, 0 before any work.
     fn max_energy_error(&self) -> f64 {
         if self.readings.max_work > 0.0 {
             self.readings.max_imbalance / self.readings.max_work
@@ -526,18 +539,25 @@ pub fn run_from(
         }
         finishing = false;
         let core = engine.core();
-        if steps % record_every == 0 || steps == context.total_steps || interrupted {
+        let balance = if steps % record_every == 0 || steps == context.total_steps || interrupted {
             let row = gauge.row(core);
             for observer in observers.iter_mut() {
                 observer.row(&row, core)?;
             }
+            Some((row.energy_error, row.ledger.total()))
+        } else if steps % ENERGY_CHECK_STEPS == 0 {
+            let ledger = core.ledger();
+            Some((gauge.book(&ledger), ledger.total()))
+        } else {
+            None
+        };
+        if let Some((error, total)) = balance {
             // Written so that a NaN energy stops the run too.
-            let balanced = row.energy_error.abs() <= scene.run.max_energy_error;
-            let total = row.ledger.total();
+            let balanced = error.abs() <= scene.run.max_energy_error;
             let checked = time >= 0.05 * drive.duration && gauge.readings.max_work > 0.0;
             if !total.is_finite() || (checked && !balanced) {
                 stop_reason = StopReason::EnergyError {
-                    error: row.energy_error,
+                    error,
                     limit: scene.run.max_energy_error,
                     time,
                 };
