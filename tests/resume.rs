@@ -9,6 +9,7 @@ use std::path::Path;
 use std::process::Command;
 
 use dem2d::engine::Core;
+use dem2d::harness::checkpoint;
 use dem2d::harness::observers::{resume_folder, run_folder};
 use dem2d::harness::run::{Observer, OutputError, RunError};
 use dem2d::scene::Resolved;
@@ -247,12 +248,49 @@ fn a_checkpoint_of_another_scene_or_version_or_a_damaged_one_is_refused() {
     );
     std::fs::write(&checkpoint, &bytes[..bytes.len() / 2]).unwrap();
     assert_bad_input(&["resume", first_text], &["checkpoint.bin", "damaged"]);
+    let mut flipped = bytes.clone();
+    flipped[bytes.len() / 2] ^= 1 << 3;
+    std::fs::write(&checkpoint, &flipped).unwrap();
+    assert_bad_input(
+        &["resume", first_text],
+        &["checkpoint.bin", "damaged", "checksum"],
+    );
     let mut other_version = bytes.clone();
     // The header: magic string, then the format number (a one-byte varint).
     let format_at = 1 + "dem2d checkpoint".len();
     other_version[format_at] += 1;
     std::fs::write(&checkpoint, &other_version).unwrap();
-    assert_bad_input(&["resume", first_text], &["checkpoint.bin", "format 2"]);
+    assert_bad_input(&["resume", first_text], &["checkpoint.bin", "format 3"]);
     std::fs::remove_file(&checkpoint).unwrap();
     assert_bad_input(&["resume", first_text], &["checkpoint.bin"]);
+}
+
+#[test]
+fn a_checkpoint_with_any_one_bit_flipped_is_refused_on_both_engines() {
+    // Issue 23: of 40 flipped offsets none was refused and 6 gave other results. Here 400
+    // offsets spread over the file, the header and the checksum included, on each engine.
+    let dir = tempfile::tempdir().unwrap();
+    for engine in ["reference", "rapier"] {
+        let out = dir.path().join(engine);
+        let engine = format!("run.engine={engine}");
+        let prepared = resolved("small", &[&engine, "run.t_end=2e-4"]);
+        run_folder(&prepared, &out, false, &mut []).unwrap();
+        let path = out.join("checkpoint.bin");
+        let bytes = std::fs::read(&path).unwrap();
+        assert!(checkpoint::read(&path, &prepared.scene).is_ok());
+        let stride = (bytes.len() / 400).max(1);
+        let offsets = (0..bytes.len())
+            .step_by(stride)
+            .chain(bytes.len() - 4..bytes.len());
+        for offset in offsets {
+            let mut damaged = bytes.clone();
+            damaged[offset] ^= 1 << (offset % 8);
+            std::fs::write(&path, &damaged).unwrap();
+            assert!(
+                checkpoint::read(&path, &prepared.scene).is_err(),
+                "{engine}: a flip at byte {offset} of {} was accepted",
+                bytes.len()
+            );
+        }
+    }
 }

@@ -15,7 +15,11 @@
 //! another scene (only `run.t_end`, `run.checkpoint_interval` and `run.threads` may change on
 //! resume). The body
 //! is `postcard` (serde, binary, f64 stored as its eight bytes: exact, and 16–40 bytes per
-//! element and pair where JSON would take a hundred). It is written whole or not at all
+//! element and pair where JSON would take a hundred). The file ends with the CRC-32 (IEEE) of
+//! everything before it, four bytes little-endian: a flipped bit, a torn or a spliced file is
+//! refused as damaged, where postcard alone would read most such bodies as another valid state
+//! (a flipped bit of an f64 is another f64). CRC-32 detects every error of one burst up to 32
+//! bits long, and misses other damage with probability 2⁻³². It is written whole or not at all
 //! ([`super::folder::write_atomically`]).
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -33,9 +37,11 @@ use crate::scene::{InputError, Scene};
 /// The checkpoint's name in a run folder.
 pub const FILE: &str = "checkpoint.bin";
 /// The format of the checkpoint's body; raised whenever what it holds changes.
-pub const FORMAT: u32 = 1;
+pub const FORMAT: u32 = 2;
 /// The first field of every checkpoint.
 const MAGIC: &str = "dem2d checkpoint";
+/// Bytes of the checksum that ends the file.
+const CHECKSUM_BYTES: usize = 4;
 
 #[derive(Serialize, Deserialize)]
 struct Header {
@@ -93,6 +99,8 @@ pub fn write(path: &Path, checkpoint: &Checkpoint) -> Result<(), OutputError> {
         program: env!("CARGO_PKG_VERSION").into(),
     });
     bytes.extend(encode(checkpoint));
+    let checksum = crc32fast::hash(&bytes);
+    bytes.extend(checksum.to_le_bytes());
     folder::write_atomically(path, bytes)
 }
 
@@ -115,8 +123,21 @@ pub fn read(path: &Path, scene: &Scene) -> Result<Checkpoint, InputError> {
             env!("CARGO_PKG_VERSION")
         )));
     }
-    let checkpoint: Checkpoint =
-        postcard::from_bytes(body).map_err(|e| refuse(format!("is damaged: {e}")))?;
+    let damaged = |what: &str| refuse(format!("is damaged: {what}; rerun the scene"));
+    let Some(split) = bytes.len().checked_sub(CHECKSUM_BYTES) else {
+        return Err(damaged("it is shorter than its checksum"));
+    };
+    let (content, checksum) = bytes.split_at(split);
+    let checksum = u32::from_le_bytes(checksum.try_into().expect("four bytes"));
+    if crc32fast::hash(content) != checksum {
+        return Err(damaged(
+            "its checksum does not match its content (a changed or missing byte)",
+        ));
+    }
+    let body = content
+        .get(bytes.len() - body.len()..)
+        .ok_or_else(|| damaged("its header runs into its checksum"))?;
+    let checkpoint: Checkpoint = postcard::from_bytes(body).map_err(|e| damaged(&e.to_string()))?;
     let mut saved = Scene::from_toml(&checkpoint.scene, &origin, &[])?;
     saved.run.t_end = scene.run.t_end;
     saved.run.checkpoint_interval = scene.run.checkpoint_interval;
