@@ -23,6 +23,21 @@ const BAD_INPUT: u8 = 2;
 /// Exit code of a run stopped as unstable.
 const UNSTABLE: u8 = 3;
 
+/// `eprintln!` that cannot panic: a message to stderr is lost, never the command's exit code,
+/// when stderr cannot be written (a full disk, a closed pipe).
+macro_rules! tell {
+    ($($arg:tt)*) => {
+        tell(format_args!($($arg)*))
+    };
+}
+
+/// Writes one line to stderr, ignoring a failure to (see [`tell!`]).
+fn tell(message: std::fmt::Arguments) {
+    use std::io::Write;
+    // Nothing is left to tell a failure to.
+    let _ = writeln!(std::io::stderr().lock(), "{message}");
+}
+
 /// The engines, as the command line names them.
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum EngineArg {
@@ -266,16 +281,16 @@ fn main() -> ExitCode {
             return ExitCode::from(BAD_INPUT);
         }
         Err(e) => {
-            eprintln!("{}", one_line(&e.to_string()));
+            tell!("{}", one_line(&e.to_string()));
             return ExitCode::from(BAD_INPUT);
         }
     };
     if let Err(e) = interrupt::install() {
-        eprintln!("warning: SIGINT and SIGTERM will kill runs without their summary: {e}");
+        tell!("warning: SIGINT and SIGTERM will kill runs without their summary: {e}");
     }
     let outcome = execute(cli.command);
     if let Some(signal) = interrupt::requested() {
-        eprintln!(
+        tell!(
             "interrupted (signal {signal}): every run wrote its last row, figures, summary and \
              checkpoint (dem2d resume DIR continues a run)"
         );
@@ -284,15 +299,15 @@ fn main() -> ExitCode {
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Input(e)) => {
-            eprintln!("error: {e}");
+            tell!("error: {e}");
             ExitCode::from(BAD_INPUT)
         }
         Err(Failure::Unstable(message)) => {
-            eprintln!("stopped: {message}");
+            tell!("stopped: {message}");
             ExitCode::from(UNSTABLE)
         }
         Err(Failure::Output(message)) => {
-            eprintln!("error: {message}");
+            tell!("error: {message}");
             ExitCode::FAILURE
         }
         Err(Failure::ClosedOutput) => ExitCode::SUCCESS,
@@ -350,7 +365,7 @@ fn print_outcome(
         )));
     }
     printed?;
-    eprintln!("wrote {}", out.display());
+    tell!("wrote {}", out.display());
     Ok(())
 }
 
@@ -372,7 +387,7 @@ fn scene_name(path: &Path) -> String {
 fn sweep_outcome(outcome: &Outcome, out: &Path) -> Result<(), Failure> {
     let runs = outcome.rows.len();
     if outcome.failed == 0 {
-        eprintln!("wrote {} ({runs} runs)", out.join("sweep.csv").display());
+        tell!("wrote {} ({runs} runs)", out.join("sweep.csv").display());
         return Ok(());
     }
     Err(Failure::Unstable(format!(
@@ -520,7 +535,7 @@ fn execute(command: Command) -> Result<(), Failure> {
                 )));
             }
             printed?;
-            eprintln!("wrote {}", out.join("tradeoff.csv").display());
+            tell!("wrote {}", out.join("tradeoff.csv").display());
             Ok(())
         }
         Command::Merge { shards, out } => {
@@ -535,7 +550,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             let resolved = Resolved::new(&loaded, &path)?;
             write_file(&out, &resolved.centres)
                 .map_err(|e| Failure::Output(format!("cannot write {}: {e}", out.display())))?;
-            eprintln!(
+            tell!(
                 "wrote {} centres to {}",
                 resolved.centres.len(),
                 out.display()

@@ -477,3 +477,39 @@ fn nonsense_is_refused_and_command_line_values_are_blamed_on_the_command_line() 
         assert_bad_input(&args, names);
     }
 }
+
+#[test]
+fn a_closed_or_full_stderr_loses_the_messages_not_the_exit_code() {
+    // Issue 23: every output was written, then "failed printing to stderr" panicked (exit 101).
+    use std::process::Stdio;
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let out_text = out.to_str().unwrap();
+    let cases: [(&[&str], i32); 2] = [
+        (
+            &["run", "small", "--set", "run.t_end=1e-5", "--out", out_text],
+            0,
+        ),
+        (&["bogus"], 2),
+    ];
+    for (args, code) in cases {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_dem2d"))
+            .args(args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stderr.take());
+        assert_eq!(child.wait().unwrap().code(), Some(code), "{args:?}");
+        if let Ok(full) = std::fs::File::create("/dev/full") {
+            let status = Command::new(env!("CARGO_BIN_EXE_dem2d"))
+                .args(args)
+                .stdout(Stdio::null())
+                .stderr(full)
+                .status()
+                .unwrap();
+            assert_eq!(status.code(), Some(code), "{args:?}");
+        }
+    }
+    assert!(out.join("summary.json").exists());
+}
