@@ -12,7 +12,7 @@ use dem2d::harness::collide::{check_overrides, CollideError, Collider, Impact};
 use dem2d::harness::compare::compare;
 use dem2d::harness::interrupt;
 use dem2d::harness::observers::{resume_folder, run_folder};
-use dem2d::harness::run::RunError;
+use dem2d::harness::run::{RunError, StopReason, Summary};
 use dem2d::harness::sweep::{members, merge, sweep, Definition, MergeError, Outcome, Shard};
 use dem2d::harness::tradeoff::{tradeoff, Plan};
 use dem2d::scene::packing::write_file;
@@ -240,6 +240,9 @@ fn engine_setting(engine: Option<EngineArg>, set: &mut Vec<String>) {
 enum Failure {
     Input(InputError),
     Unstable(String),
+    /// A run whose own `stop_reason` is an instability: exit 3 even if a signal came in its
+    /// last step, so that the exit code and `summary.json` agree.
+    UnstableRun(String),
     Output(String),
     /// stdout was closed by its reader.
     ClosedOutput,
@@ -289,6 +292,10 @@ fn main() -> ExitCode {
         tell!("warning: SIGINT and SIGTERM will kill runs without their summary: {e}");
     }
     let outcome = execute(cli.command);
+    if let Err(Failure::UnstableRun(message)) = &outcome {
+        tell!("stopped: {message}");
+        return ExitCode::from(UNSTABLE);
+    }
     if let Some(signal) = interrupt::requested() {
         tell!(
             "interrupted (signal {signal}): every run wrote its last row, figures, summary and \
@@ -302,7 +309,7 @@ fn main() -> ExitCode {
             tell!("error: {e}");
             ExitCode::from(BAD_INPUT)
         }
-        Err(Failure::Unstable(message)) => {
+        Err(Failure::Unstable(message) | Failure::UnstableRun(message)) => {
             tell!("stopped: {message}");
             ExitCode::from(UNSTABLE)
         }
@@ -369,6 +376,17 @@ fn print_outcome(
     Ok(())
 }
 
+/// Prints a run's summary; the run's own stop reason decides the failure.
+fn run_outcome(summary: &Summary, out: &Path) -> Result<(), Failure> {
+    let stop = &summary.stop_reason;
+    match print_outcome(summary, stop.completed(), &stop.to_string(), out) {
+        Err(Failure::Unstable(message)) if *stop != StopReason::Interrupted => {
+            Err(Failure::UnstableRun(message))
+        }
+        printed => printed,
+    }
+}
+
 /// `--jobs`, or the number of cores.
 fn jobs_or_cores(jobs: Option<u32>) -> usize {
     jobs.map_or_else(
@@ -421,13 +439,11 @@ fn execute(command: Command) -> Result<(), Failure> {
             engine_setting(engine, &mut set);
             let (resolved, out) = load_and_prepare(&scene, &set, out, "")?;
             let summary = run_folder(&resolved, &out, !quiet, &mut [])?;
-            let reason = summary.stop_reason.to_string();
-            print_outcome(&summary, summary.stop_reason.completed(), &reason, &out)
+            run_outcome(&summary, &out)
         }
         Command::Resume { dir, set, quiet } => {
             let summary = resume_folder(&dir, &set, !quiet)?;
-            let reason = summary.stop_reason.to_string();
-            print_outcome(&summary, summary.stop_reason.completed(), &reason, &dir)
+            run_outcome(&summary, &dir)
         }
         Command::Compare {
             scene,

@@ -294,3 +294,37 @@ fn a_checkpoint_with_any_one_bit_flipped_is_refused_on_both_engines() {
         }
     }
 }
+
+#[test]
+fn a_run_that_goes_unstable_keeps_its_last_balanced_checkpoint_and_exits_3() {
+    // Issue 23: a checkpoint of the exploded state was written and the exit code said
+    // "interrupted". A checkpoint is now written only after its step's balance holds: here one
+    // is due at every step.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let settings = [
+        "--set",
+        "run.engine=reference",
+        "--set",
+        "run.max_energy_error=1e-9",
+        "--set",
+        "run.dt=5e-7",
+        "--set",
+        "run.checkpoint_interval=5e-7",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let stopped = dem2d(&[&["run", "small"], &settings[..]].concat());
+    assert_eq!(stopped.status.code(), Some(3));
+    let summary = summary_without_timing(&out, &[]);
+    assert!(summary["stop_reason"]
+        .as_str()
+        .unwrap()
+        .starts_with("unstable: energy error"));
+    let prepared = rerun_of(&out, &[]);
+    let saved = checkpoint::read(&out.join("checkpoint.bin"), &prepared.scene).unwrap();
+    let saved_at = saved.engine.core.steps();
+    let stopped_at = summary["steps"].as_u64().unwrap();
+    assert!(saved_at < stopped_at, "{saved_at} {stopped_at}");
+}

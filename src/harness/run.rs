@@ -513,6 +513,9 @@ pub fn run_from(
         }
         let (time, steps) = (engine.core().time(), engine.core().steps());
         let interrupted = interrupt::requested().is_some();
+        // A checkpoint is of the state before this step's row, and is written only once the
+        // row's balance holds: an unstable state is never saved to be resumed.
+        let mut pending = None;
         if let Some(checkpoints) = checkpoints {
             let due = checkpoints.every.is_some_and(|every| steps % every == 0)
                 || steps == context.total_steps
@@ -528,13 +531,12 @@ pub fn run_from(
                 for observer in observers.iter_mut() {
                     saved.push(observer.save()?);
                 }
-                let checkpoint = Checkpoint {
+                pending = Some(Checkpoint {
                     scene: scene.to_toml(),
                     engine: engine.save(),
                     run,
                     observers: saved,
-                };
-                checkpoint::write(&checkpoints.path, &checkpoint)?;
+                });
             }
         }
         finishing = false;
@@ -563,6 +565,9 @@ pub fn run_from(
                 };
                 break;
             }
+        }
+        if let (Some(checkpoint), Some(checkpoints)) = (pending, checkpoints) {
+            checkpoint::write(&checkpoints.path, &checkpoint)?;
         }
         if interrupted {
             stop_reason = StopReason::Interrupted;
