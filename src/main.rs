@@ -16,7 +16,7 @@ use dem2d::harness::run::{RunError, StopReason, Summary};
 use dem2d::harness::sweep::{members, merge, sweep, Definition, MergeError, Outcome, Shard};
 use dem2d::harness::tradeoff::{tradeoff, Plan};
 use dem2d::scene::packing::write_file;
-use dem2d::scene::{experiments, InputError, Resolved, Scene};
+use dem2d::scene::{experiments, InputError, Resolved, Scene, MAX_SEEDS};
 
 /// Exit code of bad input.
 const BAD_INPUT: u8 = 2;
@@ -131,7 +131,7 @@ enum Command {
         #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
         values: Vec<String>,
         /// Packings per value (seeds packing.seed, packing.seed + 1, …).
-        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SEEDS)))]
         seeds: Option<u32>,
         /// The engine (same as --set run.engine=...).
         #[arg(long, value_enum)]

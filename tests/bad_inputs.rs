@@ -40,6 +40,15 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
     let no_y = file("noy.csv", "x,z\n0.05,0.05\n0.2,0.05\n");
     let not_a_number = file("nan.csv", "x,y\n0.05,abc\n0.2,0.05\n");
     let twice = file("twice.csv", "x,y,x\n0.1,0.1,0.2\n");
+    let small = std::fs::read_to_string("experiments/small.toml").unwrap();
+    let with_seeds = |name: &str, seeds: u32| {
+        let sweep = format!("\n[sweep]\nkey = \"contact.p_pl\"\nvalues = [1e9]\nseeds = {seeds}\n");
+        file(name, &(small.clone() + &sweep))
+    };
+    let (no_seeds, many_seeds) = (
+        with_seeds("noseeds.toml", 0),
+        with_seeds("manyseeds.toml", 100_000),
+    );
     let packing = |path: &str| {
         run_small(&[
             "packing.kind=\"file\"",
@@ -221,6 +230,21 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
         (packing(&not_a_number), 2, vec!["nan.csv", "abc"]),
         (packing(&twice), 2, vec!["twice.csv", "twice"]),
         (
+            packing("/dev/zero"),
+            2,
+            vec!["packing.file", "regular file"],
+        ),
+        (
+            words(&["sweep", &no_seeds, "--out", NOWHERE]),
+            2,
+            vec!["noseeds.toml", "sweep.seeds", "[1, 10000]"],
+        ),
+        (
+            words(&["sweep", &many_seeds, "--out", NOWHERE]),
+            2,
+            vec!["manyseeds.toml", "sweep.seeds", "100000"],
+        ),
+        (
             run_small(&[
                 "packing.kind=\"file\"",
                 "packing.file=\"x.csv\"",
@@ -380,6 +404,21 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
         (words(&["tradeoff", "small"]), 2, vec!["--dt-factors"]),
         (words(&["bench", "--count", "1"]), 2, vec!["--count"]),
         (words(&["bench", "--steps", "0"]), 2, vec!["--steps"]),
+        (
+            words(&["bench", "--count", "100", "--set", "run.t_end=1e-9"]),
+            2,
+            vec!["--set", "run.t_end", "--steps"],
+        ),
+        (
+            words(&["bench", "--set", "run.threads=2"]),
+            2,
+            vec!["--set", "run.threads", "--threads"],
+        ),
+        (
+            words(&["bench", "--set", "packing.count=200"]),
+            2,
+            vec!["--set", "packing.count", "--count"],
+        ),
         (
             words(&["bench", "--set", "contact.p_pl=0"]),
             2,

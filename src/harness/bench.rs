@@ -65,8 +65,31 @@ pub struct BenchReport {
     pub stop_reason: String,
 }
 
-/// The bench scene for `bench`, resolved.
+/// The keys the bench sets from its own flags, which `--set` may not change.
+const FLAG_KEYS: [(&str, &str); 5] = [
+    ("run.t_end", "--steps"),
+    ("run.record_interval", "--steps"),
+    ("packing.count", "--count"),
+    ("run.threads", "--threads"),
+    ("run.engine", "--engine"),
+];
+
+/// The bench scene for `bench`, resolved; a `--set` of a key the bench sets from its flags is
+/// refused, naming the flag.
 pub fn scene(bench: &Bench) -> Result<Resolved, InputError> {
+    for setting in &bench.overrides {
+        let key = setting
+            .split_once('=')
+            .map_or(setting.as_str(), |(k, _)| k)
+            .trim();
+        if let Some((_, flag)) = FLAG_KEYS.iter().find(|(k, _)| *k == key) {
+            return Err(InputError::new(
+                "--set",
+                key,
+                format!("bench sets it from {flag}; use {flag} instead"),
+            ));
+        }
+    }
     let width = 2.0 * (bench.count as f64 / 10_500.0).sqrt();
     let dt = 5.0e-7;
     let mut settings = vec![

@@ -10,6 +10,7 @@ mod overrides;
 pub mod packing;
 mod resolve;
 mod validate;
+pub use validate::MAX_SEEDS;
 
 use std::path::{Path, PathBuf};
 

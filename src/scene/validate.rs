@@ -6,6 +6,8 @@ type Check = Result<(), (&'static str, String)>;
 
 /// Most elements a scene may hold (memory of the arrays and the pair table).
 const MAX_ELEMENTS: usize = 10_000_000;
+/// Most packings per value of a sweep, in `[sweep]` as on the command line (`--seeds`).
+pub const MAX_SEEDS: u32 = 10_000;
 /// Most element diameters across the box (the packing grids have one column per diameter).
 const MAX_ACROSS: f64 = 1e6;
 
@@ -124,6 +126,15 @@ pub fn check(scene: &Scene) -> Check {
     non_negative("piston.f0", p.f0)?;
     positive("piston.t_max", p.t_max)?;
     positive_or_auto("piston.mass", p.mass)?;
+
+    if let Some(sweep) = &scene.sweep {
+        if sweep.seeds == 0 || sweep.seeds > MAX_SEEDS {
+            return Err((
+                "sweep.seeds",
+                format!("must lie in [1, {MAX_SEEDS}], found {}", sweep.seeds),
+            ));
+        }
+    }
 
     let k = &scene.packing;
     if k.count == 0 || k.count > MAX_ELEMENTS {

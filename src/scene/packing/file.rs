@@ -5,8 +5,17 @@
 
 use std::path::Path;
 
-/// Reads the centres; `Err` names the line and what is wrong with it.
+/// Reads the centres; `Err` names the line and what is wrong with it. Only a regular file is
+/// read: a device or a pipe (`/dev/zero`) could feed one endless line.
 pub fn read(path: &Path) -> Result<Vec<[f64; 2]>, String> {
+    let metadata =
+        std::fs::metadata(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    if !metadata.is_file() {
+        return Err(format!(
+            "{} is not a regular file (a packing is a CSV file)",
+            path.display()
+        ));
+    }
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_path(path)
