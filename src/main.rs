@@ -379,6 +379,9 @@ fn print_outcome(
 /// Prints a run's summary; the run's own stop reason decides the failure.
 fn run_outcome(summary: &Summary, out: &Path) -> Result<(), Failure> {
     let stop = &summary.stop_reason;
+    for warning in &summary.warnings {
+        tell!("warning: {warning}");
+    }
     match print_outcome(summary, stop.completed(), &stop.to_string(), out) {
         Err(Failure::Unstable(message)) if *stop != StopReason::Interrupted => {
             Err(Failure::UnstableRun(message))

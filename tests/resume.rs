@@ -328,3 +328,25 @@ fn a_run_that_goes_unstable_keeps_its_last_balanced_checkpoint_and_exits_3() {
     let stopped_at = summary["steps"].as_u64().unwrap();
     assert!(saved_at < stopped_at, "{saved_at} {stopped_at}");
 }
+
+#[test]
+fn a_resumed_run_keeps_the_reason_of_its_step() {
+    // Issue 23: the reason changed from "auto: …" to "given (run.dt)" on resume, because the
+    // folder's scene.toml gives the resolved step as a value. The checkpoint keeps it.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let first = run_folder(
+        &resolved("small", &["run.engine=\"reference\"", "run.t_end=2e-4"]),
+        &out,
+        false,
+        &mut [],
+    )
+    .unwrap();
+    assert!(
+        first.dt_reason.starts_with("auto: 0.05"),
+        "{}",
+        first.dt_reason
+    );
+    let resumed = resume_folder(&out, &["run.t_end=4e-4".into()], false).unwrap();
+    assert_eq!(resumed.dt_reason, first.dt_reason);
+}

@@ -10,11 +10,17 @@
 //! rests on about `n = W/2r` elements sharing its load: `ω_p² = n·κ_w(f_0/n)/M` with the
 //! mirror-law stiffness `κ_w = dF/dδ_w = (3/2)C√δ_w`. The estimate is `dt_crit = 2/max(ω, ω_t,
 //! ω_p)`; the automatic step is `dt_crit/20` (ω·dt ≤ 0.1), and not more than a hundredth of the
-//! run.
+//! run. It also resolves the drive: at most `t_max/N` with `N` the steps per pulse of
+//! [`Accuracy::pulse_steps`] (200, 400 at "fine"), so that a pulse shorter than the contacts'
+//! period is not stepped over (a pulse of 1 ns fell between two steps and did no work). A given
+//! `run.dt` must give the pulse at least [`MIN_PULSE_STEPS`].
 
 use super::Inertia;
 use crate::contact::normal::hertz_stiffness;
 use crate::contact::ContactLaw;
+
+/// The fewest steps a given `run.dt` may give the drive's pulse `t_max`.
+pub const MIN_PULSE_STEPS: f64 = 20.0;
 
 /// Coordination number of the bound.
 const NEIGHBOURS: f64 = 6.0;
@@ -60,6 +66,32 @@ impl Accuracy {
         }
     }
 
+    /// The fewest steps the automatic step gives the drive's pulse `t_max`. Measured on
+    /// `small` with `piston.t_max = 1e-5` (where this bound sets the step; `--engine reference`):
+    /// max_energy_error 1.0·10⁻⁴ at 100 steps a pulse, 2.5·10⁻⁵ at 200, 6.2·10⁻⁶ at 400. "fast"
+    /// takes no fewer than "default": the balance is checked from 5 % of t_max on, and over the
+    /// first steps of the pulse the work's quadrature is off by about 2.3/n² at step n (9.4 % at
+    /// step 5, the first check at 100 steps a pulse; 2.2 % at step 10, the first at 200). Every
+    /// named experiment resolves its pulse finer (at "fast": `paper-literal` 352 steps,
+    /// `paper-steel` 759).
+    pub fn pulse_steps(self) -> f64 {
+        match self {
+            Accuracy::Fast | Accuracy::Default => 200.0,
+            Accuracy::Fine => 400.0,
+        }
+    }
+
+    /// The largest energy error the level promises, where it promises one: "fast" keeps
+    /// max_energy_error below 10⁻³ (measured on every named experiment: 2.9·10⁻⁴ to 6.7·10⁻⁴,
+    /// but 1.03·10⁻³ on `paper-literal`, whose packings give 0.70–1.03·10⁻³); a run past it
+    /// says so in its summary's `warnings`.
+    pub fn promised_energy_error(self) -> Option<f64> {
+        match self {
+            Accuracy::Fast => Some(1e-3),
+            Accuracy::Default | Accuracy::Fine => None,
+        }
+    }
+
     /// The name scenes use.
     pub fn name(self) -> &'static str {
         match self {
@@ -71,11 +103,20 @@ impl Accuracy {
 }
 
 /// The automatic step (s) under the stability estimate `limit` at `accuracy`, at most
-/// `duration/100`, and why it is what it is.
-pub fn automatic(limit: f64, duration: f64, accuracy: Accuracy) -> (f64, String) {
+/// `duration/100` and `pulse/N` ([`Accuracy::pulse_steps`]), and why it is what it is.
+pub fn automatic(limit: f64, duration: f64, pulse: f64, accuracy: Accuracy) -> (f64, String) {
     let fraction = accuracy.fraction();
-    let dt = (fraction * limit).min(0.01 * duration);
-    let reason = if dt < fraction * limit {
+    let per_pulse = accuracy.pulse_steps();
+    let dt = (fraction * limit)
+        .min(0.01 * duration)
+        .min(pulse / per_pulse);
+    let reason = if dt == pulse / per_pulse && dt < fraction * limit {
+        format!(
+            "auto: piston.t_max/{per_pulse} (run.accuracy = \"{}\" resolves the pulse by \
+             {per_pulse} steps), below {fraction} × the stability estimate {limit:e} s",
+            accuracy.name()
+        )
+    } else if dt < fraction * limit {
         format!(
             "auto: a hundredth of run.t_end, below {fraction} × the stability estimate {limit:e} s"
         )

@@ -61,6 +61,11 @@ pub struct RunState {
     pub averaged: SavedFigures,
     /// Wall-clock seconds of stepping so far.
     pub wall_seconds: f64,
+    /// The step's reason as the run first resolved it (a resumed run's `scene.toml` gives the
+    /// step as a value).
+    pub dt_reason: String,
+    /// Whether that step was the automatic one.
+    pub dt_automatic: bool,
 }
 
 /// The complete state of a run.

@@ -245,6 +245,10 @@ pub struct Summary {
     pub phase_seconds: Phases,
     /// Why the run ended.
     pub stop_reason: StopReason,
+    /// What the run did not keep of its scene's promises (`run.accuracy = "fast"` past its
+    /// energy error); left out of `summary.json` when there is none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// A finite number as itself, an infinite one as the string `"inf"` (JSON has no infinity).
@@ -441,6 +445,8 @@ pub fn run_from(
     };
     let (mut figures, mut averaged) = (Figures::default(), Figures::default());
     let mut earlier_seconds = 0.0;
+    // The step's reason and whether it is automatic, as the run first resolved them.
+    let mut step = (resolved.dt_reason.clone(), resolved.dt_automatic);
     // A resumed run first finishes the step its checkpoint was taken in: its row and checks.
     let mut finishing = from.is_some();
     match from {
@@ -477,6 +483,7 @@ pub fn run_from(
             gauge.readings = state.readings;
             (figures, averaged) = (state.figures.into(), state.averaged.into());
             earlier_seconds = state.wall_seconds;
+            step = (state.dt_reason, state.dt_automatic);
             // Observers added after the run's own (a sweep's progress bar) saved nothing.
             for (k, observer) in observers.iter_mut().enumerate() {
                 let saved = checkpoint
@@ -526,6 +533,8 @@ pub fn run_from(
                     figures: (&figures).into(),
                     averaged: (&averaged).into(),
                     wall_seconds: earlier_seconds + started.elapsed().as_secs_f64(),
+                    dt_reason: step.0.clone(),
+                    dt_automatic: step.1,
                 };
                 let mut saved = Vec::with_capacity(observers.len());
                 for observer in observers.iter_mut() {
@@ -579,12 +588,12 @@ pub fn run_from(
     let core = engine.core();
     let ledger = core.ledger();
     let (touched, yielded) = core.pair_counts();
-    let summary = Summary {
+    let mut summary = Summary {
         engine: scene.run.engine,
         elements: core.len(),
         steps: core.steps(),
         dt: resolved.dt,
-        dt_reason: resolved.dt_reason.clone(),
+        dt_reason: step.0,
         time: core.time(),
         wall_seconds,
         particle_steps_per_second: core.len() as f64 * core.steps() as f64 / wall_seconds,
@@ -610,7 +619,17 @@ pub fn run_from(
         rapier_step_seconds: engine.backend_seconds(),
         phase_seconds: core.phases(),
         stop_reason,
+        warnings: Vec::new(),
     };
+    let promise = scene.run.accuracy.promised_energy_error();
+    if let Some(promise) = promise.filter(|&p| step.1 && summary.max_energy_error > p) {
+        summary.warnings.push(format!(
+            "run.accuracy = \"{}\" promises max_energy_error below {promise:e}; this run \
+             reached {:.3e}: \"default\", an eighth of the step, gives about a fiftieth of it",
+            scene.run.accuracy.name(),
+            summary.max_energy_error
+        ));
+    }
     for observer in observers.iter_mut() {
         observer.finish(&context, &summary)?;
     }

@@ -368,7 +368,7 @@ pub struct Run {
     /// step and narrow phase every step); the results are identical.
     pub rapier_pipeline: Pipeline,
     /// Time step (s); `"auto"`: 1/20 of the velocity-Verlet stability estimate, at most
-    /// t_end/100 (see `engine::timestep`).
+    /// t_end/100 and t_max/200 (see `engine::timestep`).
     pub dt: Setting,
     /// How far under the stability estimate `"auto"` keeps the step: `"fast"` (0.4 of it),
     /// `"default"` (1/20) or `"fine"` (1/40); see `engine::timestep::Accuracy`.

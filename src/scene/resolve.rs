@@ -2,9 +2,9 @@
 //! the value it stands for, so that what runs is what the resolved `scene.toml` says.
 //!
 //! * `piston.mass = "auto"`: one row of elements across the box, `floor(W/2r)·m`;
-//! * `run.dt = "auto"`: the automatic step under the stability estimate
-//!   ([`crate::engine::timestep`], docs/model.md §6); a given `run.dt` above the estimate is
-//!   refused;
+//! * `run.dt = "auto"`: the automatic step under the stability estimate, resolving the drive's
+//!   pulse ([`crate::engine::timestep`], docs/model.md §6); a given `run.dt` above the estimate,
+//!   or giving the pulse fewer than 20 steps, is refused;
 //! * `run.record_interval = "auto"`: `t_end/1000`;
 //! * `run.pressure_window = "auto"`: `t_max/20`;
 //! * `material.thickness = "auto"` of a disc: one diameter.
@@ -14,7 +14,7 @@ use std::path::Path;
 use super::packing::{generate, top_of};
 use super::{InputError, PairSelection, Scene, Setting, Shape};
 use crate::contact::ContactLaw;
-use crate::engine::{timestep, Choice, Inertia, Placement, Settings};
+use crate::engine::{short, timestep, Choice, Inertia, Placement, Settings};
 
 /// The most steps a run may take: more is a scene whose time step is degenerate.
 pub const MAX_STEPS: f64 = 1e10;
@@ -58,6 +58,8 @@ pub struct Resolved {
     pub dt: f64,
     /// Why the time step is what it is.
     pub dt_reason: String,
+    /// Whether the step is the automatic one (`run.dt = "auto"`), which `run.accuracy` sets.
+    pub dt_automatic: bool,
     /// Time between recorded rows (s).
     pub record_interval: f64,
     /// Window of the averaged pressure and strain (s).
@@ -118,7 +120,12 @@ impl Resolved {
         let limit =
             timestep::stability_limit(&law, &inertia, load).min(piston.stability_limit(&law, load));
         let (dt, dt_reason) = match scene.run.dt {
-            Setting::Auto => timestep::automatic(limit, scene.run.t_end, scene.run.accuracy),
+            Setting::Auto => timestep::automatic(
+                limit,
+                scene.run.t_end,
+                scene.piston.t_max,
+                scene.run.accuracy,
+            ),
             Setting::Value(dt) if dt > limit => {
                 return Err(InputError::new(
                     origin,
@@ -130,11 +137,25 @@ impl Resolved {
                     ),
                 ));
             }
+            Setting::Value(dt) if dt > scene.piston.t_max / timestep::MIN_PULSE_STEPS => {
+                return Err(InputError::new(
+                    origin,
+                    "run.dt",
+                    format!(
+                        "{dt:e} s gives the pulse piston.t_max = {:e} s {} steps; it needs at \
+                         least {} (\"auto\" gives it 200)",
+                        scene.piston.t_max,
+                        short(scene.piston.t_max / dt),
+                        timestep::MIN_PULSE_STEPS
+                    ),
+                ));
+            }
             Setting::Value(dt) => (
                 dt,
                 format!("given (run.dt), under the stability estimate {limit:e} s"),
             ),
         };
+        let dt_automatic = scene.run.dt == Setting::Auto;
         check_step_count(&origin, &scene, dt)?;
         scene.run.dt = Setting::Value(dt);
         let record_interval = scene.run.record_interval.or(scene.run.t_end / 1000.0);
@@ -172,6 +193,7 @@ impl Resolved {
             origin,
             dt,
             dt_reason,
+            dt_automatic,
             record_interval,
             pressure_window,
             piston_mass,
