@@ -166,6 +166,7 @@ pub fn compare(
     for kind in [EngineKind::Reference, EngineKind::Rapier] {
         super::folder::check(resolved, &out.join(kind.name()))?;
     }
+    let _held = super::folder::lock(out, "--out")?;
     let mut runs = Vec::new();
     for kind in [EngineKind::Reference, EngineKind::Rapier] {
         let (mut snapshots, mut rows) = (Snapshots::default(), Rows::default());

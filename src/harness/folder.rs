@@ -8,7 +8,14 @@
 //!   leaves no stale `summary.json`).
 //! * `scene.toml` and `summary.json` are written whole or not at all: to a temporary file
 //!   beside them, then renamed.
+//! * A folder in use is refused: whoever writes a folder (a run, a resume, a sweep, a
+//!   comparison, a trade-off, a merge) holds [`LOCK`] in it, an advisory lock (`flock`) on a
+//!   file that names its process. A second writer is refused (exit 2) naming that process. The
+//!   operating system drops the lock when the process ends, however it ends; a lock file left by
+//!   a killed process is unlocked and taken over.
 
+use std::fs::{File, TryLockError};
+use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
 
 use super::run::OutputError;
@@ -27,6 +34,100 @@ pub const OUTPUTS: [&str; 9] = [
     "run.pvd",
 ];
 
+/// The lock file of a folder in use.
+pub const LOCK: &str = ".dem2d.lock";
+
+/// A folder held by this process until dropped: its [`LOCK`], locked, holding our process id.
+/// A folder the lock created is removed with it if nothing else was written to it (the run
+/// refused its input): bad input leaves nothing behind.
+#[derive(Debug)]
+pub struct FolderLock {
+    dir: PathBuf,
+    created: bool,
+    path: PathBuf,
+    _file: File,
+}
+
+impl Drop for FolderLock {
+    fn drop(&mut self) {
+        // Removed while still locked: a writer that opened it meanwhile fails to lock it.
+        let _ = std::fs::remove_file(&self.path);
+        if self.created {
+            // Fails, as it should, unless the folder is empty.
+            let _ = std::fs::remove_dir(&self.dir);
+        }
+    }
+}
+
+/// Creates `dir` if need be and holds it; refuses it (naming `key` and the holder's process)
+/// while another process holds it. `None` when `dir` cannot be created: then no one can write
+/// it, and the run's first write reports why (after its input has been checked).
+pub fn lock(dir: &Path, key: &str) -> Result<Option<FolderLock>, super::run::RunError> {
+    let created = !dir.exists();
+    if std::fs::create_dir_all(dir).is_err() {
+        return Ok(None);
+    }
+    let path = dir.join(LOCK);
+    let mut file = File::options()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(&path)
+        .map_err(|e| OutputError::new(&path, e))?;
+    match file.try_lock() {
+        Ok(()) => {}
+        Err(TryLockError::WouldBlock) => {
+            let mut holder = String::new();
+            let _ = file.read_to_string(&mut holder);
+            let holder = match holder.trim() {
+                "" => "another process".to_string(),
+                pid => format!("process {pid}"),
+            };
+            return Err(InputError::new(
+                key,
+                &dir.display().to_string(),
+                format!(
+                    "is in use by dem2d ({holder}, {}): wait for it to end, or name another \
+                     folder",
+                    path.display()
+                ),
+            )
+            .into());
+        }
+        Err(TryLockError::Error(e)) => return Err(OutputError::new(&path, e).into()),
+    }
+    let mut write_pid = || -> std::io::Result<()> {
+        file.set_len(0)?;
+        file.rewind()?;
+        write!(file, "{}", std::process::id())?;
+        file.flush()
+    };
+    write_pid().map_err(|e| OutputError::new(&path, e))?;
+    Ok(Some(FolderLock {
+        dir: dir.to_path_buf(),
+        created,
+        path,
+        _file: file,
+    }))
+}
+
+/// [`lock`] for a folder that must exist already (one to resume): `None`, touching nothing,
+/// when it does not, for the caller's own error.
+pub fn lock_existing(dir: &Path) -> Result<Option<FolderLock>, super::run::RunError> {
+    if !dir.is_dir() {
+        return Ok(None);
+    }
+    lock(dir, "resume")
+}
+
+/// True when `dir` holds nothing but, perhaps, a [`LOCK`]; also when it does not exist.
+pub fn is_empty(dir: &Path) -> bool {
+    std::fs::read_dir(dir).map_or(true, |entries| {
+        entries.flatten().all(|e| e.file_name() == LOCK)
+    })
+}
+
 /// True when `name` is a file a run writes.
 fn is_output(name: &str) -> bool {
     OUTPUTS.contains(&name)
@@ -44,6 +145,7 @@ pub fn check(resolved: &Resolved, out: &Path) -> Result<(), InputError> {
     let names: Vec<String> = entries
         .flatten()
         .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|name| name != LOCK)
         .collect();
     let is_run = names.iter().any(|n| n == "scene.toml")
         && names

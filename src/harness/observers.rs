@@ -44,6 +44,9 @@ pub fn run_folder(
     extra: &mut [&mut dyn Observer],
 ) -> Result<Summary, RunError> {
     folder::check(resolved, out)?;
+    let _held = folder::lock(out, "--out")?;
+    // Again, now that no other writer can change the folder.
+    folder::check(resolved, out)?;
     let resolved = &choose_pairs(resolved)?;
     in_folder(resolved, out, show_progress, extra, None)
 }
@@ -73,6 +76,7 @@ pub fn resume_folder(
             .into());
         }
     }
+    let _held = folder::lock_existing(dir)?;
     let (scene, path) = Scene::load(&dir.join("scene.toml").display().to_string(), overrides)?;
     let resolved = Resolved::new(&scene, &path)?;
     let from = checkpoint::read(&dir.join(checkpoint::FILE), &resolved.scene)?;

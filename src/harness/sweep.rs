@@ -306,6 +306,7 @@ pub fn sweep(
     show_progress: bool,
 ) -> Result<Outcome, RunError> {
     let mine: Vec<&Member> = members.iter().filter(|m| shard.takes(m.index)).collect();
+    let _held = super::folder::lock(out, "--out")?;
     clear_earlier_sweep(out)?;
     let mut folders = std::collections::HashSet::new();
     for member in &mine {
@@ -466,11 +467,7 @@ fn draw_figures(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
 /// Refuses a folder that holds files but no sweep; removes an earlier sweep's run folders (those
 /// its `sweep.csv` names), so that the folder never mixes two sweeps.
 fn clear_earlier_sweep(out: &Path) -> Result<(), RunError> {
-    let Ok(entries) = std::fs::read_dir(out) else {
-        return Ok(());
-    };
-    let occupied = entries.count() > 0;
-    if occupied && !out.join("sweep.toml").is_file() {
+    if !super::folder::is_empty(out) && !out.join("sweep.toml").is_file() {
         return Err(InputError::new(
             "--out",
             &out.display().to_string(),
@@ -592,6 +589,15 @@ pub enum MergeError {
     Output(#[from] OutputError),
 }
 
+impl From<RunError> for MergeError {
+    fn from(e: RunError) -> Self {
+        match e {
+            RunError::Input(e) => MergeError::Input(e),
+            RunError::Output(e) => MergeError::Output(e),
+        }
+    }
+}
+
 /// Joins the shard folders `shards` into `out`: the run folders are copied, `sweep.csv` gets
 /// the rows in the sweep's order, and `sweep-mean.csv` and the figures are made again.
 pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
@@ -664,6 +670,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
         (value.unwrap_or(usize::MAX), seed)
     };
     rows.sort_by_key(position);
+    let _held = super::folder::lock(out, "--out")?;
     std::fs::create_dir_all(out).map_err(|e| OutputError::new(out, e))?;
     write_definition(&definition, out)?;
     write_tables(&definition, &rows, out)?;

@@ -148,8 +148,8 @@ pub fn tradeoff(
         )
         .into());
     }
-    let holds_other_data = std::fs::read_dir(out).is_ok_and(|mut e| e.next().is_some())
-        && !out.join("tradeoff.csv").is_file();
+    let _held = super::folder::lock(out, "--out")?;
+    let holds_other_data = !super::folder::is_empty(out) && !out.join("tradeoff.csv").is_file();
     if holds_other_data {
         return Err(InputError::new(
             "--out",
