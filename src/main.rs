@@ -13,7 +13,9 @@ use dem2d::harness::compare::compare;
 use dem2d::harness::interrupt;
 use dem2d::harness::observers::{resume_folder, run_folder};
 use dem2d::harness::run::{RunError, StopReason, Summary};
-use dem2d::harness::sweep::{members, merge, sweep, Definition, MergeError, Outcome, Shard};
+use dem2d::harness::sweep::{
+    members, merge, resume as sweep_resume, sweep, Definition, MergeError, Outcome, Shard,
+};
 use dem2d::harness::tradeoff::{tradeoff, Plan};
 use dem2d::scene::packing::write_file;
 use dem2d::scene::{experiments, InputError, Resolved, Scene, MAX_SEEDS};
@@ -142,6 +144,10 @@ enum Command {
         /// Run only the K-th of N slices of the sweep, e.g. 2/8; join them with dem2d merge.
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
+        /// Complete the interrupted or killed sweep in folder DIR (what it sweeps is read from
+        /// its sweep.toml): completed runs are kept, interrupted ones resumed, the rest run.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["key", "values", "seeds", "engine", "shard", "set", "out"])]
+        resume: Option<PathBuf>,
         #[command(flatten)]
         options: RunOptions,
     },
@@ -299,7 +305,7 @@ fn main() -> ExitCode {
     if let Some(signal) = interrupt::requested() {
         tell!(
             "interrupted (signal {signal}): every run wrote its last row, figures, summary and \
-             checkpoint (dem2d resume DIR continues a run)"
+             checkpoint (dem2d resume DIR continues a run, dem2d sweep --resume DIR a sweep)"
         );
         return ExitCode::from(interrupt::exit_code(signal));
     }
@@ -470,6 +476,17 @@ fn execute(command: Command) -> Result<(), Failure> {
             )
         }
         Command::Sweep {
+            jobs,
+            resume: Some(dir),
+            options: RunOptions { quiet, .. },
+            ..
+        } => {
+            let (definition, members, shard) = sweep_resume(&dir)?;
+            let jobs = jobs_or_cores(jobs);
+            let outcome = sweep(&definition, &members, shard, jobs, &dir, !quiet, true)?;
+            sweep_outcome(&outcome, &dir)
+        }
+        Command::Sweep {
             scene,
             key,
             values,
@@ -477,6 +494,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             engine,
             jobs,
             shard,
+            resume: None,
             options:
                 RunOptions {
                     mut set,
@@ -505,8 +523,13 @@ fn execute(command: Command) -> Result<(), Failure> {
                 key,
                 values,
                 seeds: seeds.unwrap_or(scene_seeds),
+                shard: None,
             };
             let shard = shard.as_deref().map_or(Ok(Shard::WHOLE), Shard::parse)?;
+            let definition = Definition {
+                shard: (shard != Shard::WHOLE).then(|| format!("{}/{}", shard.index, shard.count)),
+                ..definition
+            };
             let name = scene_name(&path);
             let default_out = if shard == Shard::WHOLE {
                 format!("{name}-sweep")
@@ -516,7 +539,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             let out = out.unwrap_or_else(|| PathBuf::from("runs").join(default_out));
             let members = members(&definition)?;
             let jobs = jobs_or_cores(jobs);
-            let outcome = sweep(&definition, &members, shard, jobs, &out, !quiet)?;
+            let outcome = sweep(&definition, &members, shard, jobs, &out, !quiet, false)?;
             sweep_outcome(&outcome, &out)
         }
         Command::Tradeoff {

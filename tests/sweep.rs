@@ -173,15 +173,6 @@ fn shards_merged_equal_the_whole_sweep_timing_aside() {
     };
     let (a, b, c) = (shards[0].as_str(), shards[1].as_str(), shards[2].as_str());
     assert_eq!(merge(&[a, b, c]), Some(0));
-    let untimed = |path: &Path| -> Vec<Vec<String>> {
-        records(path)
-            .into_iter()
-            .map(|mut r| {
-                r.drain(16..18);
-                r
-            })
-            .collect()
-    };
     assert_eq!(
         untimed(&whole.join("sweep.csv")),
         untimed(&merged.join("sweep.csv"))
@@ -360,4 +351,97 @@ fn a_sweep_folder_holds_one_sweep() {
         data.to_str().unwrap(),
     ]);
     assert_eq!(refused.status.code(), Some(2));
+}
+
+/// `sweep.csv` without its timing columns.
+fn untimed(path: &Path) -> Vec<Vec<String>> {
+    records(path)
+        .into_iter()
+        .map(|mut r| {
+            r.drain(16..18);
+            r
+        })
+        .collect()
+}
+
+/// The sweep of [`small_sweep`] (one job, the default `small` length) started in the
+/// background, and stopped by `signal` once its first member's row is in `sweep.csv`.
+fn stopped_sweep(out: &Path, signal: &str) -> Option<i32> {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_dem2d"))
+        .args([
+            "sweep",
+            "small",
+            "--key",
+            "contact.p_pl",
+            "--values",
+            "inf,1e9",
+            "--seeds",
+            "2",
+            "--engine",
+            "reference",
+            "--jobs",
+            "1",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let table = out.join("sweep.csv");
+    let started = std::time::Instant::now();
+    while std::fs::read_to_string(&table).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(started.elapsed().as_secs() < 60, "no member finished");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let killed = std::process::Command::new("kill")
+        .args([format!("-{signal}"), child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    child.wait().unwrap().code()
+}
+
+#[test]
+fn an_interrupted_or_killed_sweep_says_so_and_resumes_to_the_uninterrupted_one() {
+    // Issue 23: a member that never started named a folder that did not exist, trends.md was
+    // read from 1 of 4 runs and said nothing, a killed sweep left no sweep.csv at all.
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole");
+    let args = ["--jobs", "1", "--set", "run.t_end=3e-3"];
+    assert!(small_sweep(&whole, &args).status.success());
+    for (signal, code) in [("INT", Some(130)), ("KILL", None)] {
+        let out = dir.path().join(signal);
+        assert_eq!(stopped_sweep(&out, signal), code, "{signal}");
+        let rows = records(&out.join("sweep.csv"));
+        assert_eq!(rows[1][2], "completed", "{signal}");
+        if signal == "INT" {
+            // Every member has its row; those that never started name no folder.
+            assert_eq!(rows.len(), 5);
+            let last = rows.last().unwrap();
+            assert_eq!(last[2], "not run (interrupted)");
+            assert_eq!(last.last().unwrap(), "");
+            let trends = std::fs::read_to_string(out.join("trends.md")).unwrap();
+            assert!(trends.contains("interrupted"), "{trends}");
+            assert!(!out.join("trends.json").exists());
+            let figure = std::fs::read_to_string(out.join("fig1-deformation.svg")).unwrap();
+            assert!(figure.contains("interrupted"));
+        }
+        let resumed = dem2d(&["sweep", "--resume", out.to_str().unwrap(), "--quiet"]);
+        assert!(
+            resumed.status.success(),
+            "{signal}: {}",
+            String::from_utf8_lossy(&resumed.stderr)
+        );
+        assert_eq!(
+            untimed(&out.join("sweep.csv")),
+            untimed(&whole.join("sweep.csv"))
+        );
+        for file in ["sweep-mean.csv", "trends.json", "trends.md"] {
+            let read = |dir: &Path| std::fs::read(dir.join(file)).unwrap();
+            assert_eq!(read(&out), read(&whole), "{signal}: {file}");
+        }
+    }
 }

@@ -15,7 +15,9 @@
 //! over the completed runs. A run that stops keeps its row, with its reason. A shard (`K/N`) runs
 //! the members whose position in the sweep is K − 1 modulo N; [`merge`] joins shards into the
 //! table the whole sweep would have written (timing columns aside, which measure the machine).
-//! `sweep.toml` records what was swept, so that only shards of one sweep are joined.
+//! `sweep.toml` records what was swept, so that only shards of one sweep are joined, and so that
+//! [`resume`] can complete an interrupted or killed sweep. `sweep.csv` is rewritten as each
+//! member finishes; an interrupted sweep's rows, figures and `trends.md` say that it was.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -24,7 +26,7 @@ use std::sync::Mutex;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
-use super::observers::{energy_lines, run_folder};
+use super::observers::{energy_lines, resume_folder, run_folder};
 use super::record::read_columns;
 use super::run::{Context, Observer, OutputError, RunError, Summary};
 use super::trends::{markdown, trends};
@@ -68,6 +70,9 @@ pub struct Definition {
     pub values: Vec<String>,
     /// Packings per value.
     pub seeds: u32,
+    /// The slice of the sweep this folder runs (`K/N`), if not the whole.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<String>,
 }
 
 /// One run of the sweep.
@@ -231,16 +236,65 @@ impl Row {
         Row { fields }
     }
 
-    /// The row of a member that never started (the sweep was interrupted first).
+    /// The row of a member that never started (the sweep was interrupted first): no figures
+    /// and no folder.
     fn not_run(member: &Member) -> Self {
         let mut fields = vec![
             member.value.clone(),
             member.seed.to_string(),
-            "interrupted".into(),
+            NOT_RUN.into(),
         ];
-        fields.extend((0..FIGURES.len() + 2).map(|_| String::new()));
-        fields.push(member.folder.clone());
+        fields.extend((0..FIGURES.len() + 3).map(|_| String::new()));
         Row { fields }
+    }
+
+    /// The row of a member that completed in its folder, read back from its `summary.json`:
+    /// the fields [`Row::of`] gave (serde_json reads every f64 back to its bits); `None` unless
+    /// the summary is there, readable and says "completed".
+    fn completed_in(member: &Member, folder: &Path) -> Option<Self> {
+        let text = std::fs::read_to_string(folder.join("summary.json")).ok()?;
+        let summary: serde_json::Value = serde_json::from_str(&text).ok()?;
+        if summary["stop_reason"] != "completed" {
+            return None;
+        }
+        let number = |value: &serde_json::Value| -> Option<String> {
+            match value {
+                serde_json::Value::Number(n) => n.as_f64().map(|x| x.to_string()),
+                serde_json::Value::String(s) if s == "inf" => Some(f64::INFINITY.to_string()),
+                _ => None,
+            }
+        };
+        let mut fields = vec![
+            member.value.clone(),
+            member.seed.to_string(),
+            "completed".into(),
+        ];
+        for key in [
+            "peak_pressure",
+            "strain_at_peak",
+            "max_strain",
+            "residual_strain",
+        ] {
+            fields.push(number(&summary[key])?);
+        }
+        for column in ledger_columns() {
+            fields.push(number(&summary["energies"][column.name])?);
+        }
+        for key in [
+            "plastic_pair_fraction",
+            "max_energy_error",
+            "wall_seconds",
+            "particle_steps_per_second",
+        ] {
+            fields.push(number(&summary[key])?);
+        }
+        fields.push(member.folder.clone());
+        Some(Row { fields })
+    }
+
+    /// True when the run was stopped by a signal, or never started because of one.
+    pub fn interrupted(&self) -> bool {
+        self.fields[2] == "interrupted" || self.fields[2] == NOT_RUN
     }
 
     /// True when the run reached its end.
@@ -258,6 +312,9 @@ impl Row {
         self.fields.last().map_or("", String::as_str)
     }
 }
+
+/// The stop reason of a member that never started.
+const NOT_RUN: &str = "not run (interrupted)";
 
 /// The header of `sweep.csv` for `key`.
 pub fn header(key: &str) -> Vec<String> {
@@ -296,7 +353,12 @@ impl Observer for SharedProgress<'_> {
 }
 
 /// Runs the members `shard` takes, `jobs` at a time, into `out`, and writes `sweep.toml`,
-/// `sweep.csv`, `sweep-mean.csv` and the figures.
+/// `sweep.csv` (again as each member finishes, its rows in the sweep's order, so that a killed
+/// sweep keeps the rows of its finished members), `sweep-mean.csv` and the figures.
+///
+/// With `resume`, `out` is an earlier sweep of `definition` (see [`resume`]): a member whose
+/// folder holds a completed run keeps it, one stopped by a signal resumes from its checkpoint,
+/// and every other one runs again from the start.
 pub fn sweep(
     definition: &Definition,
     members: &[Member],
@@ -304,10 +366,13 @@ pub fn sweep(
     jobs: usize,
     out: &Path,
     show_progress: bool,
+    resume: bool,
 ) -> Result<Outcome, RunError> {
     let mine: Vec<&Member> = members.iter().filter(|m| shard.takes(m.index)).collect();
     let _held = super::folder::lock(out, "--out")?;
-    clear_earlier_sweep(out)?;
+    if !resume {
+        clear_earlier_sweep(out)?;
+    }
     let mut folders = std::collections::HashSet::new();
     for member in &mine {
         if !folders.insert(&member.folder) {
@@ -321,7 +386,9 @@ pub fn sweep(
             )
             .into());
         }
-        super::folder::check(&member.resolved, &out.join(&member.folder))?;
+        if !resume {
+            super::folder::check(&member.resolved, &out.join(&member.folder))?;
+        }
     }
     std::fs::create_dir_all(out).map_err(|e| OutputError::new(out, e))?;
     write_definition(definition, out)?;
@@ -338,8 +405,10 @@ pub fn sweep(
     };
     bar.set_message(format!("{} runs", mine.len()));
     let next = AtomicUsize::new(0);
-    let outcomes: Mutex<Vec<Option<Result<Summary, RunError>>>> =
-        Mutex::new((0..mine.len()).map(|_| None).collect());
+    let finished: Mutex<Finished> = Mutex::new(Finished {
+        rows: (0..mine.len()).map(|_| None).collect(),
+        failure: None,
+    });
     let jobs = jobs.clamp(1, mine.len().max(1));
     std::thread::scope(|scope| {
         for _ in 0..jobs {
@@ -351,33 +420,86 @@ pub fn sweep(
                 let Some(member) = mine.get(k) else { break };
                 let mut progress = SharedProgress { bar: &bar };
                 let folder = out.join(&member.folder);
-                let resolved = member.resolved.sharing_cores(jobs);
-                let outcome = run_folder(&resolved, &folder, false, &mut [&mut progress]);
-                outcomes.lock().expect("no run panicked")[k] = Some(outcome);
+                let kept = resume.then(|| Row::completed_in(member, &folder)).flatten();
+                let (row, outcome) = match kept {
+                    Some(row) => (row, Ok(())),
+                    None => {
+                        let outcome = if resume && stopped_by_signal(&folder) {
+                            resume_folder(&folder, &[], false)
+                        } else {
+                            let resolved = member.resolved.sharing_cores(jobs);
+                            run_folder(&resolved, &folder, false, &mut [&mut progress])
+                        };
+                        (Row::of(member, &outcome), outcome.map(|_| ()))
+                    }
+                };
+                let mut finished = finished.lock().expect("no run panicked");
+                finished.rows[k] = Some(row);
+                let so_far: Vec<Row> = finished.rows.iter().flatten().cloned().collect();
+                let written = write_rows(definition, &so_far, out);
+                // An output that could not be written is the machine's failure, not a run's.
+                let failure = match (outcome, written) {
+                    (Err(RunError::Output(e)), _) | (_, Err(e)) => Some(e),
+                    _ => None,
+                };
+                if finished.failure.is_none() {
+                    finished.failure = failure;
+                }
             });
         }
     });
     bar.finish_and_clear();
-    let outcomes = outcomes.into_inner().expect("no run panicked");
+    let finished = finished.into_inner().expect("no run panicked");
     let rows: Vec<Row> = mine
         .iter()
-        .zip(&outcomes)
-        .map(|(member, outcome)| match outcome {
-            Some(outcome) => Row::of(member, outcome),
-            None => Row::not_run(member),
-        })
+        .zip(finished.rows)
+        .map(|(member, row)| row.unwrap_or_else(|| Row::not_run(member)))
         .collect();
     write_tables(definition, &rows, out)?;
     draw_figures(definition, &rows, out)?;
-    // An output that could not be written is the machine's failure, not a run's: exit 1.
-    if let Some(Some(Err(RunError::Output(e)))) = outcomes
-        .into_iter()
-        .find(|o| matches!(o, Some(Err(RunError::Output(_)))))
-    {
+    if let Some(e) = finished.failure {
         return Err(RunError::Output(e));
     }
     let failed = rows.iter().filter(|r| !r.completed()).count();
     Ok(Outcome { rows, failed })
+}
+
+/// What the members of a sweep gave so far: a row per finished member, the first output that
+/// could not be written.
+struct Finished {
+    rows: Vec<Option<Row>>,
+    failure: Option<OutputError>,
+}
+
+/// True when the run folder `folder` holds a run that a signal stopped, with its checkpoint.
+fn stopped_by_signal(folder: &Path) -> bool {
+    let summary = std::fs::read_to_string(folder.join("summary.json")).unwrap_or_default();
+    let reason = serde_json::from_str::<serde_json::Value>(&summary)
+        .map(|s| s["stop_reason"] == "interrupted")
+        .unwrap_or(false);
+    reason && folder.join(super::checkpoint::FILE).is_file()
+}
+
+/// `dem2d sweep --resume DIR`: the definition an earlier sweep recorded in `DIR/sweep.toml`,
+/// with its members and its shard, to complete it with [`sweep`].
+pub fn resume(dir: &Path) -> Result<(Definition, Vec<Member>, Shard), InputError> {
+    let path = dir.join("sweep.toml");
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        InputError::new(
+            origin.as_str(),
+            "sweep.toml",
+            format!("cannot be read: {e}"),
+        )
+    })?;
+    let definition: Definition = toml::from_str(&text)
+        .map_err(|e| InputError::new(origin.as_str(), "sweep.toml", e.message()))?;
+    let shard = definition
+        .shard
+        .as_deref()
+        .map_or(Ok(Shard::WHOLE), Shard::parse)?;
+    let members = members(&definition)?;
+    Ok((definition, members, shard))
 }
 
 /// `fig1-deformation.svg`: the averaged P(ε) of every value overlaid, with the applied
@@ -446,7 +568,15 @@ fn draw_figures(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
         .scene
         .file_stem()
         .map_or(String::new(), |n| n.to_string_lossy().into_owned());
-    let title = format!("{name}: sweep of {}", definition.key);
+    let interrupted = rows.iter().filter(|r| r.interrupted()).count();
+    let title = match interrupted {
+        0 => format!("{name}: sweep of {}", definition.key),
+        n => format!(
+            "{name}: sweep of {} (interrupted: {n} of {} runs unfinished)",
+            definition.key,
+            rows.len()
+        ),
+    };
     let path = out.join("fig1-deformation.svg");
     let fail = |path: &Path| {
         let path = path.to_path_buf();
@@ -514,15 +644,7 @@ fn csv_error(path: &Path) -> impl Fn(csv::Error) -> OutputError + '_ {
 /// Writes `sweep.csv` and `sweep-mean.csv`, and for a sweep of `contact.p_pl` the paper's
 /// trends (`trends.json`, `trends.md`, see [`super::trends`]).
 fn write_tables(definition: &Definition, rows: &[Row], out: &Path) -> Result<(), OutputError> {
-    let path = out.join("sweep.csv");
-    let mut writer = csv::Writer::from_path(&path).map_err(csv_error(&path))?;
-    writer
-        .write_record(header(&definition.key))
-        .map_err(csv_error(&path))?;
-    for row in rows {
-        writer.write_record(&row.fields).map_err(csv_error(&path))?;
-    }
-    writer.flush().map_err(|e| OutputError::new(&path, e))?;
+    write_rows(definition, rows, out)?;
 
     let path = out.join("sweep-mean.csv");
     let mut writer = csv::Writer::from_path(&path).map_err(csv_error(&path))?;
@@ -552,8 +674,22 @@ fn write_tables(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
         writer.write_record(&record).map_err(csv_error(&path))?;
     }
     writer.flush().map_err(|e| OutputError::new(&path, e))?;
-    if definition.key == "contact.p_pl" {
-        if let Some(trends) = trends(&definition.values, rows, definition.seeds) {
+    let interrupted = rows.iter().filter(|r| r.interrupted()).count();
+    if definition.key == "contact.p_pl" && interrupted > 0 {
+        let path = out.join("trends.json");
+        if path.is_file() {
+            std::fs::remove_file(&path).map_err(|e| OutputError::new(&path, e))?;
+        }
+        let path = out.join("trends.md");
+        let text = format!(
+            "# The paper's trends as P_pl falls\n\nNot read: the sweep was interrupted, {interrupted} \
+             of its {} runs did not finish. `dem2d sweep --resume DIR` completes it and reads \
+             them.\n",
+            rows.len()
+        );
+        std::fs::write(&path, text).map_err(|e| OutputError::new(&path, e))?;
+    } else if definition.key == "contact.p_pl" {
+        if let Some(trends) = trends(&definition.values, rows) {
             let path = out.join("trends.json");
             let text = serde_json::to_string_pretty(&trends).expect("trends serialize");
             std::fs::write(&path, text + "\n").map_err(|e| OutputError::new(&path, e))?;
@@ -562,6 +698,22 @@ fn write_tables(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
         }
     }
     Ok(())
+}
+
+/// Writes `sweep.csv` with `rows`, whole or not at all.
+fn write_rows(definition: &Definition, rows: &[Row], out: &Path) -> Result<(), OutputError> {
+    let path = out.join("sweep.csv");
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    writer
+        .write_record(header(&definition.key))
+        .map_err(csv_error(&path))?;
+    for row in rows {
+        writer.write_record(&row.fields).map_err(csv_error(&path))?;
+    }
+    let bytes = writer
+        .into_inner()
+        .map_err(|e| OutputError::new(&path, std::io::Error::other(e.to_string())))?;
+    super::folder::write_atomically(&path, bytes)
 }
 
 /// Mean and sample standard deviation (n − 1; 0 for one sample, NaN for none).
@@ -608,8 +760,10 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
         let origin = path.display().to_string();
         let text = std::fs::read_to_string(&path)
             .map_err(|e| InputError::new(origin.as_str(), "sweep.toml", e))?;
-        let this: Definition = toml::from_str(&text)
+        let mut this: Definition = toml::from_str(&text)
             .map_err(|e| InputError::new(origin.as_str(), "sweep.toml", e.message()))?;
+        // Each shard is its own slice of the one sweep; the merge is the whole.
+        this.shard = None;
         match &definition {
             Some(first) if *first != this => {
                 return Err(InputError::new(

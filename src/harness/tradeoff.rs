@@ -179,6 +179,7 @@ pub fn tradeoff(
             key: "run.dt".into(),
             values: factors.iter().map(|f| (f * auto_dt).to_string()).collect(),
             seeds: plan.seeds,
+            shard: None,
         };
         let folder = out.join(engine.name());
         let all = members(&definition)?;
@@ -189,6 +190,7 @@ pub fn tradeoff(
             jobs,
             &folder,
             show_progress,
+            false,
         )?;
         failed += outcome.failed;
         let engine_lines = compare(

@@ -10,9 +10,9 @@
 //! falling P_pl. A monotone trend "holds" when the whole change, first value to last, goes the
 //! stated way and no step from one value to the next goes against it by more than the step's
 //! spread (the sum of the two values' standard deviations; 0 with one seed, when any step
-//! against it breaks the trend). With several seeds the report also says whether the whole
-//! change exceeds the spread of its ends, i.e. whether it is larger than what chaos alone moves
-//! between packings.
+//! against it breaks the trend). With several completed runs at both ends the report also says
+//! whether the whole change exceeds the spread of its ends, i.e. whether it is larger than what
+//! chaos alone moves between packings. An interrupted sweep is not read (`trends.md` says so).
 
 use serde::Serialize;
 
@@ -27,6 +27,8 @@ pub struct Point {
     pub mean: f64,
     /// Sample standard deviation (0 for one run).
     pub std: f64,
+    /// The completed runs behind the mean.
+    pub runs: usize,
 }
 
 /// One trend and its verdict: it holds when it holds on each of its figures.
@@ -51,7 +53,8 @@ pub struct Reading {
     pub points: Vec<Point>,
     /// Last mean minus first (relative to the first, for "hardly changes").
     pub change: f64,
-    /// With several seeds: whether |change| exceeds the spread; `None` with one seed.
+    /// With several runs at both ends: whether |change| exceeds the spread; `None` when either
+    /// end has one run (one seed, or the other runs stopped).
     pub exceeds_spread: Option<bool>,
 }
 
@@ -64,7 +67,7 @@ enum Direction {
 
 /// The trends of the rows of a `contact.p_pl` sweep over `values`; `None` when fewer than two
 /// values completed.
-pub fn trends(values: &[String], rows: &[Row], seeds: u32) -> Option<Vec<Trend>> {
+pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
     let mut order: Vec<(f64, &String)> = values
         .iter()
         .filter_map(|v| v.trim_matches('"').parse::<f64>().ok().map(|p| (p, v)))
@@ -88,6 +91,7 @@ pub fn trends(values: &[String], rows: &[Row], seeds: u32) -> Option<Vec<Trend>>
                     value: (*value).clone(),
                     mean,
                     std,
+                    runs: samples.len(),
                 })
             })
             .collect()
@@ -116,7 +120,8 @@ pub fn trends(values: &[String], rows: &[Row], seeds: u32) -> Option<Vec<Trend>>
         Some(Reading {
             figure: figure.to_string(),
             holds,
-            exceeds_spread: (seeds > 1).then(|| whole.abs() > first.std + last.std),
+            exceeds_spread: (first.runs > 1 && last.runs > 1)
+                .then(|| whole.abs() > first.std + last.std),
             points,
             change,
         })
@@ -170,7 +175,7 @@ pub fn markdown(trends: &[Trend]) -> String {
             let spread = match f.exceeds_spread {
                 Some(true) => "yes",
                 Some(false) => "no",
-                None => "one seed",
+                None => "one run at an end",
             };
             text.push_str(&format!(
                 "| {} | `{}` | {} | {} | {:.4e} | {} |\n",
