@@ -41,6 +41,14 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
     let not_a_number = file("nan.csv", "x,y\n0.05,abc\n0.2,0.05\n");
     let twice = file("twice.csv", "x,y,x\n0.1,0.1,0.2\n");
     let small = std::fs::read_to_string("experiments/small.toml").unwrap();
+    let a_file = file("a-file.txt", "notes\n");
+    let long_line = file(
+        "long.toml",
+        &format!(
+            "version = 1\n[material]\nradius = {}x\n",
+            "9".repeat(200_000)
+        ),
+    );
     let with_seeds = |name: &str, seeds: u32| {
         let sweep = format!("\n[sweep]\nkey = \"contact.p_pl\"\nvalues = [1e9]\nseeds = {seeds}\n");
         file(name, &(small.clone() + &sweep))
@@ -280,6 +288,49 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
             vec!["--out", "notes.txt"],
         ),
         (words(&["frobnicate"]), 2, vec!["frobnicate"]),
+        (
+            words(&["run", "small", "--out", &a_file]),
+            2,
+            vec!["--out", "a-file.txt", "not a folder"],
+        ),
+        (
+            words(&[
+                "sweep",
+                "small",
+                "--key",
+                "contact.p_pl",
+                "--values",
+                "1e9",
+                "--out",
+                &a_file,
+            ]),
+            2,
+            vec!["--out", "a-file.txt", "not a folder"],
+        ),
+        (
+            words(&[
+                "sweep",
+                "small",
+                "--key",
+                "contact.p_pll",
+                "--values",
+                "1e9",
+                "--out",
+                NOWHERE,
+            ]),
+            2,
+            vec!["--key", "p_pll"],
+        ),
+        (
+            words(&["run", &long_line, "--out", NOWHERE]),
+            2,
+            vec!["long.toml", "…"],
+        ),
+        (
+            run_small(&["contact.p_pl=-1e-300"]),
+            2,
+            vec!["contact.p_pl", "found -1e-300"],
+        ),
         // The other commands.
         (
             words(&[
@@ -449,6 +500,17 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
         ),
         (words(&["collide"]), 2, vec!["--v0"]),
         (words(&["collide", "--v0", "0"]), 2, vec!["--v0", "> 0"]),
+        (
+            words(&[
+                "collide",
+                "--v0",
+                "1",
+                "--set",
+                "run.dt=3.39480688566326e-5",
+            ]),
+            2,
+            vec!["run.dt", "6.88", "at least 50"],
+        ),
         (
             words(&["collide", "--v0", "1e300"]),
             2,

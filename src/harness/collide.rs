@@ -28,6 +28,9 @@ const HERTZ_TIME_FACTOR: f64 = 1.471_61;
 
 /// Steps per estimated contact time when `run.dt = "auto"`.
 const STEPS_PER_CONTACT: f64 = 2000.0;
+/// The fewest steps a given `run.dt` may give the contact: at 7 steps an elastic impact came
+/// out with restitution 1.0064 and an energy error of 1.3·10⁻² (issue 23).
+const MIN_STEPS_PER_CONTACT: f64 = 50.0;
 
 /// The scene keys a collision reads: the element, the law and how to integrate; a box, a piston,
 /// a packing or a recorder it does not have.
@@ -88,14 +91,20 @@ impl Impact {
             return Err(InputError::new(
                 "command line",
                 "--v0",
-                format!("must be a finite speed > 0 m/s, found {}", self.speed),
+                format!(
+                    "must be a finite speed > 0 m/s, found {}",
+                    short(self.speed)
+                ),
             ));
         }
         if !(self.angle_degrees >= 0.0 && self.angle_degrees < 90.0) {
             return Err(InputError::new(
                 "command line",
                 "--angle",
-                format!("must lie in [0, 90) degrees, found {}", self.angle_degrees),
+                format!(
+                    "must lie in [0, 90) degrees, found {}",
+                    short(self.angle_degrees)
+                ),
             ));
         }
         if !self.spin.is_finite() {
@@ -104,7 +113,7 @@ impl Impact {
                 "--spin",
                 format!(
                     "must be a finite angular velocity in rad/s, found {}",
-                    self.spin
+                    short(self.spin)
                 ),
             ));
         }
@@ -187,7 +196,7 @@ pub enum CollideError {
     Fault(#[from] Fault),
     /// The energy balance failed during the collision.
     #[error(
-        "the energy error {error:.3e} exceeds run.max_energy_error = {limit} after {steps} \
+        "the energy error {error:.3e} exceeds run.max_energy_error = {limit:e} after {steps} \
          steps (dt = {dt:e} s): lower run.dt"
     )]
     Energy {
@@ -303,6 +312,22 @@ impl Collider {
                     "{dt:e} s is above the stability estimate {limit:e} s of velocity Verlet for \
                      this impact (2/ω_max at its elastic peak force {peak:.4e} N); use at most \
                      that, or \"auto\""
+                ),
+            )
+            .into());
+        }
+        if contact / dt < MIN_STEPS_PER_CONTACT {
+            return Err(InputError::new(
+                "--set",
+                "run.dt",
+                format!(
+                    "{} s gives this contact of about {} s {} steps; at least \
+                     {MIN_STEPS_PER_CONTACT}: use at most {} s, or \"auto\" ({STEPS_PER_CONTACT} \
+                     steps)",
+                    short(dt),
+                    short(contact),
+                    short(contact / dt),
+                    short(contact / MIN_STEPS_PER_CONTACT)
                 ),
             )
             .into());

@@ -63,6 +63,9 @@ impl Drop for FolderLock {
 /// while another process holds it. `None` when `dir` cannot be created: then no one can write
 /// it, and the run's first write reports why (after its input has been checked).
 pub fn lock(dir: &Path, key: &str) -> Result<Option<FolderLock>, super::run::RunError> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(not_a_folder(dir, key).into());
+    }
     let created = !dir.exists();
     if std::fs::create_dir_all(dir).is_err() {
         return Ok(None);
@@ -121,6 +124,15 @@ pub fn lock_existing(dir: &Path) -> Result<Option<FolderLock>, super::run::RunEr
     lock(dir, "resume")
 }
 
+/// The refusal of an output folder that is a file.
+fn not_a_folder(path: &Path, key: &str) -> InputError {
+    InputError::new(
+        key,
+        &path.display().to_string(),
+        "is a file, not a folder: name a new or empty folder",
+    )
+}
+
 /// True when `dir` holds nothing but, perhaps, a [`LOCK`]; also when it does not exist.
 pub fn is_empty(dir: &Path) -> bool {
     std::fs::read_dir(dir).map_or(true, |entries| {
@@ -138,6 +150,9 @@ fn is_output(name: &str) -> bool {
 /// Refuses `out` when it is not a run folder but holds files, or when the run would overwrite
 /// the scene's own file or its packing file. Touches nothing.
 pub fn check(resolved: &Resolved, out: &Path) -> Result<(), InputError> {
+    if out.exists() && !out.is_dir() {
+        return Err(not_a_folder(out, "--out"));
+    }
     let refuse = |message: String| InputError::new("--out", &out.display().to_string(), message);
     let Ok(entries) = std::fs::read_dir(out) else {
         return Ok(());

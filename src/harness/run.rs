@@ -166,8 +166,8 @@ impl std::fmt::Display for StopReason {
             StopReason::Fault(fault) => write!(f, "unstable: {fault}"),
             StopReason::EnergyError { error, limit, time } => write!(
                 f,
-                "unstable: energy error {error:.3e} exceeds run.max_energy_error = {limit} at \
-                 t = {} s",
+                "unstable: energy error {error:.3e} exceeds run.max_energy_error = {} at t = {} s",
+                short(*limit),
                 short(*time)
             ),
         }

@@ -127,6 +127,9 @@ impl Shard {
     }
 }
 
+/// Where an error of the swept key or value comes from.
+const SWEPT: &str = "the swept key (--key and --values, or [sweep])";
+
 /// The members of `definition`, every one resolved (so that every value is checked) before any
 /// runs.
 pub fn members(definition: &Definition) -> Result<Vec<Member>, InputError> {
@@ -165,10 +168,11 @@ pub fn members(definition: &Definition) -> Result<Vec<Member>, InputError> {
             let mut settings = definition.overrides.clone();
             settings.push(format!("{}={value}", definition.key));
             settings.push(format!("packing.seed={seed}"));
+            // The base scene loaded: what fails now is the swept key or its value.
             let (mut scene, path) =
                 Scene::load(&scene_text, &settings).map_err(|e| InputError {
+                    origin: SWEPT.into(),
                     message: format!("{} (the sweep's value {value})", e.message),
-                    ..e
                 })?;
             scene.sweep = None;
             let resolved = Resolved::new(&scene, &path)?;

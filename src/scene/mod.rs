@@ -699,15 +699,24 @@ pub fn experiments() -> Vec<(String, Result<String, InputError>)> {
 }
 
 /// A multi-line parser message folded onto one line.
+/// A parser's message on one line: its lines joined without the source excerpt's markers, each
+/// cut to [`MESSAGE_LINE`] characters (a 200 KB line of a scene file is not quoted whole).
 fn one_line(message: &str) -> String {
     message
         .lines()
         .map(str::trim)
         .filter(|l| !l.is_empty() && !l.starts_with('|') && !l.chars().all(|c| c == '^'))
+        .map(|l| match l.char_indices().nth(MESSAGE_LINE) {
+            Some((end, _)) => format!("{}…", &l[..end]),
+            None => l.to_string(),
+        })
         .collect::<Vec<_>>()
         .join(" ")
         .replace("unknown field", "unknown key")
 }
+
+/// The most characters of one line of a parser's message.
+const MESSAGE_LINE: usize = 200;
 
 #[cfg(test)]
 mod tests {

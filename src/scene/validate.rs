@@ -1,6 +1,7 @@
 //! Ranges of every scene key. A violation is reported as (key, allowed range and value found).
 
 use super::{PackingKind, Scene, Setting};
+use crate::engine::short;
 
 type Check = Result<(), (&'static str, String)>;
 
@@ -15,7 +16,10 @@ fn positive(key: &'static str, value: f64) -> Check {
     if value > 0.0 && value.is_finite() {
         Ok(())
     } else {
-        Err((key, format!("must be a finite number > 0, found {value}")))
+        Err((
+            key,
+            format!("must be a finite number > 0, found {}", short(value)),
+        ))
     }
 }
 
@@ -23,7 +27,10 @@ fn non_negative(key: &'static str, value: f64) -> Check {
     if value >= 0.0 && value.is_finite() {
         Ok(())
     } else {
-        Err((key, format!("must be a finite number ≥ 0, found {value}")))
+        Err((
+            key,
+            format!("must be a finite number ≥ 0, found {}", short(value)),
+        ))
     }
 }
 
@@ -33,7 +40,10 @@ fn positive_or_auto(key: &'static str, value: Setting) -> Check {
         Setting::Value(v) => positive(key, v).map_err(|_| {
             (
                 key,
-                format!("must be \"auto\" or a finite number > 0, found {v}"),
+                format!(
+                    "must be \"auto\" or a finite number > 0, found {}",
+                    short(v)
+                ),
             )
         }),
     }
@@ -43,7 +53,10 @@ fn open_interval(key: &'static str, value: f64, low: f64, high: f64) -> Check {
     if value > low && value < high {
         Ok(())
     } else {
-        Err((key, format!("must lie in ({low}, {high}), found {value}")))
+        Err((
+            key,
+            format!("must lie in ({low}, {high}), found {}", short(value)),
+        ))
     }
 }
 
@@ -115,7 +128,7 @@ pub fn check(scene: &Scene) -> Check {
     if c.p_pl.is_nan() || c.p_pl <= 0.0 {
         return Err((
             "contact.p_pl",
-            format!("must be > 0 Pa or inf (elastic), found {}", c.p_pl),
+            format!("must be > 0 Pa or inf (elastic), found {}", short(c.p_pl)),
         ));
     }
     positive("contact.shear_stiffness", c.shear_stiffness)?;
@@ -149,8 +162,8 @@ pub fn check(scene: &Scene) -> Check {
             "packing.width",
             format!(
                 "must be at most {MAX_ACROSS:e} diameters ({} m), found {}",
-                MAX_ACROSS * 2.0 * m.radius,
-                k.width
+                short(MAX_ACROSS * 2.0 * m.radius),
+                short(k.width)
             ),
         ));
     }
@@ -159,8 +172,8 @@ pub fn check(scene: &Scene) -> Check {
             "packing.width",
             format!(
                 "must be at least one diameter 2r = {} m, found {}",
-                2.0 * m.radius,
-                k.width
+                short(2.0 * m.radius),
+                short(k.width)
             ),
         ));
     }
@@ -170,7 +183,7 @@ pub fn check(scene: &Scene) -> Check {
             format!(
                 "must lie in [0.001, 0.5] (a sparser packing spreads the elements over a box \
                  too tall to grid), found {}",
-                crate::engine::short(k.fraction)
+                short(k.fraction)
             ),
         ));
     }
@@ -178,7 +191,7 @@ pub fn check(scene: &Scene) -> Check {
     if !(k.jitter >= 0.0 && k.jitter < 0.5) {
         return Err((
             "packing.jitter",
-            format!("must lie in [0, 0.5), found {}", k.jitter),
+            format!("must lie in [0, 0.5), found {}", short(k.jitter)),
         ));
     }
     match (k.kind, &k.file) {
@@ -208,7 +221,7 @@ pub fn check(scene: &Scene) -> Check {
     if !(r.max_energy_error > 0.0 && r.max_energy_error <= 1.0) {
         return Err((
             "run.max_energy_error",
-            format!("must lie in (0, 1], found {}", r.max_energy_error),
+            format!("must lie in (0, 1], found {}", short(r.max_energy_error)),
         ));
     }
     positive_or_auto("run.record_interval", r.record_interval)?;
@@ -219,8 +232,8 @@ pub fn check(scene: &Scene) -> Check {
                 "run.pressure_window",
                 format!(
                     "must be \"auto\" or at most run.t_end = {} s, found {}",
-                    crate::engine::short(r.t_end),
-                    crate::engine::short(window)
+                    short(r.t_end),
+                    short(window)
                 ),
             ));
         }
@@ -229,7 +242,10 @@ pub fn check(scene: &Scene) -> Check {
         if !(n.fract() == 0.0 && (1.0..=1024.0).contains(&n)) {
             return Err((
                 "run.threads",
-                format!("must be \"auto\" or a whole number in [1, 1024], found {n}"),
+                format!(
+                    "must be \"auto\" or a whole number in [1, 1024], found {}",
+                    short(n)
+                ),
             ));
         }
     }
@@ -239,7 +255,7 @@ pub fn check(scene: &Scene) -> Check {
             "run.checkpoint_interval",
             format!(
                 "must be 0 or a time in s giving at most 1e5 checkpoints over run.t_end, found {}",
-                crate::engine::short(every)
+                short(every)
             ),
         ));
     }
@@ -249,7 +265,7 @@ pub fn check(scene: &Scene) -> Check {
             "record.vtk_interval",
             format!(
                 "must be 0 or a time in s giving at most 1e5 frames over run.t_end, found {}",
-                crate::engine::short(vtk)
+                short(vtk)
             ),
         ));
     }
