@@ -445,3 +445,28 @@ fn an_interrupted_or_killed_sweep_says_so_and_resumes_to_the_uninterrupted_one()
         }
     }
 }
+
+#[test]
+fn a_tradeoff_leaves_out_the_factors_whose_runs_stopped() {
+    // Issue 23: their rows were there, full of NaN, though the message said they were left out.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tradeoff");
+    let run = dem2d(&[
+        "tradeoff",
+        "small",
+        "--dt-factors",
+        "1,16",
+        "--engine",
+        "reference",
+        "--set",
+        "run.max_energy_error=1e-4",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(3));
+    let rows = records(&out.join("tradeoff.csv"));
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    assert_eq!(rows[1][1], "1");
+    assert!(rows[1].iter().all(|field| field != "NaN"), "{rows:?}");
+}

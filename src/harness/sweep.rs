@@ -140,11 +140,28 @@ pub fn members(definition: &Definition) -> Result<Vec<Member>, InputError> {
             "packing.seed is swept with --seeds N (seeds packing.seed, packing.seed + 1, …)",
         ));
     }
+    let set_too = definition.overrides.iter().find(|o| {
+        o.split_once('=')
+            .is_some_and(|(key, _)| key.trim() == definition.key)
+    });
+    if set_too.is_some() {
+        return Err(InputError::new(
+            "command line",
+            &definition.key,
+            "is the swept key and is also set (by --set, or --engine for run.engine): sweep it \
+             or set it, not both",
+        ));
+    }
+    // The same value written two ways (1e9 and 1000000000) is the same run.
+    let same = |a: &str, b: &str| match (a.trim().parse::<f64>(), b.trim().parse::<f64>()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a.trim() == b.trim(),
+    };
     if let Some(twice) = definition
         .values
         .iter()
         .enumerate()
-        .find(|(k, v)| definition.values[..*k].contains(v))
+        .find(|(k, v)| definition.values[..*k].iter().any(|w| same(w, v)))
     {
         return Err(InputError::new(
             "command line",

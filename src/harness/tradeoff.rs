@@ -148,6 +148,33 @@ pub fn tradeoff(
         )
         .into());
     }
+    if let Some(twice) = plan
+        .engines
+        .iter()
+        .enumerate()
+        .find(|(k, e)| plan.engines[..*k].contains(e))
+    {
+        return Err(InputError::new(
+            "command line",
+            "--engine",
+            format!("{} is given twice; give each engine once", twice.1),
+        )
+        .into());
+    }
+    for setting in &plan.overrides {
+        let key = setting
+            .split_once('=')
+            .map_or(setting.as_str(), |(k, _)| k)
+            .trim();
+        if key == "run.dt" || key == "run.engine" {
+            return Err(InputError::new(
+                "--set",
+                key,
+                "the trade-off sets it (from --dt-factors and --engine); use those instead",
+            )
+            .into());
+        }
+    }
     let _held = super::folder::lock(out, "--out")?;
     let holds_other_data = !super::folder::is_empty(out) && !out.join("tradeoff.csv").is_file();
     if holds_other_data {
@@ -161,6 +188,20 @@ pub fn tradeoff(
     }
     let text = plan.scene.display().to_string();
     let (scene, path) = Scene::load(&text, &plan.overrides)?;
+    if scene.piston.f0 == 0.0 {
+        let given = plan.overrides.iter().any(|o| o.starts_with("piston.f0"));
+        return Err(InputError::new(
+            if given {
+                "--set".to_string()
+            } else {
+                path.display().to_string()
+            },
+            "piston.f0",
+            "is 0: the trade-off compares the loaded response at each step (its deviations are \
+             relative to the finest run's work and pressure); give a load > 0",
+        )
+        .into());
+    }
     let mut auto = scene.clone();
     auto.run.dt = crate::scene::Setting::Auto;
     let auto_dt = Resolved::new(&auto, &path)?.dt;
@@ -231,7 +272,7 @@ fn compare(
     factors
         .iter()
         .zip(&definition.values)
-        .map(|(&factor, value)| {
+        .filter_map(|(&factor, value)| {
             let runs = by_seed(value);
             let mut deviations = vec![Vec::new(); FIGURES.len() + 1];
             let mut samples = vec![Vec::new(); FIGURES.len()];
@@ -264,6 +305,10 @@ fn compare(
                 error.extend(number(&s, "/max_energy_error"));
                 steps = number(&s, "/steps").unwrap_or(f64::NAN);
             }
+            // A factor none of whose runs completed beside its reference has no line.
+            if wall.is_empty() {
+                return None;
+            }
             let mean = |v: &[f64]| mean_and_std(v).0;
             let mut values = vec![
                 factor * auto_dt,
@@ -283,11 +328,11 @@ fn compare(
                     }
                 }));
             }
-            Line {
+            Some(Line {
                 engine,
                 factor,
                 values,
-            }
+            })
         })
         .collect()
 }
