@@ -350,3 +350,28 @@ fn a_resumed_run_keeps_the_reason_of_its_step() {
     let resumed = resume_folder(&out, &["run.t_end=4e-4".into()], false).unwrap();
     assert_eq!(resumed.dt_reason, first.dt_reason);
 }
+
+#[test]
+fn the_every_step_pipeline_resumes_to_the_bits_of_the_run_that_never_stopped() {
+    // Issue 23: resumed, its series parted from the whole run's by up to 1.7e-6 relative (here
+    // from row 72 on): the piston's body sat at face + thickness/2, and y + t/2 − t/2 is not
+    // y. With the piston a half-space its body sits at the face.
+    let dir = tempfile::tempdir().unwrap();
+    let (long, short) = (dir.path().join("long"), dir.path().join("short"));
+    let settings = [
+        "run.engine=\"rapier\"",
+        "run.rapier_pipeline=\"every_step\"",
+        "run.record_interval=1e-5",
+    ];
+    let with_end = |t_end: &str| {
+        let mut all = settings.to_vec();
+        all.push(t_end);
+        resolved("small", &all)
+    };
+    run_folder(&with_end("run.t_end=2e-3"), &long, false, &mut []).unwrap();
+    run_folder(&with_end("run.t_end=7e-4"), &short, false, &mut []).unwrap();
+    let summary = resume_folder(&short, &["run.t_end=2e-3".into()], false).unwrap();
+    assert!(summary.stop_reason.completed());
+    let series = |dir: &Path| std::fs::read(dir.join("timeseries.csv")).unwrap();
+    assert!(series(&long) == series(&short));
+}
