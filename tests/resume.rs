@@ -263,6 +263,11 @@ fn a_checkpoint_of_another_scene_or_version_or_a_damaged_one_is_refused() {
     assert_bad_input(&["resume", first_text], &["checkpoint.bin", "format 3"]);
     std::fs::remove_file(&checkpoint).unwrap();
     assert_bad_input(&["resume", first_text], &["checkpoint.bin"]);
+    // A file the checkpoint continues, gone: the folder's fault (it was "cannot write", exit 1).
+    std::fs::write(&checkpoint, &bytes).unwrap();
+    std::fs::remove_file(first.join("timeseries.csv")).unwrap();
+    assert_bad_input(&["resume", first_text], &["timeseries.csv", "missing"]);
+    assert!(first.join("summary.json").exists());
 }
 
 #[test]
@@ -371,6 +376,36 @@ fn the_every_step_pipeline_resumes_to_the_bits_of_the_run_that_never_stopped() {
     run_folder(&with_end("run.t_end=2e-3"), &long, false, &mut []).unwrap();
     run_folder(&with_end("run.t_end=7e-4"), &short, false, &mut []).unwrap();
     let summary = resume_folder(&short, &["run.t_end=2e-3".into()], false).unwrap();
+    assert!(summary.stop_reason.completed());
+    let series = |dir: &Path| std::fs::read(dir.join("timeseries.csv")).unwrap();
+    assert!(series(&long) == series(&short));
+}
+
+#[test]
+fn a_resume_needs_no_packing_file() {
+    // Issue 23: resume read the packing file again, though the checkpoint holds the state; the
+    // initial centres (against which the strain is read) are in the checkpoint now.
+    let dir = tempfile::tempdir().unwrap();
+    let packing = dir.path().join("packing.csv");
+    let written = dem2d(&["packing", "small", "--out", packing.to_str().unwrap()]);
+    assert!(written.status.success());
+    let file = format!("packing.file=\"{}\"", packing.display());
+    let settings = [
+        "run.engine=\"reference\"",
+        "packing.kind=\"file\"",
+        file.as_str(),
+        "run.record_interval=1e-5",
+    ];
+    let with_end = |t_end: &str| {
+        let mut all = settings.to_vec();
+        all.push(t_end);
+        resolved("small", &all)
+    };
+    let (long, short) = (dir.path().join("long"), dir.path().join("short"));
+    run_folder(&with_end("run.t_end=6e-4"), &long, false, &mut []).unwrap();
+    run_folder(&with_end("run.t_end=3e-4"), &short, false, &mut []).unwrap();
+    std::fs::remove_file(&packing).unwrap();
+    let summary = resume_folder(&short, &["run.t_end=6e-4".into()], false).unwrap();
     assert!(summary.stop_reason.completed());
     let series = |dir: &Path| std::fs::read(dir.join("timeseries.csv")).unwrap();
     assert!(series(&long) == series(&short));

@@ -198,6 +198,13 @@ fn shards_merged_equal_the_whole_sweep_timing_aside() {
     assert_eq!(merge(&[a, b]), Some(2));
     assert_eq!(merge(&[a, b, c, c]), Some(2));
     assert_eq!(merge(&[a, other.to_str().unwrap()]), Some(2));
+    // A shard without one of its run folders: refused before anything is copied (issue 23:
+    // "cannot write", exit 1, and a half-merged folder).
+    let row = &records(&Path::new(c).join("sweep.csv"))[1];
+    std::fs::remove_dir_all(Path::new(c).join(row.last().unwrap())).unwrap();
+    std::fs::remove_dir_all(&merged).unwrap();
+    assert_eq!(merge(&[a, b, c]), Some(2));
+    assert!(!merged.exists());
 }
 
 #[test]

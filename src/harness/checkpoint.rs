@@ -4,8 +4,9 @@
 //! A checkpoint holds the engine's whole state ([`EngineState`]: every element's position,
 //! velocity, angle, spin and force, the piston, every pair's memory, the dormant ones and the
 //! springs included, the ledger's accumulators, the step count and the engine's own candidate
-//! lists and skin), the run loop's running figures and averages, and what each observer needs
-//! to carry on (the lengths of the files it appends to, what it keeps in memory). It is taken
+//! lists and skin), the run loop's running figures and averages, the packing's initial centres
+//! (so that a resume needs neither the deposition nor the packing file), and what each observer
+//! needs to carry on (the lengths of the files it appends to, what it keeps in memory). It is taken
 //! after a step's state is complete and before that step's row, so a resumed run begins by
 //! recording the row of the step it was taken in, exactly as the uninterrupted run did. The
 //! Rapier engine rebuilds its world from the scene and moves the bodies to the saved state.
@@ -66,6 +67,9 @@ pub struct RunState {
     pub dt_reason: String,
     /// Whether that step was the automatic one.
     pub dt_automatic: bool,
+    /// The packing's centres at t = 0 (m): the initial piston height and the strain are read
+    /// against them, and a resumed run needs no packing file.
+    pub initial_centres: Vec<[f64; 2]>,
 }
 
 /// The complete state of a run.

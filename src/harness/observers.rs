@@ -78,9 +78,21 @@ pub fn resume_folder(
     }
     let _held = folder::lock_existing(dir)?;
     let (scene, path) = Scene::load(&dir.join("scene.toml").display().to_string(), overrides)?;
-    let resolved = Resolved::new(&scene, &path)?;
-    let from = checkpoint::read(&dir.join(checkpoint::FILE), &resolved.scene)?;
-    in_folder(&resolved, dir, show_progress, &mut [], Some(from))
+    // The folder's scene.toml is resolved already: the checkpoint is read against it, and gives
+    // the packing.
+    let from = checkpoint::read(&dir.join(checkpoint::FILE), &scene)?;
+    let centres = from.run.initial_centres.clone();
+    let resolved = Resolved::with_centres(&scene, &path, centres)?;
+    in_folder(&resolved, dir, show_progress, &mut [], Some(from)).map_err(|e| match e {
+        // A file the checkpoint continues that is gone is the folder's fault, not the disk's.
+        RunError::Output(e) if e.source.kind() == std::io::ErrorKind::NotFound => InputError::new(
+            dir.display().to_string(),
+            &e.path.display().to_string(),
+            "is missing: the checkpoint continues it; rerun the scene",
+        )
+        .into(),
+        e => e,
+    })
 }
 
 /// The run folder's observers, then `extra`, on `resolved` from the start or from a checkpoint.

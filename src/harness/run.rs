@@ -535,6 +535,7 @@ pub fn run_from(
                     wall_seconds: earlier_seconds + started.elapsed().as_secs_f64(),
                     dt_reason: step.0.clone(),
                     dt_automatic: step.1,
+                    initial_centres: resolved.centres.clone(),
                 };
                 let mut saved = Vec::with_capacity(observers.len());
                 for observer in observers.iter_mut() {

@@ -776,6 +776,7 @@ impl From<RunError> for MergeError {
 pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
     let mut definition: Option<Definition> = None;
     let mut rows: Vec<Row> = Vec::new();
+    let mut sources = std::collections::HashMap::new();
     for shard in shards {
         let path = shard.join("sweep.toml");
         let origin = path.display().to_string();
@@ -806,7 +807,20 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
             let row = Row {
                 fields: record.iter().map(String::from).collect(),
             };
-            copy_folder(&shard.join(row.folder()), &out.join(row.folder()))?;
+            let folder = shard.join(row.folder());
+            if !row.folder().is_empty() && !folder.join("scene.toml").is_file() {
+                return Err(InputError::new(
+                    origin.as_str(),
+                    row.folder(),
+                    format!(
+                        "names a run folder that {} does not hold: merge the shard as it was \
+                         written",
+                        shard.display()
+                    ),
+                )
+                .into());
+            }
+            sources.insert(row.folder().to_string(), folder);
             rows.push(row);
         }
     }
@@ -847,6 +861,10 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
     rows.sort_by_key(position);
     let _held = super::folder::lock(out, "--out")?;
     std::fs::create_dir_all(out).map_err(|e| OutputError::new(out, e))?;
+    // Every shard checked: only now is anything copied.
+    for row in rows.iter().filter(|r| !r.folder().is_empty()) {
+        copy_folder(&sources[row.folder()], &out.join(row.folder()))?;
+    }
     write_definition(&definition, out)?;
     write_tables(&definition, &rows, out)?;
     draw_figures(&definition, &rows, out)?;

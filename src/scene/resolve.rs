@@ -72,9 +72,20 @@ impl Resolved {
     /// Checks the scene, generates the packing and resolves the automatic values; checks the
     /// time step. `scene_file` names the scene in errors and resolves a relative packing file.
     pub fn new(scene: &Scene, scene_file: &Path) -> Result<Self, InputError> {
+        scene.validate(&scene_file.display().to_string())?;
+        let centres = generate(scene, scene_file)?;
+        Self::with_centres(scene, scene_file, centres)
+    }
+
+    /// [`Resolved::new`] with the packing's centres given, not generated or read: a resumed run
+    /// takes them from its checkpoint, and needs neither the deposition nor the packing file.
+    pub fn with_centres(
+        scene: &Scene,
+        scene_file: &Path,
+        centres: Vec<[f64; 2]>,
+    ) -> Result<Self, InputError> {
         let origin = scene_file.display().to_string();
         scene.validate(&origin)?;
-        let centres = generate(scene, scene_file)?;
         if let PairSelection::Listed(pairs) = &scene.record.pairs {
             for (k, &[i, j]) in pairs.iter().enumerate() {
                 let key = (i.min(j), i.max(j));
