@@ -213,11 +213,6 @@ pub fn prepare(out: &Path) -> Result<(), OutputError> {
 
 /// Writes `text` to `path` whole or not at all: a temporary file beside it, then a rename.
 pub fn write_atomically(path: &Path, text: impl AsRef<[u8]>) -> Result<(), OutputError> {
-    let partial = path.with_extension(format!(
-        "{}.partial",
-        path.extension()
-            .map_or(String::new(), |e| e.to_string_lossy().into_owned())
-    ));
-    std::fs::write(&partial, text).map_err(|e| OutputError::new(&partial, e))?;
-    std::fs::rename(&partial, path).map_err(|e| OutputError::new(path, e))
+    crate::report::whole::write_whole(path, text.as_ref())
+        .map_err(|(path, e)| OutputError::new(&path, e))
 }

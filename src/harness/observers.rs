@@ -172,17 +172,9 @@ impl SummaryFile {
     }
 }
 
+/// A resumed run keeps the summary of its last stop until it ends and replaces it whole: a
+/// resume that fails (a full disk) leaves the summary it found.
 impl Observer for SummaryFile {
-    /// The summary of the stop is not that of the resumed run: it goes until the run ends.
-    fn resume(&mut self, _run: &Context, _saved: &[u8]) -> Result<(), OutputError> {
-        match std::fs::remove_file(&self.path) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                Err(OutputError::new(&self.path, e))
-            }
-            _ => Ok(()),
-        }
-    }
-
     fn finish(&mut self, _run: &Context, summary: &Summary) -> Result<(), OutputError> {
         let text = serde_json::to_string_pretty(summary).expect("a summary serializes");
         folder::write_atomically(&self.path, &(text + "\n"))

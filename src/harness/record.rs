@@ -12,6 +12,7 @@
 //! this step; `max_approach_over_r`, the largest δ/r so far.
 
 use std::fs::{File, OpenOptions};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::ser::{Serialize, SerializeStruct, Serializer};
@@ -101,10 +102,15 @@ impl Serialize for Row {
     }
 }
 
-/// Writes the rows to `timeseries.csv` in a folder.
+/// Writes the rows to `timeseries.csv` in a folder. A row is written whole or not at all: it is
+/// encoded first, and a write that fails (a full disk) cuts the file back to its last row.
 pub struct CsvRecorder {
     path: PathBuf,
-    writer: Option<csv::Writer<File>>,
+    file: Option<File>,
+    /// Whether the next row is the first of the file, after the header.
+    header_due: bool,
+    /// Bytes of whole rows in the file.
+    length: u64,
 }
 
 impl CsvRecorder {
@@ -112,7 +118,9 @@ impl CsvRecorder {
     pub fn new(dir: &Path) -> Self {
         CsvRecorder {
             path: dir.join("timeseries.csv"),
-            writer: None,
+            file: None,
+            header_due: false,
+            length: 0,
         }
     }
 
@@ -123,23 +131,35 @@ impl CsvRecorder {
 
 impl Observer for CsvRecorder {
     fn start(&mut self, _run: &Context) -> Result<(), OutputError> {
-        let file = File::create(&self.path).map_err(self.fail())?;
-        self.writer = Some(csv::Writer::from_writer(file));
+        self.file = Some(File::create(&self.path).map_err(self.fail())?);
+        (self.header_due, self.length) = (true, 0);
         Ok(())
     }
 
     fn row(&mut self, row: &Row, _core: &Core) -> Result<(), OutputError> {
         let path = &self.path;
-        let writer = self.writer.as_mut().expect("rows come after the start");
-        writer
-            .serialize(row)
-            .map_err(|e| OutputError::new(path, std::io::Error::other(e)))?;
-        // Flushes csv's buffer and the file.
-        writer.flush().map_err(|e| OutputError::new(path, e))
+        let mut encoder = csv::WriterBuilder::new()
+            .has_headers(self.header_due)
+            .from_writer(Vec::new());
+        let other = |e: csv::Error| OutputError::new(path, std::io::Error::other(e));
+        encoder.serialize(row).map_err(other)?;
+        let bytes = encoder
+            .into_inner()
+            .map_err(|e| OutputError::new(path, std::io::Error::other(e.to_string())))?;
+        let file = self.file.as_mut().expect("rows come after the start");
+        let written = file.write_all(&bytes).and_then(|()| file.flush());
+        if let Err(e) = written {
+            // The failure is what to report; a cut that fails too leaves what the disk has.
+            let _ = file.set_len(self.length);
+            return Err(OutputError::new(path, e));
+        }
+        self.length += bytes.len() as u64;
+        self.header_due = false;
+        Ok(())
     }
 
     fn finish(&mut self, _run: &Context, _summary: &Summary) -> Result<(), OutputError> {
-        self.writer = None;
+        self.file = None;
         Ok(())
     }
 
@@ -148,12 +168,9 @@ impl Observer for CsvRecorder {
     }
 
     fn resume(&mut self, _run: &Context, saved: &[u8]) -> Result<(), OutputError> {
-        let file = reopen(&self.path, decode(saved, &self.path)?)?;
-        self.writer = Some(
-            csv::WriterBuilder::new()
-                .has_headers(false)
-                .from_writer(file),
-        );
+        self.length = decode(saved, &self.path)?;
+        self.file = Some(reopen(&self.path, self.length)?);
+        self.header_due = false;
         Ok(())
     }
 }

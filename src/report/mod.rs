@@ -1,3 +1,5 @@
-//! Figures written beside a run's data.
+//! Figures written beside a run's data, and the one way they and the run's files are written
+//! whole.
 
 pub mod plots;
+pub mod whole;

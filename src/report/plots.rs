@@ -62,6 +62,14 @@ pub const PALETTE: [[u8; 3]; 8] = [
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
 
+/// Writes a drawn chart to `path`, whole or not at all (a full disk leaves no torn SVG).
+fn save(path: &Path, svg: &str) -> Result<(), PlotError> {
+    super::whole::write_whole(path, svg.as_bytes()).map_err(|(path, e)| PlotError {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
 /// The axes and labels of one chart.
 struct Axes<'a> {
     caption: &'a str,
@@ -199,7 +207,8 @@ pub fn line_chart(
         path: path.display().to_string(),
         message,
     };
-    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
     let (x, y) = ranges(&lines.iter().collect::<Vec<_>>());
     let axes = Axes {
@@ -211,7 +220,9 @@ pub fn line_chart(
         y,
     };
     draw_on(&root, &axes, lines).map_err(fail)?;
-    root.present().map_err(|e| fail(e.to_string()))
+    root.present().map_err(|e| fail(e.to_string()))?;
+    drop(root);
+    save(path, &svg)
 }
 
 /// One chart of a grid: a caption, axis labels and its lines.
@@ -240,9 +251,10 @@ pub fn grid(path: &Path, title: &str, panels: &[Panel], same_axes: bool) -> Resu
         SIZE.0 * columns as u32 * 3 / 4,
         SIZE.1 * rows as u32 * 3 / 4 + 40,
     );
-    let root = SVGBackend::new(path, size).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-    let root = root
+    let mut svg = String::new();
+    let canvas = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+    canvas.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    let root = canvas
         .titled(title, ("sans-serif", 24))
         .map_err(|e| fail(e.to_string()))?;
     let all: Vec<&Series> = panels.iter().flat_map(|p| &p.lines).collect();
@@ -263,7 +275,9 @@ pub fn grid(path: &Path, title: &str, panels: &[Panel], same_axes: bool) -> Resu
         };
         draw_on(area, &axes, &panel.lines).map_err(fail)?;
     }
-    root.present().map_err(|e| fail(e.to_string()))
+    root.present().map_err(|e| fail(e.to_string()))?;
+    drop((root, canvas));
+    save(path, &svg)
 }
 
 /// A straight segment from `from` to `to`.
@@ -296,7 +310,8 @@ pub fn segments(
     let aspect = (y.end - y.start) / (x.end - x.start);
     let width = 1000u32;
     let height = ((f64::from(width) * aspect) as u32 + 100).clamp(200, 4000);
-    let root = SVGBackend::new(path, (width, height)).into_drawing_area();
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 20))
@@ -336,7 +351,9 @@ pub fn segments(
             .draw()
             .map_err(|e| fail(&e))?;
     }
-    root.present().map_err(|e| fail(&e))
+    root.present().map_err(|e| fail(&e))?;
+    drop((chart, root));
+    save(path, &svg)
 }
 
 #[cfg(test)]
