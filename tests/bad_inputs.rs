@@ -40,6 +40,7 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
     let no_y = file("noy.csv", "x,z\n0.05,0.05\n0.2,0.05\n");
     let not_a_number = file("nan.csv", "x,y\n0.05,abc\n0.2,0.05\n");
     let twice = file("twice.csv", "x,y,x\n0.1,0.1,0.2\n");
+    let far = file("far.csv", "x,y\n0.05,0.01\n0.2,1e300\n");
     let small = std::fs::read_to_string("experiments/small.toml").unwrap();
     let a_file = file("a-file.txt", "notes\n");
     let long_line = file(
@@ -237,6 +238,11 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
         (packing(&no_y), 2, vec!["noy.csv", "y"]),
         (packing(&not_a_number), 2, vec!["nan.csv", "abc"]),
         (packing(&twice), 2, vec!["twice.csv", "twice"]),
+        (
+            [packing(&far), words(&["--set", "packing.count=2"])].concat(),
+            2,
+            vec!["far.csv", "line 3", "diameters above the floor"],
+        ),
         (
             packing("/dev/zero"),
             2,

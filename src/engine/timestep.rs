@@ -27,6 +27,12 @@ const NEIGHBOURS: f64 = 6.0;
 
 /// `2/ω_max` (s) for contacts carrying up to `max_force` (N).
 pub fn stability_limit(law: &ContactLaw, inertia: &Inertia, max_force: f64) -> f64 {
+    let (normal, tangential) = squared_frequencies(law, inertia, max_force);
+    2.0 / normal.max(tangential).sqrt()
+}
+
+/// `ω²` of the normal and the tangential contact (0 without springs).
+fn squared_frequencies(law: &ContactLaw, inertia: &Inertia, max_force: f64) -> (f64, f64) {
     // Against the centre distance (the full overlap 2δ).
     let stiffness = 0.5 * hertz_stiffness(law, max_force);
     let normal = 2.0 * NEIGHBOURS * stiffness / inertia.mass;
@@ -38,7 +44,26 @@ pub fn stability_limit(law: &ContactLaw, inertia: &Inertia, max_force: f64) -> f
     } else {
         0.0
     };
-    2.0 / normal.max(tangential).sqrt()
+    (normal, tangential)
+}
+
+/// What sets the stability estimate, with its scene keys (for messages): the piston on its
+/// contacts, the tangential spring, or the elements' Hertz contacts.
+pub fn limiting_term(
+    law: &ContactLaw,
+    inertia: &Inertia,
+    max_force: f64,
+    piston: &Piston,
+) -> &'static str {
+    let (normal, tangential) = squared_frequencies(law, inertia, max_force);
+    if piston.stability_limit(law, max_force) < 2.0 / normal.max(tangential).sqrt() {
+        "the piston on its contacts (piston.mass, piston.f0)"
+    } else if tangential > normal {
+        "the tangential spring (contact.shear_stiffness, against material.density)"
+    } else {
+        "the elements' Hertz contacts (material.youngs_modulus, material.density, \
+         material.thickness, piston.f0)"
+    }
 }
 
 /// How far under the stability estimate the automatic step stays (`run.accuracy`).

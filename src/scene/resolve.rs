@@ -23,7 +23,14 @@ pub const MAX_ROWS: f64 = 1e7;
 
 /// Refuses a time step that is not a positive number or that makes `run.t_end` take more than
 /// [`MAX_STEPS`] steps, naming the key to change.
-fn check_step_count(origin: &str, scene: &Scene, dt: f64) -> Result<(), InputError> {
+/// Refuses a step that would make the run take more than [`MAX_STEPS`] steps, naming `run.dt`
+/// and, when the step is automatic, `limiting`: what sets it, with its keys.
+fn check_step_count(
+    origin: &str,
+    scene: &Scene,
+    dt: f64,
+    limiting: &'static str,
+) -> Result<(), InputError> {
     let steps = scene.run.t_end / dt;
     if dt > 0.0 && dt.is_finite() && steps <= MAX_STEPS {
         return Ok(());
@@ -35,9 +42,7 @@ fn check_step_count(origin: &str, scene: &Scene, dt: f64) -> Result<(), InputErr
         ),
         Setting::Auto => format!(
             "the automatic step is {dt:.3e} s ({steps:.3e} steps for run.t_end = {:e} s; at most \
-             {MAX_STEPS:e}): the stiffness and mass keys (material.density, material.thickness, \
-             contact.shear_stiffness, piston.mass, piston.f0) make the stability estimate \
-             degenerate",
+             {MAX_STEPS:e}): the stability estimate is set by {limiting} and is degenerate",
             scene.run.t_end
         ),
     };
@@ -167,7 +172,8 @@ impl Resolved {
             ),
         };
         let dt_automatic = scene.run.dt == Setting::Auto;
-        check_step_count(&origin, &scene, dt)?;
+        let limiting = timestep::limiting_term(&law, &inertia, load, &piston);
+        check_step_count(&origin, &scene, dt, limiting)?;
         scene.run.dt = Setting::Value(dt);
         let record_interval = scene.run.record_interval.or(scene.run.t_end / 1000.0);
         if scene.run.t_end / record_interval > MAX_ROWS {

@@ -136,7 +136,10 @@ pub fn top_of(centres: &[[f64; 2]]) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// Every centre inside the box (r ≤ x ≤ W − r, y ≥ r) and no two closer than 2r.
+/// Most diameters a centre may lie above the floor, as the box's width is bounded.
+const MAX_HEIGHT: f64 = 1e6;
+
+/// Every centre inside the box (r ≤ x ≤ W − r, r ≤ y ≤ 2r·10⁶) and no two closer than 2r.
 pub fn check(
     centres: &[[f64; 2]],
     width: f64,
@@ -151,6 +154,15 @@ pub fn check(
                  {radius} (r = {radius} m, W = {width} m)",
                 name(k),
                 width - radius
+            ));
+        }
+        if y > MAX_HEIGHT * 2.0 * radius {
+            return Err(format!(
+                "{}: centre ({x}, {}) is {} diameters above the floor; at most {MAX_HEIGHT:e} \
+                 (so far up, a position no longer resolves an overlap of the radius)",
+                name(k),
+                crate::engine::short(y),
+                crate::engine::short(y / (2.0 * radius))
             ));
         }
     }
