@@ -35,6 +35,7 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
     let wrong_type = file("type.toml", "version = 1\n[material]\nradius = \"small\"\n");
     let unknown_section = file("section.toml", "version = 1\n[gravity]\ng = 9.81\n");
     let no_version = file("noversion.toml", "[material]\nradius = 0.01\n");
+    let unknown_run_key = file("runkey.toml", "version = 1\n[run]\nbogus = 1\n");
     let overlap = file("overlap.csv", "x,y\n0.05,0.01\n0.06,0.01\n");
     let outside = file("outside.csv", "x,y\n0.005,0.05\n0.2,0.05\n");
     let no_y = file("noy.csv", "x,z\n0.05,0.05\n0.2,0.05\n");
@@ -208,6 +209,18 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
             words(&["run", &unknown_section, "--out", NOWHERE]),
             2,
             vec!["section.toml", "gravity"],
+        ),
+        (
+            words(&[
+                "run",
+                &unknown_run_key,
+                "--set",
+                "run.engine=reference",
+                "--out",
+                NOWHERE,
+            ]),
+            2,
+            vec!["runkey.toml", "bogus"],
         ),
         (
             words(&["run", &no_version, "--out", NOWHERE]),

@@ -516,12 +516,14 @@ impl Scene {
                 .rsplit_once("in `")
                 .and_then(|(_, rest)| rest.split_once('`'))
                 .and_then(|(key, _)| validate::allowed(key));
-            // A key or value that came from the command line is the command line's fault.
+            // A key or value that came from the command line is the command line's fault; the
+            // keys the parser lists as expected say nothing of where the fault is.
+            let subject = message.split(", expected").next().unwrap_or(&message);
             let from_command_line = overrides.iter().any(|o| {
                 o.split_once('=').is_some_and(|(key, _)| {
                     let key = key.trim();
                     let last = key.rsplit('.').next().unwrap_or(key);
-                    message.contains(&format!("`{key}`")) || message.contains(&format!("`{last}`"))
+                    subject.contains(&format!("`{key}`")) || subject.contains(&format!("`{last}`"))
                 })
             });
             InputError {
