@@ -518,7 +518,13 @@ impl Scene {
                 .and_then(|(key, _)| validate::allowed(key));
             // A key or value that came from the command line is the command line's fault; the
             // keys the parser lists as expected say nothing of where the fault is.
-            let subject = message.split(", expected").next().unwrap_or(&message);
+            let subject = match message.split_once(", expected one of ") {
+                Some((head, list)) => {
+                    let place = list.rfind(" in `").map_or("", |at| &list[at..]);
+                    format!("{head}{place}")
+                }
+                None => message.clone(),
+            };
             let from_command_line = overrides.iter().any(|o| {
                 o.split_once('=').is_some_and(|(key, _)| {
                     let key = key.trim();
