@@ -1,0 +1,125 @@
+//! The golden baseline: the time series of `small` under every variant of the paper's law the
+//! scene can turn on, on both engines, compared to the bit with the files in `tests/golden/`.
+//! It is the net under restructuring (issue 18): a change that moves one bit of what the law
+//! computes fails here, naming the variant, the engine and the first row that differs.
+//!
+//! The files were written by this test from the code at the commit that added them; after a
+//! change that is meant to move the numbers (a new reading of an equation, a fixed bug), write
+//! them again with `DEM2D_BLESS=1 cargo test --release --test golden` and say why in the commit.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::resolved;
+use dem2d::harness::collide::{Collider, Impact};
+use dem2d::harness::observers::run_folder;
+use dem2d::scene::Scene;
+
+/// The law's variants: what the scene turns on or off.
+const VARIANTS: [(&str, &[&str]); 7] = [
+    ("full-law", &[]),
+    ("elastic", &["contact.p_pl=inf"]),
+    ("frictionless", &["contact.friction=0"]),
+    ("hertz-only", &["contact.p_pl=inf", "contact.friction=0"]),
+    ("no-memory", &["contact.memory=false"]),
+    ("wall-friction", &["walls.friction=0.3"]),
+    ("discs", &["material.shape=\"disc\""]),
+];
+
+/// Where the golden files are.
+fn golden(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(name)
+}
+
+/// `text` is the golden file `name`'s (or becomes it, with `DEM2D_BLESS` set); else the first
+/// line that differs.
+fn check(name: &str, what: &str, text: &str) -> Result<(), String> {
+    let path = golden(name);
+    if std::env::var_os("DEM2D_BLESS").is_some() {
+        std::fs::write(&path, text).unwrap();
+        return Ok(());
+    }
+    let expected = std::fs::read_to_string(&path).map_err(|e| format!("{name}: {e}"))?;
+    if expected == text {
+        return Ok(());
+    }
+    let line = expected
+        .lines()
+        .zip(text.lines())
+        .position(|(a, b)| a != b)
+        .map_or("the length".to_string(), |k| format!("line {}", k + 1));
+    Err(format!("{what}: {line} differs from {}", path.display()))
+}
+
+/// The series of `small` to 3 ms, a row every 0.1 ms, with `variant` and `settings`.
+fn series(variant: &[&str], settings: &[&str]) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let mut all = vec!["run.record_interval=1e-4"];
+    all.extend_from_slice(variant);
+    all.extend_from_slice(settings);
+    let summary = run_folder(&resolved("small", &all), dir.path(), false, &mut []).unwrap();
+    assert!(summary.stop_reason.completed(), "{all:?}");
+    std::fs::read_to_string(dir.path().join("timeseries.csv")).unwrap()
+}
+
+#[test]
+fn every_variant_of_the_law_gives_the_golden_series_on_both_engines() {
+    let engines: [(&str, &[&str]); 3] = [
+        ("reference", &["run.engine=\"reference\"", "run.threads=1"]),
+        ("rapier", &["run.engine=\"rapier\"", "run.threads=1"]),
+        (
+            "reference on 2 threads",
+            &["run.engine=\"reference\"", "run.threads=2"],
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (name, variant) in VARIANTS {
+        for (engine, settings) in engines {
+            let text = series(variant, settings);
+            let what = format!("{name} on {engine}");
+            failures.extend(check(&format!("{name}.csv"), &what, &text).err());
+            if std::env::var_os("DEM2D_BLESS").is_some() {
+                break;
+            }
+        }
+    }
+    // Rapier stepping its own bodies: the same physics, its own rounding.
+    let text = series(
+        &[],
+        &[
+            "run.engine=\"rapier\"",
+            "run.rapier_pipeline=\"every_step\"",
+        ],
+    );
+    failures.extend(check("full-law-every-step.csv", "every-step pipeline", &text).err());
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn binary_collisions_give_the_golden_reports() {
+    // Plastic, frictional impacts: head-on, oblique with spin, and again with the memory.
+    let scene = Scene::with_overrides(&[
+        "material.youngs_modulus=2e11".into(),
+        "contact.p_pl=1e9".into(),
+        "run.engine=\"reference\"".into(),
+    ])
+    .unwrap();
+    let mut lines = Vec::new();
+    for (speed, angle_degrees, spin) in [(5.0, 0.0, 0.0), (10.0, 30.0, 5.0)] {
+        let impact = Impact {
+            speed,
+            angle_degrees,
+            spin,
+        };
+        let mut collider = Collider::new(&scene, impact).unwrap();
+        for _ in 0..2 {
+            let report = collider.collide(None).unwrap();
+            lines.push(serde_json::to_string(&report).unwrap());
+        }
+    }
+    let text = lines.join("\n") + "\n";
+    check("collisions.jsonl", "binary collisions", &text).unwrap();
+}
