@@ -8,8 +8,8 @@ use common::dem2d;
 use std::path::Path;
 use std::process::Output;
 
-/// A short sweep of `small` into `out`, with `extra` arguments.
-fn small_sweep(out: &Path, extra: &[&str]) -> Output {
+/// The arguments of a short sweep of `small` into `out`, then `extra`.
+fn sweep_args<'a>(out: &'a Path, extra: &[&'a str]) -> Vec<&'a str> {
     let mut args = vec![
         "sweep",
         "small",
@@ -28,7 +28,12 @@ fn small_sweep(out: &Path, extra: &[&str]) -> Output {
         out.to_str().unwrap(),
     ];
     args.extend_from_slice(extra);
-    dem2d(&args)
+    args
+}
+
+/// A short sweep of `small` into `out`, with `extra` arguments.
+fn small_sweep(out: &Path, extra: &[&str]) -> Output {
+    dem2d(&sweep_args(out, extra))
 }
 
 fn records(path: &Path) -> Vec<Vec<String>> {
@@ -371,27 +376,11 @@ fn untimed(path: &Path) -> Vec<Vec<String>> {
         .collect()
 }
 
-/// The sweep of [`small_sweep`] (one job, the default `small` length) started in the
-/// background, and stopped by `signal` once its first member's row is in `sweep.csv`.
-fn stopped_sweep(out: &Path, signal: &str) -> Option<i32> {
+/// The sweep of [`small_sweep`] with `extra` started in the background, and stopped by `signal`
+/// once its first member's row is in `sweep.csv`.
+fn stopped_sweep(out: &Path, extra: &[&str], signal: &str) -> Option<i32> {
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_dem2d"))
-        .args([
-            "sweep",
-            "small",
-            "--key",
-            "contact.p_pl",
-            "--values",
-            "inf,1e9",
-            "--seeds",
-            "2",
-            "--engine",
-            "reference",
-            "--jobs",
-            "1",
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
-        ])
+        .args(sweep_args(out, extra))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
@@ -421,7 +410,7 @@ fn an_interrupted_or_killed_sweep_says_so_and_resumes_to_the_uninterrupted_one()
     assert!(small_sweep(&whole, &args).status.success());
     for (signal, code) in [("INT", Some(130)), ("KILL", None)] {
         let out = dir.path().join(signal);
-        assert_eq!(stopped_sweep(&out, signal), code, "{signal}");
+        assert_eq!(stopped_sweep(&out, &args, signal), code, "{signal}");
         let rows = records(&out.join("sweep.csv"));
         assert_eq!(rows[1][2], "completed", "{signal}");
         if signal == "INT" {

@@ -365,7 +365,8 @@ pub struct Run {
     pub rapier_response: Response,
     /// Who integrates with the Rapier engine: `"skin"` (default: our velocity Verlet, Rapier's
     /// collision detection when the Verlet skin is used up) or `"every_step"` (Rapier's own
-    /// step and narrow phase every step); the results are identical.
+    /// step and narrow phase every step). The skin pipeline gives the reference engine's bits,
+    /// the every-step one agrees with them to round-off (`tests/golden.rs` keeps each).
     pub rapier_pipeline: Pipeline,
     /// Time step (s); `"auto"`: 1/20 of the velocity-Verlet stability estimate, at most
     /// t_end/100 and t_max/200 (see `engine::timestep`).
