@@ -288,7 +288,8 @@ pub struct Readings {
 
 /// Steps between two bookings of the energy balance when no row falls between them: a run
 /// whose rows are sparse still stops within this many steps of passing `run.max_energy_error`.
-/// A booking is one pass over the pairs, about a step's pair pass without its forces.
+/// A booking is one pass over the pairs for the stored energy (measured: +0.19 % instructions
+/// on `small` with one row at each end, 63 bookings in 6333 steps).
 pub const ENERGY_CHECK_STEPS: u64 = 100;
 
 /// Turns the engine's state into rows.
