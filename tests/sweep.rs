@@ -141,6 +141,10 @@ fn a_sweep_writes_one_row_per_value_and_seed_in_order_and_their_means() {
     // Yielding dissipates: E_pl grows as P_pl falls from inf to 1e9, on every packing.
     assert_eq!(trends[2]["figures"][0]["holds"], true);
     assert!(trends[2]["figures"][0]["exceeds_spread"].is_boolean());
+    // Both packings ran at both values: the change is also read packing by packing.
+    let paired = &trends[2]["figures"][0]["paired"];
+    assert_eq!(paired["packings"], 2);
+    assert_eq!(paired["in_direction"], 2);
     assert!(std::fs::read_to_string(out.join("trends.md"))
         .unwrap()
         .contains("| E_pl grows and E_d falls | `E_pl` | holds |"));

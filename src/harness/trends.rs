@@ -12,7 +12,10 @@
 //! spread (the sum of the two values' standard deviations; 0 with one seed, when any step
 //! against it breaks the trend). With several completed runs at both ends the report also says
 //! whether the whole change exceeds the spread of its ends, i.e. whether it is larger than what
-//! chaos alone moves between packings. An interrupted sweep is not read (`trends.md` says so).
+//! chaos alone moves between packings. Each packing runs at every value, so the report also
+//! gives the change packing by packing ([`Paired`]): on how many packings it goes the stated way,
+//! and the mean difference with its spread. An interrupted sweep is not read (`trends.md` says
+//! so).
 
 use serde::Serialize;
 
@@ -56,6 +59,26 @@ pub struct Reading {
     /// With several runs at both ends: whether |change| exceeds the spread; `None` when either
     /// end has one run (one seed, or the other runs stopped).
     pub exceeds_spread: Option<bool>,
+    /// The change packing by packing; `None` with fewer than two packings completed at both
+    /// ends.
+    pub paired: Option<Paired>,
+}
+
+/// The change from the first value to the last on each packing (seed). Every value of a sweep
+/// runs on the same packings, so each difference is free of the spread between packings that
+/// [`Reading::exceeds_spread`] compares the change with: the evidence of a trend is how many
+/// packings move the stated way, and the mean difference against its own spread.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Paired {
+    /// Packings completed at both ends.
+    pub packings: usize,
+    /// Of those, the packings whose difference goes the stated way ("hardly changes": by less
+    /// than a tenth of the first value).
+    pub in_direction: usize,
+    /// Mean of the differences, last value minus first.
+    pub mean: f64,
+    /// Their sample standard deviation.
+    pub std: f64,
 }
 
 #[derive(Clone, Copy)]
@@ -96,6 +119,39 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
             })
             .collect()
     };
+    let paired = |figure: &str, direction: Direction| -> Option<Paired> {
+        let k = FIGURES.iter().position(|f| *f == figure)?;
+        let (first, last) = (order.first()?.1, order.last()?.1);
+        let at = |value: &String, seed: &String| {
+            rows.iter()
+                .find(|r| &r.fields[0] == value && &r.fields[1] == seed && r.completed())
+                .and_then(|r| r.figure(k))
+        };
+        let ends: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| &r.fields[0] == first)
+            .filter_map(|r| Some((at(first, &r.fields[1])?, at(last, &r.fields[1])?)))
+            .collect();
+        if ends.len() < 2 {
+            return None;
+        }
+        let differences: Vec<f64> = ends.iter().map(|(a, b)| b - a).collect();
+        let in_direction = ends
+            .iter()
+            .filter(|(a, b)| match direction {
+                Direction::Grows => b > a,
+                Direction::Falls => b < a,
+                Direction::Steady => ((b - a) / a).abs() < 0.1,
+            })
+            .count();
+        let (mean, std) = mean_and_std(&differences);
+        Some(Paired {
+            packings: ends.len(),
+            in_direction,
+            mean,
+            std,
+        })
+    };
     let judge = |figure: &str, direction: Direction| -> Option<Reading> {
         let points = points(figure);
         let (first, last) = (points.first()?, points.last()?);
@@ -122,6 +178,7 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
             holds,
             exceeds_spread: (first.runs > 1 && last.runs > 1)
                 .then(|| whole.abs() > first.std + last.std),
+            paired: paired(figure, direction),
             points,
             change,
         })
@@ -163,7 +220,7 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
 /// `trends.md`: one line per trend with its numbers.
 pub fn markdown(trends: &[Trend]) -> String {
     let mut text = String::from(
-        "# The paper's trends as P_pl falls\n\n| trend | figure | holds | values (mean ± std) | change | exceeds the seed spread |\n|---|---|---|---|---|---|\n",
+        "# The paper's trends as P_pl falls\n\n| trend | figure | holds | values (mean ± std) | change | exceeds the seed spread | packing by packing |\n|---|---|---|---|---|---|---|\n",
     );
     for t in trends {
         for f in &t.figures {
@@ -177,16 +234,75 @@ pub fn markdown(trends: &[Trend]) -> String {
                 Some(false) => "no",
                 None => "one run at an end",
             };
+            let paired = match &f.paired {
+                Some(p) => format!(
+                    "{} of {} the stated way, Δ {:.4e} ± {:.1e}",
+                    p.in_direction, p.packings, p.mean, p.std
+                ),
+                None => "one packing".into(),
+            };
             text.push_str(&format!(
-                "| {} | `{}` | {} | {} | {:.4e} | {} |\n",
+                "| {} | `{}` | {} | {} | {:.4e} | {} | {} |\n",
                 t.trend,
                 f.figure,
                 if f.holds { "holds" } else { "does not hold" },
                 values.join("; "),
                 f.change,
-                spread
+                spread,
+                paired
             ));
         }
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A completed row of `value` and `seed` whose figures are all `x`.
+    fn row(value: &str, seed: u64, x: f64) -> Row {
+        let mut fields = vec![value.to_string(), seed.to_string(), "completed".into()];
+        fields.extend((0..FIGURES.len() + 2).map(|_| x.to_string()));
+        fields.push(format!("p_pl={value}-seed{seed}"));
+        Row { fields }
+    }
+
+    #[test]
+    fn a_change_within_the_packings_spread_is_seen_packing_by_packing() {
+        // Packings far apart (10, 20, 30) that each grow by 1 to 2 from P_pl = inf to 1e9: the
+        // change (1.5) is far inside the spread of the ends (10 + 10), yet every packing grows.
+        let values = ["inf".to_string(), "1e9".to_string()];
+        let rows = vec![
+            row("inf", 1, 10.0),
+            row("inf", 2, 20.0),
+            row("inf", 3, 30.0),
+            row("1e9", 1, 11.0),
+            row("1e9", 2, 21.5),
+            row("1e9", 3, 32.0),
+        ];
+        let trends = trends(&values, &rows).unwrap();
+        let residual = &trends[0].figures[0];
+        assert_eq!(residual.figure, "residual_strain");
+        assert_eq!(residual.exceeds_spread, Some(false));
+        let paired = residual.paired.as_ref().unwrap();
+        assert_eq!((paired.packings, paired.in_direction), (3, 3));
+        assert!((paired.mean - 1.5).abs() < 1e-12);
+        assert!((paired.std - 0.5).abs() < 1e-12);
+        // E_d is read as falling: no packing goes that way.
+        let dissipation = &trends[2].figures[1];
+        assert_eq!(dissipation.figure, "E_d");
+        assert_eq!(dissipation.paired.as_ref().unwrap().in_direction, 0);
+    }
+
+    #[test]
+    fn one_packing_gives_no_paired_reading() {
+        let values = ["inf".to_string(), "1e9".to_string()];
+        let rows = vec![row("inf", 1, 10.0), row("1e9", 1, 11.0)];
+        let trends = trends(&values, &rows).unwrap();
+        assert!(trends
+            .iter()
+            .flat_map(|t| &t.figures)
+            .all(|f| f.paired.is_none()));
+    }
 }
