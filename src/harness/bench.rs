@@ -12,7 +12,7 @@ use serde::Serialize;
 use super::run::{run, RunError};
 use crate::engine::phases::Phases;
 use crate::engine::EngineKind;
-use crate::scene::{InputError, Resolved, Scene};
+use crate::scene::{setting_key, InputError, Resolved, Scene};
 
 /// What to measure.
 #[derive(Clone, Debug, PartialEq)]
@@ -78,10 +78,7 @@ const FLAG_KEYS: [(&str, &str); 5] = [
 /// refused, naming the flag.
 pub fn scene(bench: &Bench) -> Result<Resolved, InputError> {
     for setting in &bench.overrides {
-        let key = setting
-            .split_once('=')
-            .map_or(setting.as_str(), |(k, _)| k)
-            .trim();
+        let key = setting_key(setting);
         if let Some((_, flag)) = FLAG_KEYS.iter().find(|(k, _)| *k == key) {
             return Err(InputError::new(
                 "--set",

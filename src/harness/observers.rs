@@ -32,7 +32,7 @@ use super::vtk::VtkFrames;
 use crate::engine::ledger::COLUMNS;
 use crate::engine::Core;
 use crate::report::plots::{self, Series};
-use crate::scene::{InputError, PairSelection, Resolved, Scene};
+use crate::scene::{setting_key, InputError, PairSelection, Resolved, Scene};
 
 /// Runs `resolved` into the run folder `out` (with a progress bar if `show_progress` and
 /// stderr is a terminal), then tells `extra` observers too. The folder is checked first and an
@@ -64,9 +64,7 @@ pub fn resume_folder(
     show_progress: bool,
 ) -> Result<Summary, RunError> {
     for setting in overrides {
-        let key = setting
-            .split_once('=')
-            .map_or(setting.as_str(), |(k, _)| k.trim());
+        let key = setting_key(setting);
         if !RESUME_KEYS.contains(&key) {
             return Err(InputError::new(
                 "--set",

@@ -33,7 +33,7 @@ use super::trends::{markdown, trends};
 use crate::engine::ledger::{Column, COLUMNS};
 use crate::engine::Core;
 use crate::report::plots::{grid, line_chart, Panel, PlotError, Series, PALETTE};
-use crate::scene::{InputError, Resolved, Scene};
+use crate::scene::{setting_key, InputError, Resolved, Scene};
 
 /// The figures of a row after the key and the seed, in the order of `sweep.csv`.
 pub const FIGURES: [&str; 13] = [
@@ -140,11 +140,11 @@ pub fn members(definition: &Definition) -> Result<Vec<Member>, InputError> {
             "packing.seed is swept with --seeds N (seeds packing.seed, packing.seed + 1, …)",
         ));
     }
-    let set_too = definition.overrides.iter().find(|o| {
-        o.split_once('=')
-            .is_some_and(|(key, _)| key.trim() == definition.key)
-    });
-    if set_too.is_some() {
+    if definition
+        .overrides
+        .iter()
+        .any(|o| setting_key(o) == definition.key)
+    {
         return Err(InputError::new(
             "command line",
             &definition.key,
@@ -290,24 +290,27 @@ impl Row {
             member.seed.to_string(),
             "completed".into(),
         ];
-        for key in [
+        // The figures in the order of Row::of: the summary's, the ledger's, the timing.
+        let pointers = [
             "peak_pressure",
             "strain_at_peak",
             "max_strain",
             "residual_strain",
-        ] {
-            fields.push(number(&summary[key])?);
-        }
-        for column in ledger_columns() {
-            fields.push(number(&summary["energies"][column.name])?);
-        }
-        for key in [
-            "plastic_pair_fraction",
-            "max_energy_error",
-            "wall_seconds",
-            "particle_steps_per_second",
-        ] {
-            fields.push(number(&summary[key])?);
+        ]
+        .map(String::from)
+        .into_iter()
+        .chain(ledger_columns().map(|c| format!("energies/{}", c.name)))
+        .chain(
+            [
+                "plastic_pair_fraction",
+                "max_energy_error",
+                "wall_seconds",
+                "particle_steps_per_second",
+            ]
+            .map(String::from),
+        );
+        for pointer in pointers {
+            fields.push(number(summary.pointer(&format!("/{pointer}"))?)?);
         }
         fields.push(member.folder.clone());
         Some(Row { fields })

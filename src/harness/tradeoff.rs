@@ -28,7 +28,7 @@ use super::run::{OutputError, RunError};
 use super::sweep::{mean_and_std, members, sweep, Definition, Row, Shard};
 use crate::engine::EngineKind;
 use crate::report::plots::{grid, Panel, Series, PALETTE};
-use crate::scene::{InputError, Resolved, Scene};
+use crate::scene::{setting_key, InputError, Resolved, Scene};
 
 /// The figures compared with the reference run, as `summary.json` names them.
 const FIGURES: [(&str, &str); 6] = [
@@ -162,10 +162,7 @@ pub fn tradeoff(
         .into());
     }
     for setting in &plan.overrides {
-        let key = setting
-            .split_once('=')
-            .map_or(setting.as_str(), |(k, _)| k)
-            .trim();
+        let key = setting_key(setting);
         if key == "run.dt" || key == "run.engine" {
             return Err(InputError::new(
                 "--set",
@@ -189,7 +186,7 @@ pub fn tradeoff(
     let text = plan.scene.display().to_string();
     let (scene, path) = Scene::load(&text, &plan.overrides)?;
     if scene.piston.f0 == 0.0 {
-        let given = plan.overrides.iter().any(|o| o.starts_with("piston.f0"));
+        let given = plan.overrides.iter().any(|o| setting_key(o) == "piston.f0");
         return Err(InputError::new(
             if given {
                 "--set".to_string()

@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-pub use overrides::apply_override;
+pub use overrides::{apply_override, setting_key};
 pub use resolve::Resolved;
 
 use crate::contact::{ContactLaw, HertzConstant};
@@ -544,9 +544,7 @@ impl Scene {
         // A value out of range that came from the command line is the command line's fault.
         scene.validate(source).map_err(|e| {
             let key = e.message.split(':').next().unwrap_or("");
-            let overridden = overrides
-                .iter()
-                .any(|o| o.split_once('=').is_some_and(|(k, _)| k.trim() == key));
+            let overridden = overrides.iter().any(|o| overrides::setting_key(o) == key);
             if overridden {
                 InputError {
                     origin: "--set".into(),

@@ -6,6 +6,14 @@
 
 use super::InputError;
 
+/// The key of a `KEY=VALUE` setting, trimmed (the whole text when it has no `=`).
+pub fn setting_key(setting: &str) -> &str {
+    setting
+        .split_once('=')
+        .map_or(setting, |(key, _)| key)
+        .trim()
+}
+
 /// Applies one `KEY=VALUE` to the table.
 pub fn apply_override(table: &mut toml::Table, setting: &str) -> Result<(), InputError> {
     let (key, text) = setting.split_once('=').ok_or_else(|| {
