@@ -51,7 +51,7 @@ fn hertz_time_integral() -> f64 {
 #[test]
 fn elastic_collision_has_hertz_max_approach_and_contact_time() {
     let scene = scene(&["contact.friction=0"]);
-    let (c, m) = (scene.contact_law().hertz, scene.inertia().mass);
+    let (c, m) = (common::paper(&scene).hertz, scene.inertia().mass);
     for speed in [0.01, 1.0, 30.0] {
         let report = collide_once(&scene, head_on(speed));
         let max_approach = (5.0 * m * speed * speed / (16.0 * c)).powf(0.4);
@@ -73,7 +73,7 @@ fn elastic_collision_has_hertz_max_approach_and_contact_time() {
 
 /// Restitution, residual approach and plastic energy of a head-on elastic-plastic collision.
 fn plastic_closed_form(scene: &Scene, speed: f64) -> (f64, f64, f64) {
-    let law = scene.contact_law();
+    let law = common::paper(scene);
     let (c, m, r) = (law.hertz, scene.inertia().mass, law.radius);
     let slope = 2.0 * std::f64::consts::PI * r * scene.contact.p_pl;
     let yield_approach = (slope / c).powi(2);
@@ -96,7 +96,7 @@ fn elastic_plastic_collision_matches_closed_form_from_no_yield_to_strongly_plast
         "contact.p_pl=1e9",
         "contact.friction=0",
     ]);
-    let law = scene.contact_law();
+    let law = common::paper(&scene);
     let m = scene.inertia().mass;
     // Speed at which the contact just reaches δ_pl: mV²/4 = (4/5)Cδ_pl^{5/2}.
     let yield_speed = (3.2 * law.hertz * law.yield_approach().powf(2.5) / m).sqrt();
@@ -133,7 +133,7 @@ fn second_collision_below_e_v0_is_elastic_and_above_yields_again() {
         "contact.p_pl=1e9",
         "contact.friction=0",
     ]);
-    let (c, m) = (scene.contact_law().hertz, scene.inertia().mass);
+    let (c, m) = (common::paper(&scene).hertz, scene.inertia().mass);
     let speed = 5.0;
     for (factor, yields) in [(0.9, false), (1.1, true)] {
         let mut collider = Collider::new(&scene, head_on(speed)).unwrap();
@@ -206,7 +206,7 @@ fn sliding_turns_into_rolling_at_the_rate_of_the_equations() {
     // A stiff spring (C_s = 2.7e8 N/m: tangential period 2π/√(7C_s/m) ≈ 26 µs against a contact
     // of 230 µs) makes the rolling phase clean.
     let (scene, samples, _) = oblique(1.0, 8.0, &["contact.shear_stiffness=2.7e8"]);
-    let (law, inertia) = (scene.contact_law(), scene.inertia());
+    let (law, inertia) = (common::paper(&scene), scene.inertia());
     let w0 = samples[0].slip_velocity;
     let capped = |s: &Sample| {
         (s.shear_force.abs() - law.friction * s.normal_force).abs() <= 1e-9 * s.normal_force
@@ -269,7 +269,7 @@ fn sliding_turns_into_rolling_at_the_rate_of_the_equations() {
 fn a_fast_grazing_impact_slides_throughout() {
     // Sliding all the way: Δw = −7C_k J_n/m for spheres (1/m + r²/I = 7/(2m)), J_n = m(1+e)v_n/2.
     let (scene, samples, report) = oblique(2.0, 60.0, &[]);
-    let (law, m) = (scene.contact_law(), scene.inertia().mass);
+    let (law, m) = (common::paper(&scene), scene.inertia().mass);
     let w0 = samples[0].slip_velocity;
     let impulse = samples.last().unwrap().normal_impulse;
     let predicted = w0 - 7.0 * law.friction * impulse / m;
@@ -288,7 +288,7 @@ fn discs_collide_with_disc_mass_and_disc_inertia() {
     // closed form with that mass; sliding throughout, Δw = −2C_k J_n (1/m + r²/I) = −6C_k J_n/m
     // (against −7C_k J_n/m for spheres) and each disc's spin changes by r·C_k J_n/I.
     let disc = scene(&["material.shape=\"disc\"", "contact.friction=0"]);
-    let (c, m) = (disc.contact_law().hertz, disc.inertia().mass);
+    let (c, m) = (common::paper(&disc).hertz, disc.inertia().mass);
     let r = disc.material.radius;
     let expected_mass = 2.0 * std::f64::consts::PI * r.powi(3) * disc.material.density;
     assert!(relative_error(m, expected_mass) < 1e-12);
@@ -300,7 +300,7 @@ fn discs_collide_with_disc_mass_and_disc_inertia() {
     assert!(relative_error(report.contact_time, contact_time) < 1e-6);
 
     let (scene, samples, report) = oblique(2.0, 60.0, &["material.shape=\"disc\""]);
-    let (law, inertia) = (scene.contact_law(), scene.inertia());
+    let (law, inertia) = (common::paper(&scene), scene.inertia());
     assert!(relative_error(inertia.moment, 0.5 * inertia.mass * r * r) < 1e-12);
     let w0 = samples[0].slip_velocity;
     let impulse = samples.last().unwrap().normal_impulse;

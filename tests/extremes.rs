@@ -9,7 +9,7 @@ use common::{resolved, scene};
 use std::sync::Arc;
 
 use dem2d::engine::{build, Boundaries, Choice, Engine, Fault, Load, Placement};
-use dem2d::harness::collide::{elastic_max_approach, CollideError, Collider, Impact};
+use dem2d::harness::collide::{CollideError, Collider, Impact};
 use dem2d::harness::run::{run, StopReason};
 
 fn head_on(speed: f64) -> Impact {
@@ -54,7 +54,7 @@ fn impacts_at_100_and_1000_m_s_are_computed_or_refused_with_a_diagnosis() {
         // Elastic: restitution and energy to the integrator's accuracy, δ_m in closed form.
         assert!((report.restitution - 1.0).abs() < 1e-8, "{report:?}");
         assert!(report.max_energy_error < 1e-6, "{report:?}");
-        let expected = elastic_max_approach(law.hertz, steel.inertia().mass, speed);
+        let expected = law.elastic_impact(steel.inertia().mass, speed).max_approach;
         assert!(
             (report.max_approach / expected - 1.0).abs() < 1e-4,
             "{report:?}"

@@ -186,10 +186,7 @@ fn pair_history_survives_neighbour_list_rebuilds() {
         calm.pair_state(0, 1).unwrap(),
         busy.pair_state(0, 1).unwrap(),
     );
-    assert!(
-        a.normal.residual_approach > 0.0 && a.shear_force != 0.0,
-        "{a:?}"
-    );
+    assert!(a.history[1] > 0.0 && a.shear_force != 0.0, "{a:?}");
     assert_eq!(a, b);
     assert_eq!(calm.position(0), busy.position(0));
 }
@@ -200,8 +197,9 @@ fn a_remembered_flat_outlives_the_neighbour_list() {
     while engine.core().pair_state(0, 1).is_some_and(|s| s.touching) {
         engine.step().unwrap();
     }
-    let flat = engine.core().pair_state(0, 1).unwrap().normal;
-    assert!(flat.residual_approach > 0.0);
+    let flat = engine.core().pair_state(0, 1).unwrap().history;
+    // The paper's history: δ_m, δ_k.
+    assert!(flat[1] > 0.0);
     // Far apart: the pair leaves the list but keeps its memory.
     let [x0, y0] = engine.core().position(0);
     let [x1, y1] = engine.core().position(1);
@@ -224,7 +222,7 @@ fn a_remembered_flat_outlives_the_neighbour_list() {
     ];
     engine.relaunch(&apart).unwrap();
     assert!(engine.core().pair(0, 1).is_none());
-    assert_eq!(engine.core().pair_state(0, 1).unwrap().normal, flat);
+    assert_eq!(engine.core().pair_state(0, 1).unwrap().history, flat);
 }
 
 #[test]

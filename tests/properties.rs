@@ -1,15 +1,31 @@
 //! Property tests of the contact law over its whole input range (proptest).
 
-use dem2d::contact::energy::plastic_dissipation;
-use dem2d::contact::normal::{normal_force, residual_approach, NormalState};
-use dem2d::contact::pair::{evaluate, Element, PairState};
-use dem2d::contact::tangential::tangential_force;
-use dem2d::contact::{ContactLaw, HertzConstant};
+use dem2d::contact::law::History;
+use dem2d::contact::laws::danylenko_mykulyak::energy::plastic_dissipation;
+use dem2d::contact::laws::danylenko_mykulyak::normal::{
+    normal_force, residual_approach, NormalState,
+};
+use dem2d::contact::laws::danylenko_mykulyak::{evaluate, DanylenkoMykulyak, HertzConstant};
+use dem2d::contact::pair::{Element, PairState};
+use dem2d::contact::tangential::{tangential_force, Tangential};
 use nalgebra::Vector2;
 use proptest::prelude::*;
 
-/// Laws from soft to stiff, tiny to huge P_pl, and the elastic limit.
-fn law() -> impl Strategy<Value = ContactLaw> {
+/// The paper's law and its springs, from soft to stiff, tiny to huge P_pl, and the elastic limit.
+#[derive(Clone, Copy, Debug)]
+struct Law {
+    paper: DanylenkoMykulyak,
+    springs: Tangential,
+}
+
+impl std::ops::Deref for Law {
+    type Target = DanylenkoMykulyak;
+    fn deref(&self) -> &DanylenkoMykulyak {
+        &self.paper
+    }
+}
+
+fn law() -> impl Strategy<Value = Law> {
     (
         1e6f64..1e13,
         -0.99f64..0.49,
@@ -24,25 +40,29 @@ fn law() -> impl Strategy<Value = ContactLaw> {
         any::<bool>(),
     )
         .prop_map(
-            |(e, nu, radius, p_pl, shear, friction, textbook, memory)| ContactLaw {
-                radius,
-                hertz: if textbook {
-                    HertzConstant::Textbook
-                } else {
-                    HertzConstant::Paper
-                }
-                .value(e, nu, radius),
-                plastic_limit: p_pl,
-                shear_stiffness: shear,
-                friction,
-                wall_friction: 0.0,
-                memory,
+            |(e, nu, radius, p_pl, shear, friction, textbook, memory)| Law {
+                paper: DanylenkoMykulyak {
+                    radius,
+                    hertz: if textbook {
+                        HertzConstant::Textbook
+                    } else {
+                        HertzConstant::Paper
+                    }
+                    .value(e, nu, radius),
+                    plastic_limit: p_pl,
+                    memory,
+                },
+                springs: Tangential {
+                    shear_stiffness: shear,
+                    friction,
+                    wall_friction: 0.0,
+                },
             },
         )
 }
 
 /// A state the law can reach: loaded once to δ_m (a fraction of r).
-fn reached_state(law: &ContactLaw, max_fraction: f64) -> NormalState {
+fn reached_state(law: &DanylenkoMykulyak, max_fraction: f64) -> NormalState {
     let max_approach = max_fraction * law.radius;
     normal_force(law, max_approach, NormalState::default()).state
 }
@@ -85,13 +105,13 @@ proptest! {
         dt in 1e-9f64..1e-4,
     ) {
         // A spring at most at its previous cap (here the current one) under any slip.
-        let previous = previous_fraction * law.friction * normal;
-        let response = tangential_force(&law, law.friction, previous, normal, slip, dt);
-        prop_assert!(response.force.abs() <= law.friction * normal);
+        let previous = previous_fraction * law.springs.friction * normal;
+        let response = tangential_force(&law.springs, law.springs.friction, previous, normal, slip, dt);
+        prop_assert!(response.force.abs() <= law.springs.friction * normal);
         prop_assert!(response.dissipation.is_finite());
         if response.force * previous >= 0.0 {
             let scale = (previous * previous + response.force * response.force)
-                / law.shear_stiffness;
+                / law.springs.shear_stiffness;
             prop_assert!(response.dissipation >= -1e-12 * scale, "{response:?}");
         }
     }
@@ -120,14 +140,14 @@ proptest! {
             spin: spins[1],
         };
         let mut state = PairState {
-            normal: reached_state(&law, previously_loaded),
+            history: reached_state(&law, previously_loaded).values(),
             ..PairState::default()
         };
         // The centres are at least 0.01 r apart: the geometry is always defined.
-        let out = evaluate(&law, &i, &j, dt, &mut state, &mut None).unwrap();
+        let out = evaluate(&law.paper, &law.springs, &i, &j, dt, &mut state, &mut None).unwrap();
         prop_assert!(out.force_on_i.x.is_finite() && out.force_on_i.y.is_finite());
         prop_assert!(out.torque.is_finite() && out.normal_force >= 0.0);
-        prop_assert!(out.plastic_dissipation >= 0.0 && out.friction_dissipation.is_finite());
+        prop_assert!(out.normal_dissipation >= 0.0 && out.friction_dissipation.is_finite());
         prop_assert!(state.shear_force.is_finite());
     }
 }

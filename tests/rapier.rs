@@ -166,7 +166,7 @@ fn the_pair_list_misses_no_contact() {
     let centres: Vec<[f64; 2]> = placements.iter().map(|p| p.position).collect();
     let boundaries = dem2d::engine::Boundaries {
         width: scene.packing.width,
-        piston_y: dem2d::scene::packing::top_of(&centres) + law.radius,
+        piston_y: dem2d::scene::packing::top_of(&centres) + law.radius(),
         piston_mass: 1.0,
         load: Arc::new(dem2d::harness::drive::Drive {
             amplitude: 0.0,
@@ -176,7 +176,7 @@ fn the_pair_list_misses_no_contact() {
     let width = boundaries.width;
     let settings = scene.engine_settings(dt);
     let mut engine = Rapier::new(
-        law,
+        law.clone(),
         scene.inertia(),
         settings,
         Options::default(),
@@ -193,7 +193,7 @@ fn the_pair_list_misses_no_contact() {
             let [xi, yi] = core.position(i);
             for j in i + 1..core.len() {
                 let [xj, yj] = core.position(j);
-                if (xi - xj).hypot(yi - yj) < 2.0 * law.radius {
+                if (xi - xj).hypot(yi - yj) < 2.0 * law.radius() {
                     assert!(
                         core.pair(i as u32, j as u32).is_some(),
                         "({i}, {j}) at step {step}"
@@ -203,7 +203,7 @@ fn the_pair_list_misses_no_contact() {
             }
             let distances = [xi, width - xi, yi, piston_y - yi];
             for (wall, distance) in distances.iter().enumerate() {
-                if *distance < law.radius {
+                if *distance < law.radius() {
                     let listed = engine
                         .wall_candidates()
                         .binary_search(&(i as u32, wall as u8));

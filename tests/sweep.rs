@@ -71,6 +71,7 @@ fn a_sweep_writes_one_row_per_value_and_seed_in_order_and_their_means() {
         "E_p",
         "E_pl",
         "E_d",
+        "E_visc",
         "E_pis",
         "W_ext",
         "plastic_pair_fraction",
@@ -90,7 +91,7 @@ fn a_sweep_writes_one_row_per_value_and_seed_in_order_and_their_means() {
     );
     for row in &rows[1..] {
         assert_eq!(row[2], "completed");
-        let summary = out.join(&row[18]).join("summary.json");
+        let summary = out.join(row.last().unwrap()).join("summary.json");
         let summary: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(summary).unwrap()).unwrap();
         let peak: f64 = row[3].parse().unwrap();
@@ -371,10 +372,15 @@ fn a_sweep_folder_holds_one_sweep() {
 
 /// `sweep.csv` without its timing columns.
 fn untimed(path: &Path) -> Vec<Vec<String>> {
-    records(path)
-        .into_iter()
+    let rows = records(path);
+    let at = rows[0]
+        .iter()
+        .position(|name| name == "wall_seconds")
+        .expect("a timing column");
+    assert_eq!(rows[0][at + 1], "particle_steps_per_second");
+    rows.into_iter()
         .map(|mut r| {
-            r.drain(16..18);
+            r.drain(at..at + 2);
             r
         })
         .collect()

@@ -105,7 +105,7 @@ fn stops_alike(settings: &[&str]) {
     )
     .unwrap();
     let (law, inertia) = (scene.contact_law(), scene.inertia());
-    let r = law.radius;
+    let r = law.radius();
     let mut uniform = common::uniform(7);
     let mut random = || uniform() - 0.5;
     let placements: Vec<Placement> = (0..3000)
@@ -130,8 +130,15 @@ fn stops_alike(settings: &[&str]) {
                 threads,
                 ..scene.engine_settings(1e-7)
             };
-            let mut engine =
-                build(Choice::Reference, law, inertia, settings, &placements, None).unwrap();
+            let mut engine = build(
+                Choice::Reference,
+                law.clone(),
+                inertia,
+                settings,
+                &placements,
+                None,
+            )
+            .unwrap();
             let fault = (0..10_000)
                 .find_map(|_| engine.step().err())
                 .expect("the fast pair overlaps past the limit");

@@ -1,44 +1,43 @@
-//! The contact model an engine calls: the pair law, the wall contact and the stored energy, as
+//! The contact model an engine calls: a normal law ([`super::law::NormalLaw`]) composed with
+//! the tangential spring between elements, the mirror law of the planes and their springs, as
 //! one [`ContactModel`] compiled for each combination of the features a scene turns on.
 //!
 //! | feature | on when | what it adds |
 //! |---|---|---|
-//! | plasticity | `P_pl` finite | eqs. (3), (5): the plastic branch, `δ_m`, `δ_k`, `D(δ_m)` |
-//! | memory | plastic and `contact.memory` | eq. (6): the flat kept across separation |
+//! | the law's own | the law's constants (the paper's: `P_pl` finite, `contact.memory`) | its branches and history ([`super::law`]) |
 //! | friction | `C_k > 0` and `C_s > 0` | eqs. (7)–(9): the tangential spring between elements |
 //! | wall friction | `walls.friction > 0` and `C_s > 0` | the same spring against walls and piston |
 //!
 //! [`Model`] carries the features as constants, so a feature that is off is absent from the
-//! compiled force pass: an elastic frictionless scene evaluates Hertz's `C δ^{3/2}` (eq. 2) and
-//! nothing else. [`with_model`] picks the variant of a [`ContactLaw`] once and hands it to a
-//! [`WithModel`] visitor, which the engine's force pass implements. Every variant computes
-//! exactly what [`super::pair::evaluate`] and [`super::wall::wall_contact`] compute for the
-//! same law, operation for operation, so the choice changes the speed and never a bit of the
-//! result.
+//! compiled force pass: the paper's elastic frictionless law evaluates Hertz's `C δ^{3/2}`
+//! (eq. 2) and nothing else. [`compose`] picks the variant of a law and spring once and hands it
+//! to a [`WithModel`] visitor, which the engine's force pass implements.
 
 use nalgebra::Vector2;
 
-use super::energy::{spring_energy, stored_normal_energy, wall_energy};
+use super::law::{History, NormalLaw};
 use super::pair::{evaluate_as, CentresCoincide, Element, PairOutcome, PairState, Pose};
+use super::tangential::Tangential;
 use super::wall::{wall_contact_as, WallOutcome, WallSlip};
-use super::ContactLaw;
 
-/// The contact law of one scene, with its features fixed at compile time.
-pub trait ContactModel: Copy + Send + Sync {
-    /// Plastic branch and memory of `δ_m`, `δ_k` (eqs. 3, 5).
-    const PLASTIC: bool;
+/// A normal law composed with the springs of one scene, its features fixed at compile time.
+pub trait ContactModel: Copy + Send + Sync + 'static {
+    /// The normal law.
+    type Law: NormalLaw;
     /// Tangential spring between elements (eqs. 7–9).
     const FRICTION: bool;
-    /// Flat remembered across separation (eq. 6); only with `PLASTIC`.
-    const MEMORY: bool;
     /// Tangential spring against walls and piston.
     const WALL_FRICTION: bool;
 
-    /// The constants.
-    fn law(&self) -> &ContactLaw;
+    /// The normal law.
+    fn law(&self) -> &Self::Law;
+    /// The elements' radius `r` (m).
+    fn radius(&self) -> f64;
+    /// The springs' constants.
+    fn tangential(&self) -> &Tangential;
 
     /// One pair over a step of length `dt` (`None` at the initial evaluation), as
-    /// [`super::pair::evaluate`].
+    /// [`evaluate_as`].
     fn pair(
         &self,
         i: &Element,
@@ -48,7 +47,7 @@ pub trait ContactModel: Copy + Send + Sync {
         pose: &mut Pose,
     ) -> Result<PairOutcome, CentresCoincide>;
 
-    /// One element against a plane, as [`super::wall::wall_contact`].
+    /// One element against a plane, as [`wall_contact_as`].
     fn wall(
         &self,
         inward: Vector2<f64>,
@@ -57,49 +56,62 @@ pub trait ContactModel: Copy + Send + Sync {
         slip: Option<WallSlip>,
     ) -> WallOutcome;
 
-    /// Elastic energy stored in a pair at approach `δ` (J): normal (eq. 4) and spring.
+    /// Elastic energy stored in a pair at approach `δ` (J): normal and spring.
+    #[inline(always)]
     fn pair_energy(&self, approach: f64, state: &PairState) -> f64 {
-        let normal = stored_normal_energy(self.law(), approach, state.normal);
+        let history = <Self::Law as NormalLaw>::History::from_values(state.history);
+        let normal = self.law().stored_energy(approach, &history);
         if Self::FRICTION {
-            normal + spring_energy(self.law(), state.shear_force)
+            normal + self.spring_energy(state.shear_force)
         } else {
             normal
         }
     }
 
     /// Elastic energy of an element–plane contact at approach `δ_w` (J), its spring aside.
+    #[inline(always)]
     fn wall_energy(&self, wall_approach: f64) -> f64 {
-        wall_energy(self.law(), wall_approach)
+        self.law().wall_energy(wall_approach)
     }
 
     /// Energy of a tangential spring carrying `F_s` (J).
+    #[inline(always)]
     fn spring_energy(&self, shear_force: f64) -> f64 {
-        spring_energy(self.law(), shear_force)
+        self.tangential().spring_energy(shear_force)
     }
 }
 
-/// The variant of [`ContactModel`] with the given features.
+/// The variant of [`ContactModel`] of law `L` with the given springs.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Model<
-    const PLASTIC: bool,
-    const FRICTION: bool,
-    const MEMORY: bool,
-    const WALL_FRICTION: bool,
-> {
-    /// The constants.
-    pub law: ContactLaw,
+pub struct Model<L, const FRICTION: bool, const WALL_FRICTION: bool> {
+    /// The normal law.
+    pub law: L,
+    /// The elements' radius (m).
+    pub radius: f64,
+    /// The springs' constants.
+    pub tangential: Tangential,
 }
 
-impl<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool, const WALL_FRICTION: bool>
-    ContactModel for Model<PLASTIC, FRICTION, MEMORY, WALL_FRICTION>
+impl<L: NormalLaw, const FRICTION: bool, const WALL_FRICTION: bool> ContactModel
+    for Model<L, FRICTION, WALL_FRICTION>
 {
-    const PLASTIC: bool = PLASTIC;
+    type Law = L;
     const FRICTION: bool = FRICTION;
-    const MEMORY: bool = MEMORY;
     const WALL_FRICTION: bool = WALL_FRICTION;
 
-    fn law(&self) -> &ContactLaw {
+    #[inline(always)]
+    fn law(&self) -> &L {
         &self.law
+    }
+
+    #[inline(always)]
+    fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    #[inline(always)]
+    fn tangential(&self) -> &Tangential {
+        &self.tangential
     }
 
     #[inline(always)]
@@ -111,7 +123,16 @@ impl<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool, const WALL_F
         state: &mut PairState,
         pose: &mut Pose,
     ) -> Result<PairOutcome, CentresCoincide> {
-        evaluate_as::<PLASTIC, FRICTION, MEMORY>(&self.law, i, j, dt, state, pose)
+        evaluate_as::<L, FRICTION>(
+            &self.law,
+            self.radius,
+            &self.tangential,
+            i,
+            j,
+            dt,
+            state,
+            pose,
+        )
     }
 
     #[inline(always)]
@@ -122,33 +143,15 @@ impl<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool, const WALL_F
         shear_force: f64,
         slip: Option<WallSlip>,
     ) -> WallOutcome {
-        wall_contact_as::<WALL_FRICTION>(&self.law, inward, distance, shear_force, slip)
-    }
-}
-
-/// Which features a law turns on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Features {
-    /// `P_pl` is finite.
-    pub plastic: bool,
-    /// Elements carry tangential springs.
-    pub friction: bool,
-    /// Plastic flats are remembered across separation (only when plastic).
-    pub memory: bool,
-    /// Walls and piston carry tangential springs.
-    pub wall_friction: bool,
-}
-
-impl Features {
-    /// The features of `law`.
-    pub fn of(law: &ContactLaw) -> Self {
-        let plastic = law.is_plastic();
-        Features {
-            plastic,
-            friction: law.has_friction(),
-            memory: plastic && law.memory,
-            wall_friction: law.has_wall_friction(),
-        }
+        wall_contact_as::<L, WALL_FRICTION>(
+            &self.law,
+            self.radius,
+            &self.tangential,
+            inward,
+            distance,
+            shear_force,
+            slip,
+        )
     }
 }
 
@@ -160,38 +163,44 @@ pub trait WithModel {
     fn apply<M: ContactModel>(self, model: M) -> Self::Output;
 }
 
-/// Hands `work` the variant of [`ContactModel`] that `law` selects.
-pub fn with_model<W: WithModel>(law: &ContactLaw, work: W) -> W::Output {
-    let law = *law;
-    let f = Features::of(&law);
-    macro_rules! pick {
-        ($($p:literal $f:literal $m:literal $w:literal),* $(,)?) => {
-            match (f.plastic, f.friction, f.memory, f.wall_friction) {
-                $(($p, $f, $m, $w) => work.apply(Model::<$p, $f, $m, $w> { law }),)*
-                (false, _, true, _) => unreachable!("memory is on only with plasticity"),
-            }
-        };
+/// Hands `work` the variant of [`ContactModel`] that `law` and the springs `tangential` select
+/// for elements of radius `radius`.
+pub fn compose<L: NormalLaw, W: WithModel>(
+    law: L,
+    radius: f64,
+    tangential: Tangential,
+    work: W,
+) -> W::Output {
+    match (tangential.has_friction(), tangential.has_wall_friction()) {
+        (false, false) => work.apply(Model::<L, false, false> {
+            law,
+            radius,
+            tangential,
+        }),
+        (false, true) => work.apply(Model::<L, false, true> {
+            law,
+            radius,
+            tangential,
+        }),
+        (true, false) => work.apply(Model::<L, true, false> {
+            law,
+            radius,
+            tangential,
+        }),
+        (true, true) => work.apply(Model::<L, true, true> {
+            law,
+            radius,
+            tangential,
+        }),
     }
-    pick!(
-        false false false false,
-        false false false true,
-        false true false false,
-        false true false true,
-        true false false false,
-        true false false true,
-        true false true false,
-        true false true true,
-        true true false false,
-        true true false true,
-        true true true false,
-        true true true true,
-    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::tests::paper_law;
+    use crate::contact::law::WithLaw;
+    use crate::contact::laws::danylenko_mykulyak::tests::paper_law;
+    use crate::contact::laws::danylenko_mykulyak::{DanylenkoMykulyak, HertzConstant, Variant};
 
     /// The element at `x` on the x axis, moving at `vx`, turned by `angle`, spinning at `spin`.
     fn at(x: f64, vx: f64, angle: f64, spin: f64) -> Element {
@@ -203,11 +212,10 @@ mod tests {
         }
     }
 
-    /// A history of one pair: pressed past yield, separated, turned, pressed again; and an
-    /// element sliding into a wall and out. The forces, torques, dissipations and stored
-    /// energies `model` gives along it.
-    fn history<M: ContactModel>(model: &M) -> Vec<String> {
-        let law = model.law();
+    /// A history of one pair under the paper's law `law`: pressed past yield, separated,
+    /// turned, pressed again; and an element sliding into a wall and out. The forces, torques,
+    /// dissipations and stored energies `model` gives along it.
+    fn history<M: ContactModel>(model: &M, law: &DanylenkoMykulyak) -> Vec<String> {
         let deep = law.radius - 3.0 * law.yield_approach().min(1e-4);
         let steps: [(f64, f64); 6] = [
             (law.radius * 1.05, 0.0),
@@ -232,7 +240,7 @@ mod tests {
                 r.force_on_i,
                 r.torque,
                 r.normal_force,
-                r.plastic_dissipation,
+                r.normal_dissipation,
                 r.friction_dissipation,
                 model.pair_energy(r.approach, &state)
             ));
@@ -255,13 +263,31 @@ mod tests {
         out
     }
 
-    struct History;
+    /// The chosen variant's features and its history.
+    struct Chosen {
+        law: DanylenkoMykulyak,
+        tangential: Tangential,
+    }
 
-    impl WithModel for History {
+    impl WithLaw for Chosen {
+        type Output = ([bool; 4], Vec<String>);
+        fn apply<L: NormalLaw>(self, law: L) -> Self::Output {
+            let (paper, tangential) = (self.law, self.tangential);
+            compose(law, paper.radius, tangential, Features { paper })
+        }
+    }
+
+    struct Features {
+        paper: DanylenkoMykulyak,
+    }
+
+    impl WithModel for Features {
         type Output = ([bool; 4], Vec<String>);
         fn apply<M: ContactModel>(self, model: M) -> Self::Output {
-            let flags = [M::PLASTIC, M::FRICTION, M::MEMORY, M::WALL_FRICTION];
-            (flags, history(&model))
+            let plastic = M::Law::YIELDS;
+            let memory = M::Law::RECALL == crate::contact::law::Recall::Pose;
+            let flags = [plastic, M::FRICTION, memory, M::WALL_FRICTION];
+            (flags, history(&model, &self.paper))
         }
     }
 
@@ -276,22 +302,48 @@ mod tests {
             for friction in [0.0, 0.1] {
                 for memory in [false, true] {
                     for wall_friction in [0.0, 0.3] {
-                        let law = ContactLaw {
-                            friction,
+                        let law = DanylenkoMykulyak {
                             memory,
-                            wall_friction,
-                            hertz: crate::contact::HertzConstant::Paper.value(2.0e11, 0.29, 0.01),
+                            hertz: HertzConstant::Paper.value(2.0e11, 0.29, 0.01),
                             ..paper_law(p_pl)
                         };
-                        let (flags, chosen) = with_model(&law, History);
-                        let f = Features::of(&law);
-                        assert_eq!(flags, [f.plastic, f.friction, f.memory, f.wall_friction]);
-                        let full = if memory || !f.plastic {
-                            history(&Model::<true, true, true, true> { law })
-                        } else {
-                            history(&Model::<true, true, false, true> { law })
+                        let tangential = Tangential {
+                            shear_stiffness: 2.7e6,
+                            friction,
+                            wall_friction,
                         };
-                        assert_eq!(chosen, full, "{f:?}");
+                        let (flags, chosen) = law.select(Chosen { law, tangential });
+                        let plastic = law.is_plastic();
+                        assert_eq!(
+                            flags,
+                            [
+                                plastic,
+                                tangential.has_friction(),
+                                plastic && memory,
+                                tangential.has_wall_friction()
+                            ]
+                        );
+                        let radius = law.radius;
+                        let full = if memory || !plastic {
+                            history(
+                                &Model::<Variant<true, true>, true, true> {
+                                    law: Variant(law),
+                                    radius,
+                                    tangential,
+                                },
+                                &law,
+                            )
+                        } else {
+                            history(
+                                &Model::<Variant<true, false>, true, true> {
+                                    law: Variant(law),
+                                    radius,
+                                    tangential,
+                                },
+                                &law,
+                            )
+                        };
+                        assert_eq!(chosen, full, "{flags:?}");
                     }
                 }
             }

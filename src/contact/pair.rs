@@ -1,28 +1,28 @@
-//! One pair of elements evaluated end to end: geometry (eq. 1), memory (eq. 6), normal law
-//! (eqs. 2–5), tangential law (eqs. 7–9), the force and torques on both elements and the step's
-//! dissipation. Both engines call [`evaluate`] on the same candidate pairs.
+//! One pair of elements evaluated end to end under any normal law ([`super::law`]): geometry
+//! (eq. 1), memory across separation (eq. 6 for the paper's law), the normal law, the
+//! tangential spring (eqs. 7–9), the force and torques on both elements and the step's
+//! dissipation. Both engines call [`evaluate_as`] on the same candidate pairs.
 //!
 //! Timing (docs/model.md §6): positions are those at the end of the step, velocities and spins the
 //! half-step ones of velocity Verlet. The normal force and the directions of the force use the
 //! end-of-step geometry; the tangential increment `−C_s·w_t·dt` uses the half-step velocities
 //! with the mid-step geometry (`x − v·dt/2`), which keeps the energy balance of a frictional
-//! scene second order in dt. At the initial evaluation (no step yet) the spring is not advanced.
+//! scene second order in dt, and so does the approach rate of a law that reads one. At the
+//! initial evaluation (no step yet) the spring is not advanced.
 //!
 //! Separation and memory. A plastic pair stops pressing (`F_n = 0`) at `δ = δ_k`, while its
-//! elements still overlap geometrically; it then keeps `(δ_m, δ_k)` and its orientation. The
-//! rotation test of eq. (6) is made when the elements overlap again after having been apart
-//! (δ rising through 0), so that a forgotten flat changes the force only from `δ ≈ 0` and never
-//! creates stored energy out of nothing. Without memory (`contact.memory = false`) the flat is
-//! forgotten once the elements are apart (δ ≤ 0), for the same reason.
+//! elements still overlap geometrically; it then keeps its history and, under a law that
+//! recalls it by pose ([`Recall::Pose`]), its orientation. The rotation test of eq. (6) is made
+//! when the elements overlap again after having been apart (δ rising through 0), so that a
+//! forgotten flat changes the force only from `δ ≈ 0` and never creates stored energy out of
+//! nothing. A law whose history lasts [`Recall::UntilApart`] forgets it once the elements are
+//! apart (δ ≤ 0), for the same reason.
 
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use super::energy::plastic_dissipation;
-use super::memory::{recall, SeparationPose};
-use super::normal::{elastic_branch, normal_force_as, Branch, NormalState};
-use super::tangential::{slip_velocity, tangential_force};
-use super::ContactLaw;
+use super::law::{Branch, History, NormalLaw, Recall};
+use super::tangential::{slip_velocity, tangential_force, Tangential};
 
 /// The state of one element as a pair evaluation sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,8 +40,9 @@ pub struct Element {
 /// Everything a pair carries from step to step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PairState {
-    /// `δ_m`, `δ_k` (eqs. 4–5); always fresh under the elastic law.
-    pub normal: NormalState,
+    /// The normal law's [`History`], as its two values (the paper's law: `δ_m`, `δ_k`); always
+    /// fresh under a law without history.
+    pub history: [f64; 2],
     /// Tangential spring `F_s` (N) along `t`; 0 when apart or frictionless.
     pub shear_force: f64,
     /// Whether the pair pressed on each other (`F_n > 0`) after the last evaluation.
@@ -50,18 +51,32 @@ pub struct PairState {
     pub overlapping: bool,
 }
 
+/// Orientation of a pair when it separated (rad).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SeparationPose {
+    /// Body angle of element i.
+    pub angle_i: f64,
+    /// Body angle of element j.
+    pub angle_j: f64,
+    /// Angle of the line of centres `n = (x_i − x_j)/d`.
+    pub line_angle: f64,
+}
+
 /// The orientation at the last separation of a pair that keeps a plastic flat (eq. 6), kept
-/// beside its [`PairState`]: only a law with memory reads or writes it, and only when the pair
-/// separates or meets again, so a pass over many pairs need not carry it.
+/// beside its [`PairState`]: only a law that recalls by pose reads or writes it, and only when
+/// the pair separates or meets again, so a pass over many pairs need not carry it.
 pub type Pose = Option<SeparationPose>;
 
 impl PairState {
     /// True when nothing needs to be remembered: the pair can be forgotten.
     pub fn is_blank(&self) -> bool {
-        !self.touching
-            && !self.overlapping
-            && self.shear_force == 0.0
-            && self.normal == NormalState::default()
+        !self.touching && !self.overlapping && self.shear_force == 0.0 && self.history == [0.0; 2]
+    }
+
+    /// The largest approach `δ_m` and the residual approach `δ_k` (m) its history holds under
+    /// `L` ([`History::loading`]).
+    pub fn loading<L: NormalLaw>(&self) -> (f64, f64) {
+        L::History::from_values(self.history).loading()
     }
 }
 
@@ -78,8 +93,8 @@ pub struct PairOutcome {
     pub normal_force: f64,
     /// Branch of the normal law.
     pub branch: Branch,
-    /// Growth of the plastic dissipation `D(δ_m)` during this evaluation (J).
-    pub plastic_dissipation: f64,
+    /// What the normal law dissipated during this evaluation (J), booked to its account.
+    pub normal_dissipation: f64,
     /// Friction dissipation of this step (J).
     pub friction_dissipation: f64,
 }
@@ -94,12 +109,12 @@ pub struct CentresCoincide {
 
 /// Unit normal from j to i and half-overlap approach δ = r − d/2 (eq. 1).
 fn line_of_centres(
-    law: &ContactLaw,
+    radius: f64,
     xi: Vector2<f64>,
     xj: Vector2<f64>,
 ) -> Result<(Vector2<f64>, f64), CentresCoincide> {
     let (offset, distance) = separation(xi, xj)?;
-    Ok((offset / distance, approach(law, distance)))
+    Ok((offset / distance, approach(radius, distance)))
 }
 
 /// The offset `x_i − x_j` and its length `d`, which must be positive and finite.
@@ -119,114 +134,132 @@ pub fn has_direction(distance: f64) -> bool {
     !(distance.is_nan() || distance <= 0.0 || distance.is_infinite())
 }
 
-/// What Hertz's law alone (elastic, frictionless) makes of a pair's geometry: all of its
+/// What a [`NormalLaw::PACKED`] law makes of a frictionless pair's geometry: all of its
 /// evaluation that does not depend on the pair's state. A pass over many pairs finds these for
-/// a run of pairs at once, on packed registers, before [`hertz_outcome`] takes each into its
-/// pair (docs/design.md §9); [`evaluate`] composes the two for one pair.
+/// a run of pairs at once, on packed registers, before [`packed_outcome`] takes each into its
+/// pair (docs/design.md §9); [`evaluate_as`] composes the two for one pair.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct HertzContact {
+pub struct PackedContact {
     /// Approach δ (eq. 1) (m).
     pub approach: f64,
-    /// `F_n = C·max(δ, 0)^{3/2}` (eq. 2) (N).
+    /// `F_n` (N), the law's [`NormalLaw::packed_force`].
     pub normal_force: f64,
     /// `F_n·n` (N).
     pub force_on_i: Vector2<f64>,
 }
 
-/// The [`HertzContact`] of centres `offset = x_i − x_j` apart, `distance = |offset|` (which
+/// The [`PackedContact`] of centres `offset = x_i − x_j` apart, `distance = |offset|` (which
 /// [`has_direction`]).
 #[inline(always)]
-pub fn hertz_contact(law: &ContactLaw, offset: Vector2<f64>, distance: f64) -> HertzContact {
-    let approach = approach(law, distance);
+pub fn packed_contact<L: NormalLaw>(
+    law: &L,
+    radius: f64,
+    offset: Vector2<f64>,
+    distance: f64,
+) -> PackedContact {
+    let approach = approach(radius, distance);
     let normal = offset / distance;
-    let normal_force = normal_force_as::<false>(law, approach, NormalState::default()).force;
-    HertzContact {
+    let normal_force = law.packed_force(approach);
+    PackedContact {
         approach,
         normal_force,
         force_on_i: normal * normal_force,
     }
 }
 
-/// The evaluation of a pair under Hertz's law alone, from its [`HertzContact`]; updates its
-/// state (whether it presses, whether the elements overlap).
+/// The evaluation of a frictionless pair under a packed law, from its [`PackedContact`];
+/// updates its state (whether it presses, whether the elements overlap).
 #[inline(always)]
-pub fn hertz_outcome(
-    law: &ContactLaw,
-    contact: HertzContact,
-    state: &mut PairState,
-) -> PairOutcome {
+pub fn packed_outcome(radius: f64, contact: PackedContact, state: &mut PairState) -> PairOutcome {
     state.touching = contact.normal_force > 0.0;
     state.overlapping = contact.approach > 0.0;
     PairOutcome {
         force_on_i: contact.force_on_i,
-        torque: -(law.radius - contact.approach) * state.shear_force,
+        torque: -(radius - contact.approach) * state.shear_force,
         approach: contact.approach,
         normal_force: contact.normal_force,
-        branch: elastic_branch(contact.approach),
-        plastic_dissipation: 0.0,
+        branch: if contact.approach > 0.0 {
+            Branch::Elastic
+        } else {
+            Branch::Apart
+        },
+        normal_dissipation: 0.0,
         friction_dissipation: 0.0,
     }
 }
 
-/// The paper's approach, the half overlap `δ = r − d/2` of two elements whose centres are `d`
-/// apart (eq. 1).
-pub fn approach(law: &ContactLaw, distance: f64) -> f64 {
-    law.radius - 0.5 * distance
+/// The paper's approach, the half overlap `δ = r − d/2` of two elements of radius `r` whose
+/// centres are `d` apart (eq. 1).
+pub fn approach(radius: f64, distance: f64) -> f64 {
+    radius - 0.5 * distance
 }
 
-/// Evaluates the pair (i, j) over a step of length `dt` (`None` for the initial evaluation) and
-/// updates its state. The features are read from `law`; the engines call the compiled variant
-/// of [`super::model`] instead.
-pub fn evaluate(
-    law: &ContactLaw,
-    i: &Element,
-    j: &Element,
-    dt: Option<f64>,
-    state: &mut PairState,
-    pose: &mut Pose,
-) -> Result<PairOutcome, CentresCoincide> {
-    match (law.is_plastic(), law.has_friction(), law.memory) {
-        (false, false, _) => evaluate_as::<false, false, false>(law, i, j, dt, state, pose),
-        (false, true, _) => evaluate_as::<false, true, false>(law, i, j, dt, state, pose),
-        (true, false, false) => evaluate_as::<true, false, false>(law, i, j, dt, state, pose),
-        (true, false, true) => evaluate_as::<true, false, true>(law, i, j, dt, state, pose),
-        (true, true, false) => evaluate_as::<true, true, false>(law, i, j, dt, state, pose),
-        (true, true, true) => evaluate_as::<true, true, true>(law, i, j, dt, state, pose),
-    }
-}
-
-/// [`evaluate`] compiled for one combination of features: `PLASTIC` (`P_pl` finite),
-/// `FRICTION` (a tangential spring) and `MEMORY` (eq. 6; meaningful only with `PLASTIC`, since
-/// an elastic pair has no flat to remember). A feature that is off is not in the code at all.
+/// The approach rate `δ̇ = −½(v_i − v_j)·n` (m/s) of half-step velocities, with the line of
+/// centres at mid-step (`x − v·dt/2`; at the end-of-step `normal` at the initial evaluation).
 #[inline(always)]
-pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool>(
-    law: &ContactLaw,
+fn approach_rate(
+    radius: f64,
+    i: &Element,
+    j: &Element,
+    dt: Option<f64>,
+    normal: Vector2<f64>,
+) -> f64 {
+    let mid = dt.and_then(|dt| {
+        line_of_centres(
+            radius,
+            i.position - i.velocity * (0.5 * dt),
+            j.position - j.velocity * (0.5 * dt),
+        )
+        .ok()
+    });
+    let direction = mid.map_or(normal, |(mid_normal, _)| mid_normal);
+    -0.5 * (i.velocity - j.velocity).dot(&direction)
+}
+
+/// Evaluates the pair (i, j) of elements of radius `radius` under `law` and the spring
+/// `tangential` (on with `FRICTION`) over a step of length `dt` (`None` for the initial
+/// evaluation), and updates its state. What the law does not need is not compiled: a packed
+/// frictionless law is its [`PackedContact`] alone.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate_as<L: NormalLaw, const FRICTION: bool>(
+    law: &L,
+    radius: f64,
+    tangential: &Tangential,
     i: &Element,
     j: &Element,
     dt: Option<f64>,
     state: &mut PairState,
     pose: &mut Pose,
 ) -> Result<PairOutcome, CentresCoincide> {
+    // What the pair carries is read before its geometry: the test of an idle pair below then
+    // branches on the spring first, as the pass did before the laws became plug-ins; on the
+    // other order the frictional pass of `dem2d bench` ran 9–12 % slower (issue 18).
+    let recall_by_pose = L::RECALL == Recall::Pose;
+    let spring_free = !FRICTION || state.shear_force == 0.0;
+    let pose_kept = recall_by_pose && state.touching;
+    // A law that reads the rate books its loss with the force of the evaluation before: its
+    // pair is idle only once that is booked and gone.
+    let history_free = !L::RATE || state.history == [0.0; 2];
     let (offset, distance) = separation(i.position, j.position)?;
-    if !PLASTIC && !FRICTION {
-        return Ok(hertz_outcome(
-            law,
-            hertz_contact(law, offset, distance),
+    if L::PACKED && !FRICTION {
+        return Ok(packed_outcome(
+            radius,
+            packed_contact(law, radius, offset, distance),
             state,
         ));
     }
-    let approach = approach(law, distance);
+    let forgets_apart = L::RECALL == Recall::UntilApart;
+    let approach = approach(radius, distance);
     let overlapping = approach > 0.0;
     // A pair apart that carries no spring and did not press at the last evaluation exerts
     // nothing, dissipates nothing and keeps what it kept: the line of centres, the normal law
     // and the spring are not needed. About half the candidates are such pairs, in no order a
-    // processor predicts: Hertz's law alone is faster without this branch (docs/design.md §9).
-    let spring_free = !FRICTION || state.shear_force == 0.0;
-    let pose_kept = PLASTIC && MEMORY && state.touching;
-    if (PLASTIC || FRICTION) && !overlapping && spring_free && !pose_kept {
-        if PLASTIC && !MEMORY {
-            // Without eq. (6) a pair forgets its flat once the elements are really apart.
-            state.normal = NormalState::default();
+    // processor predicts: a packed law alone is faster without this branch (docs/design.md §9).
+    if spring_free && history_free && !pose_kept && !overlapping {
+        if forgets_apart {
+            // The history lasts while the elements overlap.
+            state.history = [0.0; 2];
         }
         state.touching = false;
         state.overlapping = false;
@@ -239,63 +272,69 @@ pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool
         };
         return Ok(PairOutcome {
             force_on_i,
-            torque: -(law.radius - approach) * state.shear_force,
+            torque: -(radius - approach) * state.shear_force,
             approach,
             normal_force: 0.0,
             branch: Branch::Apart,
-            plastic_dissipation: 0.0,
+            normal_dissipation: 0.0,
             friction_dissipation: 0.0,
         });
     }
     let normal = offset / distance;
-    if PLASTIC && MEMORY && overlapping && !state.overlapping {
-        // The elements meet again: do the flats still face each other (eq. 6)?
+    let mut history = L::History::from_values(state.history);
+    if recall_by_pose && overlapping && !state.overlapping {
+        // The elements meet again: does the law still recall its history (eq. 6)?
         if let Some(then) = *pose {
             let now = SeparationPose {
                 angle_i: i.angle,
                 angle_j: j.angle,
                 line_angle: normal.y.atan2(normal.x),
             };
-            state.normal = recall(law, state.normal, then, now);
-            if state.normal == NormalState::default() {
+            history = law.recall(history, then, now);
+            if history == L::History::default() {
                 *pose = None;
             }
         }
     }
 
-    let response = normal_force_as::<PLASTIC>(law, approach, state.normal);
-    let plastic = if PLASTIC && response.branch == Branch::Plastic {
-        plastic_dissipation(law, response.state.max_approach)
-            - plastic_dissipation(law, state.normal.max_approach)
+    let rate = if L::RATE {
+        approach_rate(radius, i, j, dt, normal)
     } else {
         0.0
     };
-    state.normal = response.state;
+    let response = law.normal(approach, rate, dt, &mut history);
+    state.history = history.values();
 
     let mut friction_loss = 0.0;
     if let Some(dt) = dt {
         if FRICTION && (response.force > 0.0 || state.shear_force != 0.0) {
             let (mid_normal, mid_approach) = line_of_centres(
-                law,
+                radius,
                 i.position - i.velocity * (0.5 * dt),
                 j.position - j.velocity * (0.5 * dt),
             )?;
             let mid_tangent = Vector2::new(-mid_normal.y, mid_normal.x);
             let w = slip_velocity(
                 (i.velocity - j.velocity).dot(&mid_tangent),
-                law.radius - mid_approach,
+                radius - mid_approach,
                 i.spin + j.spin,
             );
-            let tangential =
-                tangential_force(law, law.friction, state.shear_force, response.force, w, dt);
-            state.shear_force = tangential.force;
-            friction_loss = tangential.dissipation;
+            let spring = tangential_force(
+                tangential,
+                tangential.friction,
+                state.shear_force,
+                response.force,
+                w,
+                dt,
+            );
+            state.shear_force = spring.force;
+            friction_loss = spring.dissipation;
         }
     }
 
     let touching = response.force > 0.0;
-    if PLASTIC && MEMORY {
-        // Only a law with memory keeps a pose; the others never branch on it.
+    if recall_by_pose {
+        // Only a law that recalls by pose keeps one; the others never branch on it.
         if touching {
             // A pose is dropped when the pair presses again, and none is taken while it
             // presses: a pair that pressed before has none to drop, and the pose column is left
@@ -303,7 +342,7 @@ pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool
             if !state.touching {
                 *pose = None;
             }
-        } else if state.touching && state.normal.residual_approach > 0.0 {
+        } else if state.touching && law.keeps_pose(&history) {
             *pose = Some(SeparationPose {
                 angle_i: i.angle,
                 angle_j: j.angle,
@@ -311,9 +350,9 @@ pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool
             });
         }
     }
-    if PLASTIC && !MEMORY && !overlapping {
-        // Without eq. (6) a pair forgets its flat once the elements are really apart.
-        state.normal = NormalState::default();
+    if forgets_apart && !overlapping {
+        // The history lasts while the elements overlap.
+        state.history = [0.0; 2];
     }
     state.touching = touching;
     state.overlapping = overlapping;
@@ -326,11 +365,11 @@ pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool
     };
     Ok(PairOutcome {
         force_on_i,
-        torque: -(law.radius - approach) * state.shear_force,
+        torque: -(radius - approach) * state.shear_force,
         approach,
         normal_force: response.force,
         branch: response.branch,
-        plastic_dissipation: plastic,
+        normal_dissipation: response.dissipation,
         friction_dissipation: friction_loss,
     })
 }
@@ -338,13 +377,38 @@ pub fn evaluate_as<const PLASTIC: bool, const FRICTION: bool, const MEMORY: bool
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::energy::stored_normal_energy;
-    use crate::contact::normal::{hertz_force, normal_force};
-    use crate::contact::tests::paper_law;
+    use crate::contact::laws::danylenko_mykulyak::energy::stored_normal_energy;
+    use crate::contact::laws::danylenko_mykulyak::normal::{
+        hertz_force, normal_force, NormalState,
+    };
+    use crate::contact::laws::danylenko_mykulyak::tests::paper_law;
+    use crate::contact::laws::danylenko_mykulyak::{self, DanylenkoMykulyak};
+
+    /// The pair under the paper's law and its springs (C_s = 2.7e6 N/m, C_k = 0.1).
+    fn evaluate(
+        law: &DanylenkoMykulyak,
+        i: &Element,
+        j: &Element,
+        dt: Option<f64>,
+        state: &mut PairState,
+        pose: &mut Pose,
+    ) -> Result<PairOutcome, CentresCoincide> {
+        let springs = Tangential {
+            shear_stiffness: 2.7e6,
+            friction: 0.1,
+            wall_friction: 0.0,
+        };
+        danylenko_mykulyak::evaluate(law, &springs, i, j, dt, state, pose)
+    }
+
+    /// What the paper's law remembers of a pair.
+    fn flat(state: &PairState) -> NormalState {
+        NormalState::from_values(state.history)
+    }
 
     /// The paper's law with steel's modulus: δ_pl ≈ 0.004 r at P_pl = 1e9 Pa.
-    fn steel_law(plastic_limit: f64) -> ContactLaw {
-        ContactLaw {
+    fn steel_law(plastic_limit: f64) -> DanylenkoMykulyak {
+        DanylenkoMykulyak {
             hertz: crate::contact::HertzConstant::Paper.value(2.0e11, 0.29, 0.01),
             ..paper_law(plastic_limit)
         }
@@ -399,12 +463,12 @@ mod tests {
     }
 
     /// The pair apart by `distance` along x, evaluated from `state` without touching it.
-    fn normal_at(law: &ContactLaw, distance: f64, state: PairState) -> (f64, f64) {
+    fn normal_at(law: &DanylenkoMykulyak, distance: f64, state: PairState) -> (f64, f64) {
         let mut probe = state;
         let i = at(0.5 * distance, 0.0, 0.0);
         let j = at(-0.5 * distance, 0.0, 0.0);
         let out = evaluate(law, &i, &j, None, &mut probe, &mut None).unwrap();
-        let energy = stored_normal_energy(law, out.approach, state.normal);
+        let energy = stored_normal_energy(law, out.approach, flat(&state));
         (out.normal_force, energy)
     }
 
@@ -422,13 +486,13 @@ mod tests {
             &mut None,
         )
         .unwrap();
-        assert!(loaded.normal.residual_approach > 0.0);
+        assert!(flat(&loaded).residual_approach > 0.0);
         // Virgin elastic (below δ_pl) and reloading along eq. (4) below δ_m.
         let cases = [
             (PairState::default(), 0.5 * law.yield_approach()),
             (
                 loaded,
-                0.5 * (loaded.normal.residual_approach + loaded.normal.max_approach),
+                0.5 * (flat(&loaded).residual_approach + flat(&loaded).max_approach),
             ),
         ];
         for (state, approach) in cases {
@@ -444,22 +508,23 @@ mod tests {
 
     #[test]
     fn without_memory_a_pair_apart_reloads_as_new_and_with_memory_on_its_flat() {
-        let press = |law: &ContactLaw, (state, pose): &mut (PairState, Pose), approach: f64| {
-            let half = law.radius - approach;
-            let (i, j) = (at(half, 0.0, 0.0), at(-half, 0.0, 0.0));
-            evaluate(law, &i, &j, None, state, pose).unwrap()
-        };
+        let press =
+            |law: &DanylenkoMykulyak, (state, pose): &mut (PairState, Pose), approach: f64| {
+                let half = law.radius - approach;
+                let (i, j) = (at(half, 0.0, 0.0), at(-half, 0.0, 0.0));
+                evaluate(law, &i, &j, None, state, pose).unwrap()
+            };
         for memory in [true, false] {
-            let law = ContactLaw {
+            let law = DanylenkoMykulyak {
                 memory,
                 ..steel_law(1e9)
             };
             let mut state = (PairState::default(), None);
             press(&law, &mut state, 4.0 * law.yield_approach());
-            let residual = state.0.normal.residual_approach;
+            let residual = flat(&state.0).residual_approach;
             // Unloaded but still overlapping: both laws keep the flat.
             press(&law, &mut state, 0.5 * residual);
-            assert_eq!(state.0.normal.residual_approach, residual);
+            assert_eq!(flat(&state.0).residual_approach, residual);
             // Apart, then pressed again to 2δ_k.
             press(&law, &mut state, -1e-6);
             let again = press(&law, &mut state, 2.0 * residual);
@@ -497,7 +562,7 @@ mod tests {
             &mut pose,
         )
         .unwrap();
-        assert!(state.normal.residual_approach > 0.0);
+        assert!(flat(&state).residual_approach > 0.0);
         let apart = 2.0 * law.radius;
         evaluate(
             &law,
@@ -509,6 +574,6 @@ mod tests {
         )
         .unwrap();
         assert!(!state.touching && pose.is_some());
-        assert!(state.normal.residual_approach > 0.0);
+        assert!(flat(&state).residual_approach > 0.0);
     }
 }

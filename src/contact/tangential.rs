@@ -10,9 +10,53 @@
 //! `F_s = sign(F*)·C_k·F_n` (eq. 8; our reading: friction opposes slip, so the cap keeps the
 //! sign of the trial force — the printed (8) points along the slip, opposite to (7)).
 //! The torque on each of i and j is `τ = −(r − δ)·F_s`, so the pair receives power `F_s·w_t`.
+//!
+//! Energies (docs/model.md §7): the spring stores `F_s²/(2C_s)`; a step dissipates the
+//! tangential work not stored in the spring,
+//! `ΔE_d = −½(F_s,old + F_s,new)·w_t·dt − (F_s,new² − F_s,old²)/(2C_s)`. It is exactly 0 while
+//! sticking, and non-negative while the cap clips a force that keeps its sign over the step; the
+//! spring energy released when `F_n` falls or the contact ends is booked here too.
+//!
+//! The spring is the same whatever the normal law ([`super::law`]): it reads `F_n` alone.
 
-use super::energy::friction_dissipation;
-use super::ContactLaw;
+/// The constants of the tangential spring and its Coulomb caps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tangential {
+    /// Tangential spring stiffness `C_s` (N/m).
+    pub shear_stiffness: f64,
+    /// Coulomb friction coefficient `C_k` between elements.
+    pub friction: f64,
+    /// Coulomb friction coefficient against walls and piston.
+    pub wall_friction: f64,
+}
+
+impl Tangential {
+    /// True when pairs carry a tangential spring (both a stiffness and a friction coefficient).
+    pub fn has_friction(&self) -> bool {
+        self.friction > 0.0 && self.shear_stiffness > 0.0
+    }
+
+    /// True when element–wall contacts carry a tangential spring.
+    pub fn has_wall_friction(&self) -> bool {
+        self.wall_friction > 0.0 && self.shear_stiffness > 0.0
+    }
+
+    /// Energy (J) of a spring carrying `F_s`: `F_s²/(2C_s)`.
+    pub fn spring_energy(&self, shear_force: f64) -> f64 {
+        if shear_force == 0.0 {
+            0.0
+        } else {
+            shear_force * shear_force / (2.0 * self.shear_stiffness)
+        }
+    }
+
+    /// Friction dissipation (J) of one step in which the spring went from `old` to `new` under
+    /// slip velocity `w_t` over `dt`: the tangential work not stored in the spring.
+    pub fn friction_dissipation(&self, old: f64, new: f64, slip_velocity: f64, dt: f64) -> f64 {
+        -0.5 * (old + new) * slip_velocity * dt
+            - (self.spring_energy(new) - self.spring_energy(old))
+    }
+}
 
 /// Slip velocity `w_t` (m/s): `relative_velocity·t − lever_arm·spin_sum` (eq. 9, note B).
 ///
@@ -36,7 +80,7 @@ pub struct TangentialResponse {
 /// Advances the spring from `previous` under slip velocity `w_t` over `dt`, capped at
 /// `friction·normal_force` (eqs. 7–8).
 pub fn tangential_force(
-    law: &ContactLaw,
+    law: &Tangential,
     friction: f64,
     previous: f64,
     normal_force: f64,
@@ -53,18 +97,34 @@ pub fn tangential_force(
     TangentialResponse {
         force,
         sliding,
-        dissipation: friction_dissipation(law, previous, force, slip_velocity, dt),
+        dissipation: law.friction_dissipation(previous, force, slip_velocity, dt),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::tests::paper_law;
+
+    fn spring() -> Tangential {
+        Tangential {
+            shear_stiffness: 2.7e6,
+            friction: 0.1,
+            wall_friction: 0.0,
+        }
+    }
+
+    #[test]
+    fn sticking_dissipates_nothing() {
+        let law = spring();
+        let (old, slip, dt) = (3.0, 0.7, 1e-6);
+        let new = old - law.shear_stiffness * slip * dt;
+        let loss = law.friction_dissipation(old, new, slip, dt);
+        assert!(loss.abs() < 1e-15 * law.spring_energy(old), "{loss}");
+    }
 
     #[test]
     fn sticks_below_the_cap_and_slides_above() {
-        let law = paper_law(1e9);
+        let law = spring();
         let stick = tangential_force(&law, 0.1, 0.0, 100.0, 1.0, 1e-6);
         assert!(!stick.sliding);
         assert!((stick.force + 2.7).abs() < 1e-12);
@@ -77,7 +137,7 @@ mod tests {
 
     #[test]
     fn frictionless_contact_releases_its_spring() {
-        let law = paper_law(1e9);
+        let law = spring();
         let released = tangential_force(&law, 0.1, 2.0, 0.0, 0.0, 1e-6);
         assert_eq!(released.force, 0.0);
         let stored = 4.0 / (2.0 * law.shear_stiffness);
@@ -90,7 +150,7 @@ mod tests {
         // C_k·F_n, after exactly ⌈C_k F_n/(C_s w dt)⌉ steps; from then on each step dissipates
         // the Coulomb work C_k F_n·w·dt, and the work done on the contact is what the spring
         // stores plus what friction dissipated.
-        let law = paper_law(1e9);
+        let law = spring();
         let (friction, normal_force, slip, dt) = (0.1, 50.0, 0.37, 1e-6);
         let cap = friction * normal_force;
         let loading_steps = (cap / (law.shear_stiffness * slip * dt)).ceil() as usize;

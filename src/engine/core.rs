@@ -19,9 +19,10 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
+use super::law::Law;
 use super::{Boundaries, Fault, Inertia, Placement, Settings};
+use crate::contact::law::Account;
 use crate::contact::pair::PairState;
-use crate::contact::ContactLaw;
 
 /// Everything of a [`Core`] that changes as it runs, forces included: what a checkpoint keeps.
 /// The law, the inertia, the settings and the box come from the scene.
@@ -45,7 +46,7 @@ impl CoreState {
 
 /// Elements, piston, pairs and the energy bookkeeping.
 pub struct Core {
-    pub(crate) law: ContactLaw,
+    pub(crate) law: Law,
     pub(crate) inertia: Inertia,
     pub(crate) settings: Settings,
     pub(crate) boundaries: Option<Boundaries>,
@@ -68,14 +69,13 @@ pub struct Core {
 impl Core {
     /// Elements at rest angles, placed as given; no pairs yet.
     pub(crate) fn new(
-        law: ContactLaw,
+        law: Law,
         inertia: Inertia,
         settings: Settings,
         placements: &[Placement],
         boundaries: Option<Boundaries>,
     ) -> Self {
         Core {
-            law,
             inertia,
             settings,
             piston: Piston {
@@ -95,6 +95,7 @@ impl Core {
             phases: Phases::default(),
             parallel: (settings.threads > 1).then(|| Parallel::new(settings.threads)),
             spinning: placements.iter().any(|p| p.spin != 0.0),
+            law,
         }
     }
 
@@ -169,7 +170,7 @@ impl Core {
     }
 
     /// The contact law.
-    pub fn law(&self) -> &ContactLaw {
+    pub fn law(&self) -> &Law {
         &self.law
     }
 
@@ -267,6 +268,8 @@ impl Core {
             potential,
             plastic: self.accounts.plastic,
             friction: self.accounts.friction,
+            viscous: (self.law.account() == Some(Account::Viscous))
+                .then_some(self.accounts.viscous),
             piston,
             external_work: self.accounts.external_work,
         };
@@ -281,7 +284,7 @@ impl Core {
 
     /// Centre distance (m) below which two elements are candidates: `2r` plus the margin.
     pub(crate) fn pair_cutoff(&self) -> f64 {
-        2.0 * self.law.radius + self.settings.margin
+        2.0 * self.law.radius() + self.settings.margin
     }
 
     /// Whether a torque can act: only a tangential spring, between elements or against a wall,
@@ -305,7 +308,7 @@ impl Core {
     /// True when element k lies within `r + margin` of plane `wall`.
     pub(crate) fn within_reach(&self, k: usize, wall: usize, margin: f64) -> bool {
         self.boundaries.as_ref().is_some_and(|b| {
-            forces::wall_distances(self, b.width, k)[wall] < self.law.radius + margin
+            forces::wall_distances(self, b.width, k)[wall] < self.law.radius() + margin
         })
     }
 
@@ -432,8 +435,11 @@ impl Core {
     /// Replaces the candidate pairs by `candidates` (sorted, i < j), carrying every pair's
     /// state over (see [`PairStore::relist`]).
     pub(crate) fn relist(&mut self, candidates: &[(u32, u32)]) {
-        self.pairs
-            .relist(candidates, &self.law, &mut self.accounts.friction);
+        self.pairs.relist(
+            candidates,
+            self.law.tangential(),
+            &mut self.accounts.friction,
+        );
         self.candidates_changed();
     }
 
@@ -455,7 +461,7 @@ impl Core {
     pub(crate) fn overlap(&self, what: String, approach: f64) -> Fault {
         Fault::Overlap {
             what,
-            approach_over_r: approach / self.law.radius,
+            approach_over_r: approach / self.law.radius(),
             limit: self.settings.max_approach_over_r,
             time: self.time(),
         }

@@ -4,7 +4,8 @@
 //! (element, plane) order, so that two engines given the same candidates sum the same forces in
 //! the same order. With `run.threads` above 1 the pairs are evaluated on several threads and
 //! their forces summed per element in the same order ([`super::parallel`]): the same bits. The pass is compiled once per variant of the contact model
-//! ([`crate::contact::model`]): a scene without friction or plasticity runs a pass without them.
+//! ([`crate::contact::model`], held by [`super::law::Law`]): a scene without friction or
+//! plasticity runs a pass without them.
 //! The planes are the left wall (x = 0), the right wall (x = W), the floor (y = 0) and the
 //! piston's face, each touched by the mirror law (docs/model.md §5).
 
@@ -20,14 +21,13 @@ use super::parallel::{PairForce, Parallel};
 use super::phases::lap;
 use super::state::Elements;
 use super::Fault;
-use crate::contact::model::{with_model, ContactModel, WithModel};
-use crate::contact::normal::Branch;
+use crate::contact::law::{Account, Branch, NormalLaw};
+use crate::contact::model::ContactModel;
 use crate::contact::pair::{
-    has_direction, hertz_contact, hertz_outcome, CentresCoincide, Element, HertzContact,
+    has_direction, packed_contact, packed_outcome, CentresCoincide, Element, PackedContact,
     PairOutcome, Pose,
 };
 use crate::contact::wall::WallSlip;
-use crate::contact::ContactLaw;
 
 /// The planes of the box, in the order the force pass takes them.
 pub const WALLS: usize = 4;
@@ -46,16 +46,15 @@ pub(crate) fn compute_forces(
     dt: Option<f64>,
     walls: &[(u32, u8)],
 ) -> Result<(), Fault> {
-    let law = core.law;
-    with_model(&law, ForcePass { core, dt, walls })
+    let law = core.law.clone();
+    law.forces(core, dt, walls)
 }
 
 /// Elastic energy stored in every pair, wall contact and spring (J), the `E_p` of the ledger,
 /// and the pairs pressing now with those of them on the plastic branch: one pass over the
 /// pairs for both, which a recorded row reads together (the list is a few MB).
 pub(crate) fn stored_energy(core: &Core) -> (f64, (usize, usize)) {
-    let law = core.law;
-    with_model(&law, StoredEnergy { core })
+    core.law.stored_energy(core)
 }
 
 /// Distances of element k from the left, right, bottom and piston planes.
@@ -64,42 +63,37 @@ pub(crate) fn wall_distances(core: &Core, width: f64, k: usize) -> [f64; WALLS] 
     [e.x[k], width - e.x[k], e.y[k], core.piston.y - e.y[k]]
 }
 
-struct ForcePass<'a, 'b> {
-    core: &'a mut Core,
+/// [`compute_forces`] under `model`.
+pub(crate) fn force_pass<M: ContactModel>(
+    model: &M,
+    core: &mut Core,
     dt: Option<f64>,
-    walls: &'b [(u32, u8)],
-}
-
-impl WithModel for ForcePass<'_, '_> {
-    type Output = Result<(), Fault>;
-
-    fn apply<M: ContactModel>(self, model: M) -> Result<(), Fault> {
-        let ForcePass { core, dt, walls } = self;
-        let mut clock = Instant::now();
-        let mut listed = core.pairs.take_listed();
-        let parallel = core.parallel.take();
-        let outcome = match parallel {
-            Some(mut parallel) if parallel.worth(listed.pairs.len()) => {
-                let outcome = parallel_pairs(core, &model, &mut parallel, &mut listed, dt);
-                core.parallel = Some(parallel);
-                outcome
-            }
-            other => {
-                core.parallel = other;
-                serial_pairs(core, &model, &mut listed, dt)
-            }
-        };
-        core.pairs.put_back(listed);
-        lap(&mut core.phases.pairs, &mut clock);
-        outcome?;
-        let Some(width) = core.boundaries.as_ref().map(|b| b.width) else {
-            return Ok(());
-        };
-        core.piston.reaction = 0.0;
-        let outcome = wall_pass(core, &model, width, walls, dt, limits(core).safe_approach);
-        lap(&mut core.phases.walls, &mut clock);
-        outcome
-    }
+    walls: &[(u32, u8)],
+) -> Result<(), Fault> {
+    let mut clock = Instant::now();
+    let mut listed = core.pairs.take_listed();
+    let parallel = core.parallel.take();
+    let outcome = match parallel {
+        Some(mut parallel) if parallel.worth(listed.pairs.len()) => {
+            let outcome = parallel_pairs(core, model, &mut parallel, &mut listed, dt);
+            core.parallel = Some(parallel);
+            outcome
+        }
+        other => {
+            core.parallel = other;
+            serial_pairs(core, model, &mut listed, dt)
+        }
+    };
+    core.pairs.put_back(listed);
+    lap(&mut core.phases.pairs, &mut clock);
+    outcome?;
+    let Some(width) = core.boundaries.as_ref().map(|b| b.width) else {
+        return Ok(());
+    };
+    core.piston.reaction = 0.0;
+    let outcome = wall_pass(core, model, width, walls, dt, limits(core).safe_approach);
+    lap(&mut core.phases.walls, &mut clock);
+    outcome
 }
 
 /// Why the pair pass stopped at a pair.
@@ -122,12 +116,13 @@ struct Event {
 }
 
 /// What a block of pairs books, taken into the store and the accounts in block order: the sums
-/// of its dissipations (each over the block in pair order, from zero), its largest approach, the
-/// pairs that first touched, carried a load or yielded, and where it stopped, if it did.
+/// of its dissipations (each over the block in pair order, from zero: friction, and the normal
+/// law's into its account), its largest approach, the pairs that first touched, carried a load
+/// or yielded, and where it stopped, if it did.
 #[derive(Clone, Debug, Default)]
 pub struct Tally {
     friction: f64,
-    plastic: f64,
+    normal: f64,
     max_approach: f64,
     events: Vec<Event>,
     stop: Option<Stop>,
@@ -137,7 +132,7 @@ impl Tally {
     /// Empty, for the next block.
     pub fn clear(&mut self) {
         self.friction = 0.0;
-        self.plastic = 0.0;
+        self.normal = 0.0;
         self.max_approach = 0.0;
         self.events.clear();
         self.stop = None;
@@ -241,7 +236,20 @@ fn exerts<M: ContactModel>(out: &PairOutcome) -> bool {
 /// (`dem2d bench`, docs/design.md §9).
 #[inline(always)]
 const fn skips_idle_pairs<M: ContactModel>() -> bool {
-    M::PLASTIC || M::FRICTION
+    !packed::<M>()
+}
+
+/// Whether the pairs are evaluated in packed runs: a frictionless scene under a law that is
+/// [`NormalLaw::PACKED`], by the law's own choice.
+#[inline(always)]
+const fn packed<M: ContactModel>() -> bool {
+    M::Law::PACKED && !M::FRICTION
+}
+
+/// Whether the law books a dissipation.
+#[inline(always)]
+const fn dissipates<M: ContactModel>() -> bool {
+    M::Law::ACCOUNT.is_some()
 }
 
 /// What a pair that exerts a force did for the first time at this evaluation, given whether it
@@ -257,7 +265,7 @@ fn firsts<M: ContactModel>(
 ) -> (bool, bool, bool) {
     let touched = !was_touching & pair.state.touching;
     // A pair that yields has carried a real load, whatever the threshold.
-    let yields = M::PLASTIC && out.branch == Branch::Plastic;
+    let yields = M::Law::YIELDS && out.branch == Branch::Plastic;
     let loaded = !pair.loaded & ((out.normal_force > loaded_force) | yields);
     let yielded = yields & !pair.yielded;
     (touched, loaded, yielded)
@@ -277,7 +285,7 @@ enum Halt {
 #[derive(Clone, Copy, Default)]
 struct Sums {
     friction: f64,
-    plastic: f64,
+    normal: f64,
     max_approach: f64,
 }
 
@@ -299,7 +307,7 @@ fn evaluate_until<M: ContactModel>(
 ) -> Halt {
     let Sums {
         mut friction,
-        mut plastic,
+        mut normal,
         mut max_approach,
     } = *sums;
     let mut halt = Halt::End;
@@ -317,6 +325,11 @@ fn evaluate_until<M: ContactModel>(
         if M::FRICTION {
             friction += out.friction_dissipation;
         }
+        if M::Law::RATE {
+            // A dashpot's last half-step is booked by a pair that exerts nothing (it has just
+            // separated, or the clamp F_n ≥ 0 holds it at 0).
+            normal += out.normal_dissipation;
+        }
         let exerts = exerts::<M>(&out);
         if skips_idle_pairs::<M>() && !exerts {
             continue;
@@ -330,8 +343,8 @@ fn evaluate_until<M: ContactModel>(
             halt = Halt::Stop(Stop::Overlap(pair.i, pair.j, out.approach));
             break;
         }
-        if M::PLASTIC {
-            plastic += out.plastic_dissipation;
+        if dissipates::<M>() && !M::Law::RATE {
+            normal += out.normal_dissipation;
         }
         let torque = if M::FRICTION { out.torque } else { 0.0 };
         exert(k, i, j, [out.force_on_i.x, out.force_on_i.y, torque]);
@@ -352,7 +365,7 @@ fn evaluate_until<M: ContactModel>(
     }
     *sums = Sums {
         friction,
-        plastic,
+        normal,
         max_approach,
     };
     halt
@@ -362,9 +375,9 @@ fn evaluate_until<M: ContactModel>(
 /// into it, books the block into `tally` and hands each pair's force to `exert` (with its index
 /// and its elements), until the end of the block or the first pair that stops the pass.
 ///
-/// Under Hertz's law alone the pairs go in runs of [`RUN`], whose contacts are found first, all
-/// at once ([`HertzRun`]), then taken into their pairs one by one: the same arithmetic, pair by
-/// pair, in the same order.
+/// Under a packed law without friction the pairs go in runs of [`RUN`], whose contacts are
+/// found first, all at once ([`PackedRun`]), then taken into their pairs one by one: the same
+/// arithmetic, pair by pair, in the same order.
 #[inline(always)]
 fn evaluate_block<M: ContactModel>(
     pass: Pass<M>,
@@ -385,7 +398,7 @@ fn evaluate_block<M: ContactModel>(
         let (ei, ej) = (columns.element(i), columns.element(j));
         model.pair(&ei, &ej, dt, &mut pair.state, pose)
     };
-    if M::PLASTIC || M::FRICTION {
+    if !packed::<M>() {
         evaluate_run::<M>(
             limits,
             pairs,
@@ -396,14 +409,14 @@ fn evaluate_block<M: ContactModel>(
             &mut exert,
         );
     } else {
-        let law = *model.law();
-        let mut run = HertzRun::default();
+        let (law, radius) = (*model.law(), model.radius());
+        let mut run = PackedRun::default();
         for (r, (pairs, poses)) in pairs.chunks_mut(RUN).zip(poses.chunks_mut(RUN)).enumerate() {
             let mut exert = |k, i, j, force| exert(r * RUN + k, i, j, force);
             // A run with a pair whose centres coincide goes one by one, which reports it.
-            let stopped = if run.find(&law, &columns, pairs) {
+            let stopped = if run.find(&law, radius, &columns, pairs) {
                 let mut found = |k: usize, pair: &mut Pair, _: &mut Pose| {
-                    Ok(hertz_outcome(&law, run.contact(k), &mut pair.state))
+                    Ok(packed_outcome(radius, run.contact(k), &mut pair.state))
                 };
                 evaluate_run::<M>(
                     limits, pairs, poses, &mut sums, tally, &mut found, &mut exert,
@@ -425,7 +438,7 @@ fn evaluate_block<M: ContactModel>(
         }
     }
     tally.friction = sums.friction;
-    tally.plastic = sums.plastic;
+    tally.normal = sums.normal;
     tally.max_approach = sums.max_approach;
 }
 
@@ -467,21 +480,22 @@ fn evaluate_run<M: ContactModel>(
     }
 }
 
-/// Pairs whose Hertz contacts are found at once.
+/// Pairs whose packed contacts are found at once.
 const RUN: usize = 32;
 
-/// The [`HertzContact`]s of a run of at most [`RUN`] pairs, column by column, so that the loop
-/// that finds them (two square roots and two divisions a pair) runs on packed registers.
-struct HertzRun {
+/// The [`PackedContact`]s of a run of at most [`RUN`] pairs, column by column, so that the loop
+/// that finds them (two square roots and two divisions a pair under Hertz's law) runs on packed
+/// registers.
+struct PackedRun {
     approach: [f64; RUN],
     normal_force: [f64; RUN],
     fx: [f64; RUN],
     fy: [f64; RUN],
 }
 
-impl Default for HertzRun {
+impl Default for PackedRun {
     fn default() -> Self {
-        HertzRun {
+        PackedRun {
             approach: [0.0; RUN],
             normal_force: [0.0; RUN],
             fx: [0.0; RUN],
@@ -490,10 +504,17 @@ impl Default for HertzRun {
     }
 }
 
-impl HertzRun {
-    /// Finds the contacts of `pairs`; false if the centres of one of them coincide.
+impl PackedRun {
+    /// Finds the contacts of `pairs` under `law` between elements of radius `radius`; false if
+    /// the centres of one of them coincide.
     #[inline(always)]
-    fn find(&mut self, law: &ContactLaw, columns: &Columns, pairs: &[Pair]) -> bool {
+    fn find<L: NormalLaw>(
+        &mut self,
+        law: &L,
+        radius: f64,
+        columns: &Columns,
+        pairs: &[Pair],
+    ) -> bool {
         let n = pairs.len();
         let (mut dx, mut dy) = ([0.0; RUN], [0.0; RUN]);
         let (dx, dy) = (&mut dx[..n], &mut dy[..n]);
@@ -510,7 +531,7 @@ impl HertzRun {
             let offset = Vector2::new(dx[k], dy[k]);
             let distance = offset.norm();
             directed &= has_direction(distance);
-            let contact = hertz_contact(law, offset, distance);
+            let contact = packed_contact(law, radius, offset, distance);
             approach[k] = contact.approach;
             normal_force[k] = contact.normal_force;
             fx[k] = contact.force_on_i.x;
@@ -521,8 +542,8 @@ impl HertzRun {
 
     /// The contact of the run's `k`-th pair.
     #[inline(always)]
-    fn contact(&self, k: usize) -> HertzContact {
-        HertzContact {
+    fn contact(&self, k: usize) -> PackedContact {
+        PackedContact {
             approach: self.approach[k],
             normal_force: self.normal_force[k],
             force_on_i: Vector2::new(self.fx[k], self.fy[k]),
@@ -530,11 +551,22 @@ impl HertzRun {
     }
 }
 
-/// Takes a block's tally into the accounts and the store (`y`: the elements' heights, for where
-/// a pair first yielded); where the block stopped, if it did.
-fn book(accounts: &mut Accounts, store: &mut PairStore, y: &[f64], tally: &Tally) -> Option<Stop> {
+/// Takes a block's tally into the accounts (the normal law's dissipation into `account`) and the
+/// store (`y`: the elements' heights, for where a pair first yielded); where the block stopped,
+/// if it did.
+fn book(
+    accounts: &mut Accounts,
+    account: Option<Account>,
+    store: &mut PairStore,
+    y: &[f64],
+    tally: &Tally,
+) -> Option<Stop> {
     accounts.friction += tally.friction;
-    accounts.plastic += tally.plastic;
+    match account {
+        Some(Account::Plastic) => accounts.plastic += tally.normal,
+        Some(Account::Viscous) => accounts.viscous += tally.normal,
+        None => {}
+    }
     store.max_approach = store.max_approach.max(tally.max_approach);
     for event in &tally.events {
         let key = (event.i, event.j);
@@ -555,14 +587,14 @@ fn book(accounts: &mut Accounts, store: &mut PairStore, y: &[f64], tally: &Tally
 /// The fault of a pair pass that stopped.
 fn fault(core: &Core, stop: Stop) -> Fault {
     match stop {
-        Stop::Coincide(i, j) => core.overlap(format!("elements {i} and {j}"), core.law.radius),
+        Stop::Coincide(i, j) => core.overlap(format!("elements {i} and {j}"), core.law.radius()),
         Stop::Overlap(i, j, approach) => core.overlap(format!("elements {i} and {j}"), approach),
     }
 }
 
 fn limits(core: &Core) -> Limits {
     Limits {
-        safe_approach: core.settings.max_approach_over_r * core.law.radius,
+        safe_approach: core.settings.max_approach_over_r * core.law.radius(),
         loaded_force: core.settings.loaded_force,
     }
 }
@@ -610,7 +642,13 @@ fn serial_pairs<M: ContactModel>(
                     torque[j] += f[2];
                 }
             });
-            stop = book(&mut core.accounts, &mut core.pairs, columns.y, &tally);
+            stop = book(
+                &mut core.accounts,
+                M::Law::ACCOUNT,
+                &mut core.pairs,
+                columns.y,
+                &tally,
+            );
         }
     }
     match stop {
@@ -647,7 +685,13 @@ fn parallel_pairs<M: ContactModel>(
         });
     });
     for tally in parallel.tallies.iter().flatten() {
-        if let Some(stop) = book(&mut core.accounts, &mut core.pairs, columns.y, tally) {
+        if let Some(stop) = book(
+            &mut core.accounts,
+            M::Law::ACCOUNT,
+            &mut core.pairs,
+            columns.y,
+            tally,
+        ) {
             return Err(fault(core, stop));
         }
     }
@@ -687,7 +731,7 @@ fn wall_force<M: ContactModel>(
     dt: Option<f64>,
     safe_approach: f64,
 ) -> Result<(), Fault> {
-    let radius = core.law.radius;
+    let radius = model.radius();
     let distance = wall_distances(core, width, k)[wall];
     let shear = if M::WALL_FRICTION {
         core.wall_shear[k][wall]
@@ -735,48 +779,44 @@ fn wall_force<M: ContactModel>(
     Ok(())
 }
 
-struct StoredEnergy<'a> {
-    core: &'a Core,
-}
-
-impl WithModel for StoredEnergy<'_> {
-    type Output = (f64, (usize, usize));
-
-    fn apply<M: ContactModel>(self, model: M) -> Self::Output {
-        let core = self.core;
-        let (mut potential, mut contacts) = (0.0, (0, 0));
-        for p in core.pairs.pairs() {
-            potential += model.pair_energy(p.approach, &p.state);
-            let (pressing, plastic) = p.contact();
-            contacts = (contacts.0 + pressing, contacts.1 + plastic);
-        }
-        // A plane stores energy only where an element presses on it or a spring holds it, a few
-        // hundred of the 4n element–plane pairs: the others, whose energy is exactly +0, are
-        // not added, which leaves the sum as it was and spares a chain of 4n additions.
-        if let Some(b) = &core.boundaries {
-            let radius = core.law.radius;
-            for k in 0..core.elements.len() {
-                let distances = wall_distances(core, b.width, k);
-                for (wall, distance) in distances.iter().enumerate() {
-                    if *distance < radius {
-                        potential += model.wall_energy(radius - distance);
-                    }
-                    if M::WALL_FRICTION && core.wall_shear[k][wall] != 0.0 {
-                        potential += model.spring_energy(core.wall_shear[k][wall]);
-                    }
+/// [`stored_energy`] under `model`.
+pub(crate) fn stored_energy_of<M: ContactModel>(model: &M, core: &Core) -> (f64, (usize, usize)) {
+    let (mut potential, mut contacts) = (0.0, (0, 0));
+    for p in core.pairs.pairs() {
+        potential += model.pair_energy(p.approach, &p.state);
+        let (pressing, plastic) = p.contact();
+        contacts = (contacts.0 + pressing, contacts.1 + plastic);
+    }
+    // A plane stores energy only where an element presses on it or a spring holds it, a few
+    // hundred of the 4n element–plane pairs: the others, whose energy is exactly +0, are
+    // not added, which leaves the sum as it was and spares a chain of 4n additions.
+    if let Some(b) = &core.boundaries {
+        let radius = model.radius();
+        for k in 0..core.elements.len() {
+            let distances = wall_distances(core, b.width, k);
+            for (wall, distance) in distances.iter().enumerate() {
+                if *distance < radius {
+                    potential += model.wall_energy(radius - distance);
+                }
+                if M::WALL_FRICTION && core.wall_shear[k][wall] != 0.0 {
+                    potential += model.spring_energy(core.wall_shear[k][wall]);
                 }
             }
         }
-        (potential, contacts)
     }
+    (potential, contacts)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::cells::close_pairs;
-    use crate::contact::pair::{evaluate, PairState};
-    use crate::contact::tests::paper_law;
+    use crate::contact::laws::danylenko_mykulyak::evaluate;
+    use crate::contact::laws::danylenko_mykulyak::tests::paper_law;
+    use crate::contact::laws::Builtin;
+    use crate::contact::pair::PairState;
+    use crate::contact::tangential::Tangential;
+    use crate::engine::Law;
     use crate::engine::{Inertia, Placement, Settings};
 
     /// Hertz's law alone over runs of pairs found at once gives, pair by pair, what [`evaluate`]
@@ -784,11 +824,14 @@ mod tests {
     /// touches) in the middle of runs and more pairs than several runs hold.
     #[test]
     fn hertz_runs_agree_with_the_pair_by_pair_law() {
-        let law = ContactLaw {
+        let paper = paper_law(f64::INFINITY);
+        let springs = Tangential {
+            shear_stiffness: 2.7e6,
             friction: 0.0,
-            ..paper_law(f64::INFINITY)
+            wall_friction: 0.0,
         };
-        let r = law.radius;
+        let law = Law::builtin(Builtin::DanylenkoMykulyak(paper), paper.radius, springs);
+        let r = paper.radius;
         let mut seed = 7u64;
         let mut jitter = || {
             seed = seed
@@ -837,7 +880,16 @@ mod tests {
             let (i, j) = (i as usize, j as usize);
             let mut state = PairState::default();
             let (ei, ej) = (element(i), element(j));
-            let out = evaluate(&law, &ei, &ej, Some(1e-7), &mut state, &mut None).unwrap();
+            let out = evaluate(
+                &paper,
+                &springs,
+                &ei,
+                &ej,
+                Some(1e-7),
+                &mut state,
+                &mut None,
+            )
+            .unwrap();
             assert_eq!(pair.state, state);
             assert_eq!(pair.approach.to_bits(), out.approach.to_bits());
             assert_eq!(pair.normal_force.to_bits(), out.normal_force.to_bits());

@@ -2,9 +2,10 @@
 //!
 //! `E_k = Σ½mv²`, `E_r = Σ½Iω²`, `E_pis = ½MV²`, `E_p` all stored elastic energy (normal,
 //! tangential springs, walls), `E_pl` the plastic dissipation `Σ D(δ_m)` booked as it grows,
-//! `E_d` the friction dissipation, and `W_ext = ∫ f(t)·(−V_piston) dt`. The paper's total
-//! `E = E_k + E_r + E_p + E_pl + E_d + E_pis` must equal `W_ext` plus the initial energy; the
-//! difference is the integration error.
+//! `E_d` the friction dissipation, `E_visc` the viscous dissipation of a law with a dashpot (a
+//! column only under such a law), and `W_ext = ∫ f(t)·(−V_piston) dt`. The paper's total
+//! `E = E_k + E_r + E_p + E_pl + E_d + E_pis` (`+ E_visc`) must equal `W_ext` plus the initial
+//! energy; the difference is the integration error.
 //!
 //! [`COLUMNS`] names every figure once: `timeseries.csv`, `summary.json`, `compare.json` and
 //! the energy plot all take their names from it.
@@ -29,6 +30,9 @@ pub struct Ledger {
     /// Friction dissipation.
     #[serde(rename = "E_d")]
     pub friction: f64,
+    /// Viscous dissipation, under a law that books one ([`crate::contact::law::Account`]).
+    #[serde(rename = "E_visc", skip_serializing_if = "Option::is_none")]
+    pub viscous: Option<f64>,
     /// Kinetic energy of the piston.
     #[serde(rename = "E_pis")]
     pub piston: f64,
@@ -40,7 +44,16 @@ pub struct Ledger {
 impl Ledger {
     /// The paper's total `E = E_k + E_r + E_p + E_pl + E_d + E_pis`.
     pub fn total(&self) -> f64 {
-        self.kinetic + self.rotational + self.potential + self.plastic + self.friction + self.piston
+        let paper = self.kinetic
+            + self.rotational
+            + self.potential
+            + self.plastic
+            + self.friction
+            + self.piston;
+        match self.viscous {
+            Some(viscous) => paper + viscous,
+            None => paper,
+        }
     }
 
     /// The energy not accounted for: `initial + W_ext − E`.
@@ -104,6 +117,24 @@ pub const COLUMNS: [Column; 8] = [
     },
 ];
 
+/// The viscous column, after `E_d`, in a ledger that has one ([`columns`]).
+pub const VISCOUS: Column = Column {
+    name: "E_visc",
+    meaning: "viscous",
+    value: |l| l.viscous.unwrap_or(0.0),
+};
+
+/// The columns of a ledger with (`viscous`) or without a viscous account, in the order of
+/// `timeseries.csv`: [`COLUMNS`] with [`VISCOUS`] after `E_d`.
+pub fn columns(viscous: bool) -> Vec<Column> {
+    let mut all = COLUMNS.to_vec();
+    if viscous {
+        let at = all.iter().position(|c| c.name == "E_d").expect("E_d") + 1;
+        all.insert(at, VISCOUS);
+    }
+    all
+}
+
 /// The energies the force pass books as they happen (J).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Accounts {
@@ -111,6 +142,8 @@ pub struct Accounts {
     pub plastic: f64,
     /// Friction dissipation, released springs included.
     pub friction: f64,
+    /// Viscous dissipation of a dashpot law.
+    pub viscous: f64,
     /// Work of the drive.
     pub external_work: f64,
 }
@@ -127,6 +160,7 @@ mod tests {
             potential: 3.0,
             plastic: 4.0,
             friction: 5.0,
+            viscous: None,
             piston: 6.0,
             external_work: 7.0,
         };

@@ -12,6 +12,7 @@
 
 pub mod core;
 pub mod forces;
+pub mod law;
 pub mod ledger;
 pub mod pairs;
 pub mod parallel;
@@ -27,9 +28,8 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::ContactLaw;
-
 pub use self::core::Core;
+pub use self::law::Law;
 pub use self::pairs::Pair;
 
 /// An engine: moves the elements of a [`Core`] one step at a time.
@@ -119,7 +119,7 @@ impl Choice {
 /// Builds the engine `choice` on the given elements and box.
 pub fn build(
     choice: Choice,
-    law: ContactLaw,
+    law: Law,
     inertia: Inertia,
     settings: Settings,
     placements: &[Placement],

@@ -10,13 +10,16 @@ use std::collections::{BTreeMap, HashSet};
 use serde::{Deserialize, Serialize};
 
 use super::parallel::block_lengths;
-use crate::contact::energy::spring_energy;
-use crate::contact::normal::Branch;
+use crate::contact::law::Branch;
 use crate::contact::pair::{PairState, Pose};
-use crate::contact::ContactLaw;
+use crate::contact::tangential::Tangential;
 
 /// A candidate pair with its state and what its last evaluation found.
+///
+/// Aligned to a cache line, so that no pair of a list straddles two: a pair is 64 bytes, and the
+/// allocator alone aligns a list to 16.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[repr(align(64))]
 pub struct Pair {
     /// Lower index.
     pub i: u32,
@@ -33,7 +36,7 @@ pub struct Pair {
     /// Whether the pair has carried a real load (F_n above [`super::Settings::loaded_force`])
     /// since it was listed.
     pub loaded: bool,
-    /// Whether the pair has gone past `δ_pl` since it was listed.
+    /// Whether the pair has gone onto its law's plastic branch since it was listed.
     pub yielded: bool,
 }
 
@@ -158,7 +161,7 @@ impl PairStore {
     /// Replaces the candidate pairs by `candidates` (sorted, i < j), carrying every pair's
     /// state over; a pair that leaves with something to remember waits in the dormant map. A
     /// spring released on the way is booked into `friction` (J).
-    pub fn relist(&mut self, candidates: &[(u32, u32)], law: &ContactLaw, friction: &mut f64) {
+    pub fn relist(&mut self, candidates: &[(u32, u32)], law: &Tangential, friction: &mut f64) {
         let previous = std::mem::take(&mut self.listed);
         let previous_poses = std::mem::take(&mut self.poses);
         let mut listed = std::mem::take(&mut self.spare);
@@ -204,10 +207,10 @@ impl PairStore {
         self.spare_poses = previous_poses;
     }
 
-    fn retire(&mut self, mut pair: Pair, pose: Pose, law: &ContactLaw, friction: &mut f64) {
+    fn retire(&mut self, mut pair: Pair, pose: Pose, law: &Tangential, friction: &mut f64) {
         // A pair leaves the candidates only when apart; a spring it still carries (it separated
         // by more than the margin within one step) is released, its energy dissipated.
-        *friction += spring_energy(law, pair.state.shear_force);
+        *friction += law.spring_energy(pair.state.shear_force);
         pair.state.shear_force = 0.0;
         pair.state.touching = false;
         if !pair.state.is_blank() {

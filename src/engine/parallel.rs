@@ -301,7 +301,7 @@ mod tests {
             state: Default::default(),
             approach: 0.0,
             normal_force: 0.0,
-            branch: crate::contact::normal::Branch::Apart,
+            branch: crate::contact::law::Branch::Apart,
             loaded: false,
             yielded: false,
         }

@@ -45,10 +45,10 @@ use serde::{Deserialize, Serialize};
 
 use super::core::Core;
 use super::forces::PISTON;
+use super::law::Law;
 use super::phases::{lap, Phases};
 use super::skin::{Skin, SkinStep};
 use super::{Boundaries, Engine, EngineState, Fault, Inertia, OwnState, Placement, Settings};
-use crate::contact::ContactLaw;
 use std::time::Instant;
 
 /// How the Rapier engine switches Rapier's own contact response off (`run.rapier_response`).
@@ -161,7 +161,7 @@ impl Rapier {
     /// Builds the bodies, colliders, walls and piston, finds the first candidates and evaluates
     /// the initial forces.
     pub fn new(
-        law: ContactLaw,
+        law: Law,
         inertia: Inertia,
         settings: Settings,
         options: Options,
@@ -171,18 +171,19 @@ impl Rapier {
         let piston_box = boundaries
             .as_ref()
             .map(|b| (b.width, b.piston_y, b.piston_mass));
+        let radius = law.radius();
         let core = Core::new(law, inertia, settings, placements, boundaries);
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
         let params = &mut world.integration_parameters;
         params.dt = settings.dt;
         params.num_solver_iterations = 1;
-        params.length_unit = law.radius;
+        params.length_unit = radius;
         let prediction = match options.pipeline {
             Pipeline::Skin => PREDICTION_OVER_MARGIN * settings.margin,
             Pipeline::EveryStep => settings.margin,
         };
-        params.normalized_prediction_distance = prediction / law.radius;
+        params.normalized_prediction_distance = prediction / radius;
         params.normalized_max_linear_velocity = Real::MAX;
         params.max_ccd_substeps = 0;
         let response = options.response;
@@ -208,7 +209,7 @@ impl Rapier {
                 .build();
             let handle = world.bodies.insert(body);
             world.colliders.insert_with_parent(
-                collider(ColliderBuilder::ball(law.radius), k as u128),
+                collider(ColliderBuilder::ball(radius), k as u128),
                 handle,
                 &mut world.bodies,
             );
@@ -415,7 +416,7 @@ impl Rapier {
     fn keep_within(&mut self, margin: f64) {
         let core = &self.core;
         let e = &core.elements;
-        let cutoff = 2.0 * core.law.radius + margin;
+        let cutoff = 2.0 * core.law.radius() + margin;
         let cutoff_squared = cutoff * cutoff;
         self.candidates.retain(|&(i, j)| {
             let (i, j) = (i as usize, j as usize);

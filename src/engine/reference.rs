@@ -15,11 +15,11 @@ use serde::{Deserialize, Serialize};
 
 use super::core::Core;
 use super::forces::WALLS;
+use super::law::Law;
 use super::phases::Phases;
 use super::skin::{Skin, SkinStep};
 use super::{Boundaries, Engine, EngineState, Fault, Inertia, OwnState, Placement, Settings};
 use crate::cells::close_pairs;
-use crate::contact::ContactLaw;
 
 /// What the reference engine keeps beside the core: the skin, the element–plane pairs and the
 /// count of builds.
@@ -42,7 +42,7 @@ pub struct Reference {
 impl Reference {
     /// Sets up the elements, lists their pairs and evaluates the initial forces.
     pub fn new(
-        law: ContactLaw,
+        law: Law,
         inertia: Inertia,
         settings: Settings,
         placements: &[Placement],

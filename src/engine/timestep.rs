@@ -15,9 +15,7 @@
 //! period is not stepped over (a pulse of 1 ns fell between two steps and did no work). A given
 //! `run.dt` must give the pulse at least [`MIN_PULSE_STEPS`].
 
-use super::Inertia;
-use crate::contact::normal::hertz_stiffness;
-use crate::contact::ContactLaw;
+use super::{Inertia, Law};
 
 /// The fewest steps a given `run.dt` may give the drive's pulse `t_max`.
 pub const MIN_PULSE_STEPS: f64 = 20.0;
@@ -26,20 +24,20 @@ pub const MIN_PULSE_STEPS: f64 = 20.0;
 const NEIGHBOURS: f64 = 6.0;
 
 /// `2/ω_max` (s) for contacts carrying up to `max_force` (N).
-pub fn stability_limit(law: &ContactLaw, inertia: &Inertia, max_force: f64) -> f64 {
+pub fn stability_limit(law: &Law, inertia: &Inertia, max_force: f64) -> f64 {
     let (normal, tangential) = squared_frequencies(law, inertia, max_force);
     2.0 / normal.max(tangential).sqrt()
 }
 
 /// `ω²` of the normal and the tangential contact (0 without springs).
-fn squared_frequencies(law: &ContactLaw, inertia: &Inertia, max_force: f64) -> (f64, f64) {
+fn squared_frequencies(law: &Law, inertia: &Inertia, max_force: f64) -> (f64, f64) {
     // Against the centre distance (the full overlap 2δ).
-    let stiffness = 0.5 * hertz_stiffness(law, max_force);
+    let stiffness = 0.5 * law.stiffness(max_force);
     let normal = 2.0 * NEIGHBOURS * stiffness / inertia.mass;
     let tangential = if law.has_friction() || law.has_wall_friction() {
-        let radius = law.radius;
+        let radius = law.radius();
         2.0 * NEIGHBOURS
-            * law.shear_stiffness
+            * law.tangential().shear_stiffness
             * (1.0 / inertia.mass + radius * radius / inertia.moment)
     } else {
         0.0
@@ -50,7 +48,7 @@ fn squared_frequencies(law: &ContactLaw, inertia: &Inertia, max_force: f64) -> (
 /// What sets the stability estimate, with its scene keys (for messages): the piston on its
 /// contacts, the tangential spring, or the elements' Hertz contacts.
 pub fn limiting_term(
-    law: &ContactLaw,
+    law: &Law,
     inertia: &Inertia,
     max_force: f64,
     piston: &Piston,
@@ -165,8 +163,8 @@ pub struct Piston {
 
 impl Piston {
     /// `2/ω_p` (s) for the piston carrying `load` (N) on its contacts.
-    pub fn stability_limit(&self, law: &ContactLaw, load: f64) -> f64 {
-        let stiffness = hertz_stiffness(law, load / self.contacts);
+    pub fn stability_limit(&self, law: &Law, load: f64) -> f64 {
+        let stiffness = law.stiffness(load / self.contacts);
         2.0 / (self.contacts * stiffness / self.mass).sqrt()
     }
 }
@@ -176,7 +174,7 @@ mod tests {
     use std::sync::Arc;
 
     use super::*;
-    use crate::contact::normal::hertz_force;
+    use crate::contact::laws::danylenko_mykulyak::normal::{hertz_force, hertz_stiffness};
     use crate::engine::reference::Reference;
     use crate::engine::{Boundaries, Engine, Load, Placement};
     use crate::scene::Scene;
@@ -195,9 +193,10 @@ mod tests {
     fn pressed_between_walls(force: f64, offset: f64, dt: f64, steps: usize) -> Option<f64> {
         let scene = Scene::with_overrides(&["contact.friction=0".into()]).unwrap();
         let (law, inertia) = (scene.contact_law(), scene.inertia());
-        let wall_approach = (force / law.hertz).powf(2.0 / 3.0);
-        assert!((hertz_force(&law, wall_approach) / force - 1.0).abs() < 1e-12);
-        let width = 2.0 * (law.radius - wall_approach);
+        let paper = scene.contact.paper_law(&scene.material);
+        let wall_approach = (force / paper.hertz).powf(2.0 / 3.0);
+        assert!((hertz_force(&paper, wall_approach) / force - 1.0).abs() < 1e-12);
+        let width = 2.0 * (paper.radius - wall_approach);
         let boundaries = Boundaries {
             width,
             piston_y: 1.0,
@@ -228,10 +227,11 @@ mod tests {
         // below the limit, and growth by |λ| ≈ 1.5 per step at 1.02 × the limit.
         let scene = Scene::default();
         let (law, inertia) = (scene.contact_law(), scene.inertia());
+        let paper = scene.contact.paper_law(&scene.material);
         let force = scene.piston.f0;
-        let omega = (2.0 * hertz_stiffness(&law, force) / inertia.mass).sqrt();
+        let omega = (2.0 * hertz_stiffness(&paper, force) / inertia.mass).sqrt();
         let critical = 2.0 / omega;
-        let offset = 1e-4 * (force / law.hertz).powf(2.0 / 3.0);
+        let offset = 1e-4 * (force / paper.hertz).powf(2.0 / 3.0);
         let below = pressed_between_walls(force, offset, 0.98 * critical, 2000).unwrap();
         assert!(below < 1.01 * offset, "{below} vs {offset}");
         let above = pressed_between_walls(force, offset, 1.02 * critical, 2000);

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::checkpoint::{decode, encode};
 use super::record::Row;
 use super::run::{Context, Observer, OutputError, Summary};
-use crate::contact::normal::Branch;
+use crate::contact::law::Branch;
 use crate::engine::Core;
 use crate::report::plots::{segments, Segment};
 

@@ -38,7 +38,7 @@ use crate::scene::{InputError, Scene};
 /// The checkpoint's name in a run folder.
 pub const FILE: &str = "checkpoint.bin";
 /// The format of the checkpoint's body; raised whenever what it holds changes.
-pub const FORMAT: u32 = 2;
+pub const FORMAT: u32 = 3;
 /// The first field of every checkpoint.
 const MAGIC: &str = "dem2d checkpoint";
 /// Bytes of the checksum that ends the file.

@@ -16,15 +16,11 @@
 use nalgebra::Vector2;
 use serde::Serialize;
 
-use crate::contact::normal::{hertz_force, Branch};
+use crate::contact::law::{Branch, Recall};
 use crate::contact::pair::approach;
 use crate::contact::tangential::slip_velocity;
 use crate::engine::{build, short, timestep, Engine, Fault, Pair, Placement};
 use crate::scene::{InputError, Scene};
-
-/// `∫_0^1 dx/√(1 − x^{5/2}) = (2/5)·B(2/5, 1/2)`: the Hertz contact time is
-/// `t_c = 4·HERTZ_TIME_FACTOR·δ_m/V` for relative speed V.
-const HERTZ_TIME_FACTOR: f64 = 1.471_61;
 
 /// Steps per estimated contact time when `run.dt = "auto"`.
 const STEPS_PER_CONTACT: f64 = 2000.0;
@@ -222,17 +218,6 @@ pub enum CollideError {
     },
 }
 
-/// Elastic Hertz contact time (s) of two elements of mass `mass` meeting at normal speed
-/// `normal_speed` under `F_n = Cδ^{3/2}`: `m δ̈ = −Cδ^{3/2}`, `δ_m = (5 m V²/(16 C))^{2/5}`.
-pub fn elastic_contact_time(hertz: f64, mass: f64, normal_speed: f64) -> f64 {
-    4.0 * HERTZ_TIME_FACTOR * elastic_max_approach(hertz, mass, normal_speed) / normal_speed
-}
-
-/// Largest approach (m) of that elastic collision: `δ_m = (5 m V²/(16 C))^{2/5}`.
-pub fn elastic_max_approach(hertz: f64, mass: f64, normal_speed: f64) -> f64 {
-    (5.0 * mass * normal_speed * normal_speed / (16.0 * hertz)).powf(0.4)
-}
-
 /// A pair of elements colliding, again and again.
 pub struct Collider {
     engine: Box<dyn Engine>,
@@ -249,8 +234,10 @@ impl Collider {
         let law = scene.contact_law();
         let inertia = scene.inertia();
         let normal_speed = impact.speed * impact.angle_degrees.to_radians().cos();
-        let max_approach = elastic_max_approach(law.hertz, inertia.mass, normal_speed);
-        if max_approach.is_nan() || max_approach < 1e-9 * law.radius {
+        let radius = law.radius();
+        let elastic = law.elastic_impact(inertia.mass, normal_speed);
+        let max_approach = elastic.max_approach;
+        if max_approach.is_nan() || max_approach < 1e-9 * radius {
             return Err(InputError::new(
                 "command line",
                 "--v0",
@@ -260,12 +247,12 @@ impl Collider {
                      grazing impact",
                     short(normal_speed),
                     short(max_approach),
-                    short(max_approach / law.radius)
+                    short(max_approach / radius)
                 ),
             )
             .into());
         }
-        let limit = scene.run.max_approach_over_r * law.radius;
+        let limit = scene.run.max_approach_over_r * radius;
         if max_approach > limit {
             return Err(InputError::new(
                 "command line",
@@ -275,7 +262,7 @@ impl Collider {
                      run.max_approach_over_r = {}, where the centres nearly cross; give a \
                      slower impact",
                     short(normal_speed),
-                    short(max_approach / law.radius),
+                    short(max_approach / radius),
                     short(scene.run.max_approach_over_r)
                 ),
             )
@@ -283,8 +270,8 @@ impl Collider {
         }
         // The contact lasts at most as long as the free flight through overlap, 4 r v_n/V²
         // (|x_i − x_j| < 2r), and at most the Hertz time: a grazing impact is short.
-        let transit = 4.0 * law.radius * normal_speed / (impact.speed * impact.speed);
-        let contact = elastic_contact_time(law.hertz, inertia.mass, normal_speed).min(transit);
+        let transit = 4.0 * radius * normal_speed / (impact.speed * impact.speed);
+        let contact = elastic.contact_time.min(transit);
         let dt = scene.run.dt.or(contact / STEPS_PER_CONTACT);
         let budget = 1000.0 * STEPS_PER_CONTACT;
         if contact / dt > budget {
@@ -302,7 +289,7 @@ impl Collider {
             )
             .into());
         }
-        let peak = hertz_force(&law, max_approach);
+        let peak = elastic.peak_force;
         let limit = timestep::stability_limit(&law, &inertia, peak);
         if dt > limit {
             return Err(InputError::new(
@@ -333,7 +320,7 @@ impl Collider {
             .into());
         }
         let settings = scene.engine_settings(dt);
-        let placements = launch(law.radius, 0.0, Vector2::x(), &impact);
+        let placements = launch(radius, 0.0, Vector2::x(), &impact);
         let engine = build(
             scene.engine_choice(),
             law,
@@ -345,7 +332,7 @@ impl Collider {
         Ok(Collider {
             engine,
             impact,
-            radius: law.radius,
+            radius,
             dt,
             max_energy_error: scene.run.max_energy_error,
             count: 0,
@@ -369,11 +356,10 @@ impl Collider {
     ) -> Result<CollisionReport, CollideError> {
         // Without eq. (6) (`contact.memory = false`) the pair is sent in again from just apart
         // (d = 2r), where it forgets its flat; with it, from where its flat begins.
-        let remembered = if self.engine.core().law().memory {
-            self.engine
-                .core()
-                .pair_state(0, 1)
-                .map_or(0.0, |s| s.normal.residual_approach)
+        let core = self.engine.core();
+        let remembered = if core.law().recall() == Recall::Pose {
+            core.pair_state(0, 1)
+                .map_or(0.0, |s| core.law().loading(&s).1)
         } else {
             0.0
         };
@@ -442,7 +428,7 @@ impl Collider {
             touched |= pair.state.touching;
             if touched && !pair.state.touching {
                 // Interpolate the instant at which δ crossed δ_k.
-                let residual = pair.state.normal.residual_approach;
+                let residual = self.engine.core().law().loading(&pair.state).1;
                 let (before, after) = (previous.1 - residual, pair.approach - residual);
                 break time - self.dt * after / (after - before);
             }
@@ -450,11 +436,10 @@ impl Collider {
         };
 
         let end = self.engine.core().ledger();
-        let residual = self
-            .engine
-            .core()
+        let core = self.engine.core();
+        let residual = core
             .pair_state(0, 1)
-            .map_or(0.0, |s| s.normal.residual_approach);
+            .map_or(0.0, |s| core.law().loading(&s).1);
         let slip_after = self.slip(residual);
         Ok(CollisionReport {
             collision: self.count,
@@ -488,7 +473,7 @@ impl Collider {
                 i: 0,
                 j: 1,
                 state: core.pair_state(0, 1).unwrap_or_default(),
-                approach: approach(core.law(), (xi - xj).hypot(yi - yj)),
+                approach: approach(core.law().radius(), (xi - xj).hypot(yi - yj)),
                 normal_force: 0.0,
                 branch: Branch::Apart,
                 loaded: false,

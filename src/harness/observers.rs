@@ -29,7 +29,7 @@ use super::pair_history::{choose_pairs, PairRecorder};
 use super::record::{read_rows, CsvRecorder, Row};
 use super::run::{run_from, Checkpoints, Context, Observer, OutputError, RunError, Summary};
 use super::vtk::VtkFrames;
-use crate::engine::ledger::COLUMNS;
+use crate::engine::ledger::columns;
 use crate::engine::Core;
 use crate::report::plots::{self, Series};
 use crate::scene::{setting_key, InputError, PairSelection, Resolved, Scene};
@@ -244,7 +244,7 @@ impl SvgFigures {
 }
 
 /// Colours of the energy plot, by ledger column.
-const ENERGY_COLOURS: [(&str, [u8; 3]); 8] = [
+const ENERGY_COLOURS: [(&str, [u8; 3]); 9] = [
     ("W_ext", [190, 190, 190]),
     ("E_total", [0, 0, 0]),
     ("E_k", [31, 119, 180]),
@@ -252,27 +252,32 @@ const ENERGY_COLOURS: [(&str, [u8; 3]); 8] = [
     ("E_p", [44, 160, 44]),
     ("E_pl", [214, 39, 40]),
     ("E_d", [148, 103, 189]),
+    ("E_visc", [23, 190, 207]),
     ("E_pis", [140, 86, 75]),
 ];
 
+/// The points of a ledger column by its name, if the run has it.
+pub type ColumnPoints<'a> = dyn Fn(&str) -> Option<Vec<(f64, f64)>> + 'a;
+
 /// The lines of an energy plot against time (ms), W_ext first and wide, E total over it (where
 /// the balance holds only E total shows), then every other column; `points` gives a column's
-/// points by its name.
-pub fn energy_lines(points: &dyn Fn(&str) -> Vec<(f64, f64)>) -> Vec<Series> {
+/// points by its name, `None` for a column the run does not have (`E_visc` under a law without
+/// a dashpot).
+pub fn energy_lines(points: &ColumnPoints) -> Vec<Series> {
     ENERGY_COLOURS
         .iter()
         .enumerate()
-        .map(|(k, &(name, colour))| {
-            let column = COLUMNS
-                .iter()
+        .filter_map(|(k, &(name, colour))| {
+            let column = columns(true)
+                .into_iter()
                 .find(|c| c.name == name)
                 .expect("a ledger column");
-            Series {
+            Some(Series {
                 label: format!("{} {}", column.name, column.meaning),
                 colour,
                 width: if k == 0 { 6 } else { 2 },
-                points: points(name),
-            }
+                points: points(name)?,
+            })
         })
         .collect()
 }
@@ -330,14 +335,14 @@ impl Observer for SvgFigures {
                 points: mpa(|r| (r.strain, r.applied_pressure)),
             },
         ];
+        let viscous = rows.first().is_some_and(|r| r.ledger.viscous.is_some());
         let energies = energy_lines(&|name| {
-            let column = COLUMNS
-                .iter()
-                .find(|c| c.name == name)
-                .expect("a ledger column");
-            rows.iter()
-                .map(|r| (r.t * 1e3, (column.value)(&r.ledger)))
-                .collect()
+            let column = columns(viscous).into_iter().find(|c| c.name == name)?;
+            Some(
+                rows.iter()
+                    .map(|r| (r.t * 1e3, (column.value)(&r.ledger)))
+                    .collect(),
+            )
         });
         let figures = [
             (

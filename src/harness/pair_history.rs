@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use super::checkpoint::{decode, encode};
 use super::record::{read_columns, reopen, written_length};
 use super::run::{run, Context, Observer, OutputError, RunError, Summary};
-use crate::contact::normal::Branch;
+use crate::contact::law::Branch;
 use crate::contact::pair::approach;
 use crate::engine::Core;
 use crate::report::plots::{grid, Panel, Series};
@@ -77,19 +77,18 @@ impl PairRecorder {
                     let ([xi, yi], [xj, yj]) =
                         (core.position(i as usize), core.position(j as usize));
                     (
-                        approach(core.law(), (xi - xj).hypot(yi - yj)),
+                        approach(core.law().radius(), (xi - xj).hypot(yi - yj)),
                         0.0,
                         Branch::Apart,
                     )
                 }
             };
+            let (max_approach, residual_approach) = core.law().loading(&state);
             writeln!(
                 writer,
-                "{},{i},{j},{approach},{normal_force},{},{},{},{}",
+                "{},{i},{j},{approach},{normal_force},{},{max_approach},{residual_approach},{}",
                 core.time(),
                 state.shear_force,
-                state.normal.max_approach,
-                state.normal.residual_approach,
                 branch_name(branch)
             )
             .map_err(|e| OutputError::new(&path, e))?;

@@ -6,7 +6,8 @@
 //! over W·2r; `applied_pressure` (Pa), f(t)/(W·2r); `pressure_avg` (Pa) and `strain_avg`, the
 //! trailing means of the pressure and the strain over the steps of `run.pressure_window`;
 //! `piston_y` (m); `piston_velocity` (m/s, up
-//! positive); `E_k`, `E_r`, `E_p`, `E_pl`, `E_d`, `E_pis`, `E_total`, `W_ext` (J);
+//! positive); `E_k`, `E_r`, `E_p`, `E_pl`, `E_d`, (`E_visc` under a law with a dashpot),
+//! `E_pis`, `E_total`, `W_ext` (J);
 //! `energy_error` = (E_0 + W_ext − E_total)/max W_ext so far (0 before any work); `contacts`,
 //! pairs pressing on each other; `plastic_contacts`, those on the plastic branch (eq. 3) at
 //! this step; `max_approach_over_r`, the largest δ/r so far.
@@ -19,7 +20,7 @@ use serde::ser::{Serialize, SerializeStruct, Serializer};
 
 use super::checkpoint::{decode, encode};
 use super::run::{Context, Observer, OutputError, Summary};
-use crate::engine::ledger::{Ledger, COLUMNS};
+use crate::engine::ledger::{columns, Ledger};
 use crate::engine::Core;
 
 /// One row of the time series.
@@ -75,8 +76,9 @@ pub const LAST: [&str; 4] = [
 
 impl Serialize for Row {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let ledger = columns(self.ledger.viscous.is_some());
         let mut row =
-            serializer.serialize_struct("Row", FIRST.len() + COLUMNS.len() + LAST.len())?;
+            serializer.serialize_struct("Row", FIRST.len() + ledger.len() + LAST.len())?;
         let first = [
             self.t,
             self.strain,
@@ -90,7 +92,7 @@ impl Serialize for Row {
         for (name, value) in FIRST.iter().zip(first) {
             row.serialize_field(name, &value)?;
         }
-        for column in &COLUMNS {
+        for column in &ledger {
             row.serialize_field(column.name, &(column.value)(&self.ledger))?;
         }
         let [error, contacts, plastic, approach] = LAST;
@@ -198,8 +200,10 @@ pub fn reopen(path: &Path, length: u64) -> Result<File, OutputError> {
 
 /// The first `count` rows of a `timeseries.csv`.
 pub fn read_rows(path: &Path, count: usize) -> Result<Vec<Row>, OutputError> {
+    let viscous = read_columns(path, &["E_visc"]).is_ok();
+    let ledger = columns(viscous);
     let mut names: Vec<&str> = FIRST.to_vec();
-    names.extend(COLUMNS.iter().map(|c| c.name));
+    names.extend(ledger.iter().map(|c| c.name));
     names.extend(LAST);
     let columns = read_columns(path, &names)?;
     let available = columns[0].len();
@@ -208,14 +212,14 @@ pub fn read_rows(path: &Path, count: usize) -> Result<Vec<Row>, OutputError> {
         return Err(OutputError::new(path, std::io::Error::other(message)));
     }
     let ledger_at = FIRST.len();
-    let last_at = ledger_at + COLUMNS.len();
+    let last_at = ledger_at + ledger.len();
     Ok((0..count)
         .map(|k| {
             let value = |c: usize| columns[c][k];
             let energy = |name: &str| {
                 value(
                     ledger_at
-                        + COLUMNS
+                        + ledger
                             .iter()
                             .position(|c| c.name == name)
                             .expect("a column"),
@@ -236,6 +240,7 @@ pub fn read_rows(path: &Path, count: usize) -> Result<Vec<Row>, OutputError> {
                     potential: energy("E_p"),
                     plastic: energy("E_pl"),
                     friction: energy("E_d"),
+                    viscous: viscous.then(|| energy("E_visc")),
                     piston: energy("E_pis"),
                     external_work: energy("W_ext"),
                 },
@@ -261,28 +266,43 @@ impl Observer for Rows {
 
 /// Reads the columns `names` of a `timeseries.csv`, one vector each.
 pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, OutputError> {
+    read(path, names, false)
+}
+
+/// [`read_columns`], with an empty vector for a column the file does not have.
+pub fn read_columns_where_present(
+    path: &Path,
+    names: &[&str],
+) -> Result<Vec<Vec<f64>>, OutputError> {
+    read(path, names, true)
+}
+
+fn read(path: &Path, names: &[&str], allow_missing: bool) -> Result<Vec<Vec<f64>>, OutputError> {
     let fail = |e: csv::Error| OutputError::new(path, std::io::Error::other(e));
     let mut reader = csv::Reader::from_path(path).map_err(fail)?;
     let header = reader.headers().map_err(fail)?.clone();
-    let positions: Vec<usize> = names
+    let positions: Vec<Option<usize>> = names
         .iter()
-        .map(|name| {
-            header.iter().position(|h| h == *name).ok_or_else(|| {
+        .map(|name| match header.iter().position(|h| h == *name) {
+            None if !allow_missing => {
                 let message = format!("no column {name}");
-                OutputError::new(path, std::io::Error::other(message))
-            })
+                Err(OutputError::new(path, std::io::Error::other(message)))
+            }
+            found => Ok(found),
         })
         .collect::<Result<_, _>>()?;
     let mut columns = vec![Vec::new(); names.len()];
     for record in reader.records() {
         let record = record.map_err(fail)?;
-        for (column, &k) in columns.iter_mut().zip(&positions) {
-            column.push(
-                record
-                    .get(k)
-                    .and_then(|v| v.parse().ok())
-                    .unwrap_or(f64::NAN),
-            );
+        for (column, k) in columns.iter_mut().zip(&positions) {
+            if let Some(k) = *k {
+                column.push(
+                    record
+                        .get(k)
+                        .and_then(|v| v.parse().ok())
+                        .unwrap_or(f64::NAN),
+                );
+            }
         }
     }
     Ok(columns)

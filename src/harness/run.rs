@@ -412,7 +412,7 @@ pub fn run_from(
     let record_every = resolved.record_every();
     let mut engine = build(
         resolved.engine(),
-        law,
+        law.clone(),
         resolved.inertia(),
         resolved.engine_settings(),
         &resolved.placements(),
@@ -435,7 +435,7 @@ pub fn run_from(
         drive,
         initial_piston_y: resolved.initial_piston_y(),
         width: scene.packing.width,
-        radius: law.radius,
+        radius: law.radius(),
         readings: Readings {
             pressure_avg: TrailingMean::new(resolved.window_steps()),
             strain_avg: TrailingMean::new(resolved.window_steps()),
@@ -615,7 +615,7 @@ pub fn run_from(
             0.0
         },
         yield_depths: depth_histogram(core.first_yield_heights(), gauge.initial_piston_y),
-        max_approach_over_r: core.max_approach() / law.radius,
+        max_approach_over_r: core.max_approach() / law.radius(),
         yield_force: law.yield_force(),
         neighbour_rebuilds: engine.neighbour_rebuilds(),
         rapier_step_seconds: engine.backend_seconds(),

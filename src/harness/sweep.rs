@@ -7,7 +7,7 @@
 //! order (values as given, then seeds), whatever order the runs finished in:
 //!
 //! `KEY, packing.seed, stop_reason, peak_pressure, strain_at_peak, max_strain,
-//! residual_strain, E_k, E_r, E_p, E_pl, E_d, E_pis, W_ext, plastic_pair_fraction,
+//! residual_strain, E_k, E_r, E_p, E_pl, E_d, E_visc, E_pis, W_ext, plastic_pair_fraction,
 //! max_energy_error, wall_seconds, particle_steps_per_second, folder`.
 //!
 //! A granular run is chaotic, so a single run is one sample: with several seeds
@@ -27,16 +27,16 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
 use super::observers::{energy_lines, resume_folder, run_folder};
-use super::record::read_columns;
+use super::record::read_columns_where_present;
 use super::run::{Context, Observer, OutputError, RunError, Summary};
 use super::trends::{markdown, trends};
-use crate::engine::ledger::{Column, COLUMNS};
+use crate::engine::ledger::{columns, Column};
 use crate::engine::Core;
 use crate::report::plots::{grid, line_chart, Panel, PlotError, Series, PALETTE};
 use crate::scene::{setting_key, InputError, Resolved, Scene};
 
 /// The figures of a row after the key and the seed, in the order of `sweep.csv`.
-pub const FIGURES: [&str; 13] = [
+pub const FIGURES: [&str; 14] = [
     "peak_pressure",
     "strain_at_peak",
     "max_strain",
@@ -46,15 +46,18 @@ pub const FIGURES: [&str; 13] = [
     "E_p",
     "E_pl",
     "E_d",
+    "E_visc",
     "E_pis",
     "W_ext",
     "plastic_pair_fraction",
     "max_energy_error",
 ];
 
-/// The ledger's columns in a row: all but `E_total`, whose balance `max_energy_error` reports.
-fn ledger_columns() -> impl Iterator<Item = &'static Column> {
-    COLUMNS.iter().filter(|c| c.name != "E_total")
+/// The ledger's columns in a row: all but `E_total`, whose balance `max_energy_error` reports,
+/// and `E_visc` (0 under a law without a dashpot), so that a sweep over `contact.law` has one
+/// table.
+fn ledger_columns() -> impl Iterator<Item = Column> {
+    columns(true).into_iter().filter(|c| c.name != "E_total")
 }
 
 /// What a sweep runs: recorded in `sweep.toml`.
@@ -310,7 +313,13 @@ impl Row {
             .map(String::from),
         );
         for pointer in pointers {
-            fields.push(number(summary.pointer(&format!("/{pointer}"))?)?);
+            let value = summary.pointer(&format!("/{pointer}"));
+            // A law without a dashpot writes no E_visc: its row has 0 there, as Row::of gives.
+            let value = match value {
+                None if pointer == "energies/E_visc" => "0".to_string(),
+                value => number(value?)?,
+            };
+            fields.push(value);
         }
         fields.push(member.folder.clone());
         Some(Row { fields })
@@ -540,12 +549,13 @@ fn draw_figures(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
         "pressure_avg",
         "applied_pressure",
     ];
-    names.extend(COLUMNS.iter().map(|c| c.name));
+    names.extend(columns(true).iter().map(|c| c.name));
     for (k, value) in definition.values.iter().enumerate() {
-        let readable = rows
-            .iter()
-            .filter(|r| &r.fields[0] == value)
-            .find_map(|r| read_columns(&out.join(r.folder()).join("timeseries.csv"), &names).ok());
+        let readable = rows.iter().filter(|r| &r.fields[0] == value).find_map(|r| {
+            // A member under a law without a dashpot has no E_visc: an empty column.
+            let path = out.join(r.folder()).join("timeseries.csv");
+            read_columns_where_present(&path, &names).ok()
+        });
         let Some(columns) = readable else {
             continue;
         };
@@ -570,15 +580,15 @@ fn draw_figures(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
             points: pairs(1, 4, 1.0),
         });
         let lines = energy_lines(&|name| {
-            let y = names
-                .iter()
-                .position(|n| *n == name)
-                .expect("a ledger column");
-            columns[0]
-                .iter()
-                .zip(&columns[y])
-                .map(|(&t, &e)| (t * 1e3, e))
-                .collect()
+            let y = names.iter().position(|n| *n == name)?;
+            // An empty column is one the member's law does not have.
+            (!columns[y].is_empty()).then(|| {
+                columns[0]
+                    .iter()
+                    .zip(&columns[y])
+                    .map(|(&t, &e)| (t * 1e3, e))
+                    .collect()
+            })
         });
         energies.push(Panel {
             caption: label,

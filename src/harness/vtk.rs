@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 use super::checkpoint::{decode, encode};
 use super::run::{Context, Observer, OutputError, Summary};
-use crate::contact::normal::Branch;
+use crate::contact::law::Branch;
 use crate::engine::Core;
 
 /// Writes a frame every `interval` of simulated time, and the collection at the end.
@@ -62,7 +62,7 @@ fn frame(core: &Core) -> String {
         .iter()
         .filter(|p| p.normal_force > 0.0)
         .collect();
-    let radius = core.law().radius;
+    let radius = core.law().radius();
     let mut xml = String::new();
     let _ = write!(
         xml,

@@ -19,10 +19,13 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 pub use overrides::{apply_override, setting_key};
 pub use resolve::Resolved;
 
-use crate::contact::{ContactLaw, HertzConstant};
+use crate::contact::laws::danylenko_mykulyak::DanylenkoMykulyak;
+use crate::contact::laws::{Builtin, Elements, LawName, Tables};
+use crate::contact::tangential::Tangential;
+use crate::contact::HertzConstant;
 use crate::engine::rapier::{Options, Pipeline, Response};
 use crate::engine::timestep::Accuracy;
-use crate::engine::{Choice, EngineKind, Inertia, Settings};
+use crate::engine::{Choice, EngineKind, Inertia, Law, Settings};
 
 /// A bad input: which file (or command line), which key, what is allowed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -223,11 +226,15 @@ impl Default for Material {
     }
 }
 
-/// `[contact]`: the law between elements (paper's constants).
+/// `[contact]`: the law between elements: which law, the paper's constants, the other laws'
+/// tables, and the tangential spring every law shares. (Its unknown keys are refused by
+/// [`check_contact_keys`]: serde cannot deny them beside the flattened tables.)
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(default)]
 pub struct Contact {
-    /// Plasticity limit P_pl (Pa); `inf` (or `"inf"`) is the elastic law.
+    /// The normal law (docs/model.md §3, §10–12; [`crate::contact::laws`]).
+    pub law: LawName,
+    /// Plasticity limit P_pl (Pa) of the paper's law; `inf` (or `"inf"`) is the elastic law.
     #[serde(deserialize_with = "plastic_limit")]
     pub p_pl: f64,
     /// `"paper"` (C as printed, on the half overlap) or `"textbook"` (2√2·C).
@@ -238,16 +245,74 @@ pub struct Contact {
     pub friction: f64,
     /// Whether pairs remember their plastic flat across separation (eq. 6).
     pub memory: bool,
+    /// `[contact.NAME]`: the constants of the laws besides the paper's.
+    #[serde(flatten)]
+    pub tables: Tables,
+}
+
+/// The keys `[contact]` takes besides the laws' tables.
+const CONTACT_KEYS: [&str; 6] = [
+    "law",
+    "p_pl",
+    "hertz_constant",
+    "shear_stiffness",
+    "friction",
+    "memory",
+];
+
+/// Refuses a key of `[contact]` that is neither one of [`CONTACT_KEYS`] nor a law's table.
+fn check_contact_keys(table: &toml::Table) -> Result<(), (String, String)> {
+    let Some(contact) = table.get("contact").and_then(|c| c.as_table()) else {
+        return Ok(());
+    };
+    for key in contact.keys() {
+        let known = CONTACT_KEYS.contains(&key.as_str())
+            || LawName::ALL
+                .iter()
+                .any(|n| n.name() == key && *n != LawName::DanylenkoMykulyak);
+        if !known {
+            let tables: Vec<String> = LawName::ALL[1..]
+                .iter()
+                .map(|n| format!("[contact.{}]", n.name()))
+                .collect();
+            return Err((
+                format!("contact.{key}"),
+                format!(
+                    "unknown key; [contact] takes {} and the tables {}",
+                    CONTACT_KEYS.join(", "),
+                    tables.join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+impl Contact {
+    /// The paper's law with these constants and elements of `material`.
+    pub fn paper_law(&self, material: &Material) -> DanylenkoMykulyak {
+        let m = material;
+        DanylenkoMykulyak {
+            radius: m.radius,
+            hertz: self
+                .hertz_constant
+                .value(m.youngs_modulus, m.poisson_ratio, m.radius),
+            plastic_limit: self.p_pl,
+            memory: self.memory,
+        }
+    }
 }
 
 impl Default for Contact {
     fn default() -> Self {
         Contact {
+            law: LawName::DanylenkoMykulyak,
             p_pl: f64::INFINITY,
             hertz_constant: HertzConstant::Paper,
             shear_stiffness: 2.7e6,
             friction: 0.1,
             memory: true,
+            tables: Tables::default(),
         }
     }
 }
@@ -510,6 +575,12 @@ impl Scene {
         for setting in overrides {
             apply_override(table, setting)?;
         }
+        check_contact_keys(table).map_err(|(key, message)| {
+            let overridden = overrides
+                .iter()
+                .any(|o| overrides::setting_key(o).starts_with(&key));
+            InputError::new(if overridden { "--set" } else { source }, &key, message)
+        })?;
         let scene: Scene = table.clone().try_into().map_err(|e: toml::de::Error| {
             let message = one_line(&e.to_string());
             // The parser names the key as "in `section.key`": add what it allows.
@@ -574,20 +645,34 @@ impl Scene {
         Ok((scene, path))
     }
 
-    /// The contact law this scene's constants define.
-    pub fn contact_law(&self) -> ContactLaw {
+    /// The contact law this scene's constants define, compiled for the engines.
+    pub fn contact_law(&self) -> Law {
+        Law::builtin(self.normal_law(), self.material.radius, self.tangential())
+    }
+
+    /// The normal law `contact.law` names, with its constants.
+    pub fn normal_law(&self) -> Builtin {
         let m = &self.material;
-        ContactLaw {
+        let elements = Elements {
+            youngs_modulus: m.youngs_modulus,
+            poisson_ratio: m.poisson_ratio,
             radius: m.radius,
-            hertz: self
-                .contact
-                .hertz_constant
-                .value(m.youngs_modulus, m.poisson_ratio, m.radius),
-            plastic_limit: self.contact.p_pl,
+            mass: self.inertia().mass,
+        };
+        Builtin::of(
+            self.contact.law,
+            self.contact.paper_law(m),
+            &self.contact.tables,
+            &elements,
+        )
+    }
+
+    /// The tangential springs' constants.
+    pub fn tangential(&self) -> Tangential {
+        Tangential {
             shear_stiffness: self.contact.shear_stiffness,
             friction: self.contact.friction,
             wall_friction: self.walls.friction,
-            memory: self.contact.memory,
         }
     }
 

@@ -13,7 +13,6 @@ use std::path::Path;
 
 use super::packing::{generate, top_of};
 use super::{InputError, PairSelection, Scene, Setting, Shape};
-use crate::contact::ContactLaw;
 use crate::engine::{short, timestep, Choice, Inertia, Placement, Settings};
 
 /// The most steps a run may take: more is a scene whose time step is degenerate.
@@ -125,7 +124,9 @@ impl Resolved {
             scene.material.thickness = Setting::Value(2.0 * scene.material.radius);
         }
         let (law, inertia) = (scene.contact_law(), scene.inertia());
-        let per_row = (scene.packing.width / (2.0 * law.radius)).floor().max(1.0);
+        let per_row = (scene.packing.width / (2.0 * law.radius()))
+            .floor()
+            .max(1.0);
         let piston_mass = scene.piston.mass.or(per_row * inertia.mass);
         scene.piston.mass = Setting::Value(piston_mass);
         let load = scene.piston.f0;
@@ -243,7 +244,7 @@ impl Resolved {
     }
 
     /// The contact law.
-    pub fn law(&self) -> ContactLaw {
+    pub fn law(&self) -> crate::engine::Law {
         self.scene.contact_law()
     }
 

@@ -80,6 +80,10 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         }
         "contact.friction" | "walls.friction" | "piston.f0" => "a finite number ≥ 0",
         "contact.memory" => "true or false",
+        "contact.law" => {
+            "\"danylenko_mykulyak\", \"thornton_ning\", \"walton_braun\" or \"viscoelastic_hertz\""
+        }
+        "contact.thornton_ning.unloading" => "\"thornton_ning\" or \"liggghts\"",
         "packing.kind" => "\"deposition\", \"loose\", \"lattice\" or \"file\"",
         "packing.count" => "a whole number in [1, 10000000]",
         "packing.seed" => "a whole number ≥ 0",
@@ -132,6 +136,7 @@ pub fn check(scene: &Scene) -> Check {
         ));
     }
     positive("contact.shear_stiffness", c.shear_stiffness)?;
+    c.tables.check()?;
     non_negative("contact.friction", c.friction)?;
     non_negative("walls.friction", scene.walls.friction)?;
 

@@ -54,3 +54,36 @@ pub fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
         (seed >> 11) as f64 / (1u64 << 53) as f64
     }
 }
+
+/// The paper's law and its springs as a scene sets them, for the closed forms of the tests.
+pub struct Paper {
+    /// Element radius r (m).
+    pub radius: f64,
+    /// Hertz constant C (N/m^{3/2}).
+    pub hertz: f64,
+    /// Friction coefficient C_k.
+    pub friction: f64,
+    /// Tangential stiffness C_s (N/m).
+    pub shear_stiffness: f64,
+    law: dem2d::contact::laws::danylenko_mykulyak::DanylenkoMykulyak,
+}
+
+impl Paper {
+    /// Yield approach δ_pl (m).
+    pub fn yield_approach(&self) -> f64 {
+        self.law.yield_approach()
+    }
+}
+
+/// The paper's constants of `scene`.
+pub fn paper(scene: &Scene) -> Paper {
+    let law = scene.contact.paper_law(&scene.material);
+    let springs = scene.tangential();
+    Paper {
+        radius: law.radius,
+        hertz: law.hertz,
+        friction: springs.friction,
+        shear_stiffness: springs.shear_stiffness,
+        law,
+    }
+}

@@ -1,4 +1,5 @@
-//! Per-contact energies of the ledger (docs/model.md §7, the paper's Fig. 2).
+//! The paper's law's energies for the ledger (docs/model.md §7, the paper's Fig. 2); the
+//! tangential spring's are in [`crate::contact::tangential`].
 //!
 //! The work of the normal force along the centre distance is `F_n·dδ̃ = 2F_n·dδ`, so
 //!
@@ -11,27 +12,22 @@
 //!   and increasing; it is 0 below `δ_pl`. It is evaluated with `k = 2π r P_pl = C√δ_pl` as
 //!   `k δ_m² − k δ_pl²/5 − (4/5)·F·(F/C)^{2/3}` with `F = kδ_m`, which neither overflows nor
 //!   underflows into `0·∞` for a tiny P_pl;
-//! * tangential spring energy `F_s²/(2C_s)`;
-//! * friction dissipation of one step: the tangential work not stored in the spring,
-//!   `ΔE_d = −½(F_s,old + F_s,new)·w_t·dt − (F_s,new² − F_s,old²)/(2C_s)`. It is exactly 0 while
-//!   sticking, and non-negative while the cap clips a force that keeps its sign over the step;
-//!   the spring energy released when `F_n` falls or the contact ends is booked here too;
 //! * wall (mirror) contact: `E_w = (2/5)·C·δ_w^{5/2}` (the element alone moves by `dδ_w`).
 
 use super::normal::NormalState;
-use super::ContactLaw;
+use super::DanylenkoMykulyak;
 
 /// Elastic energy (J) stored in a pair at approach `δ`: `(4/5)C(δ − δ_k)^{5/2}`.
 ///
 /// Without a branch on the sign of `δ − δ_k` (`C·0·0·√0` is the +0 of a pair apart): the ledger
 /// sums it over every candidate, about half of them apart in no predictable order.
-pub fn stored_normal_energy(law: &ContactLaw, approach: f64, state: NormalState) -> f64 {
+pub fn stored_normal_energy(law: &DanylenkoMykulyak, approach: f64, state: NormalState) -> f64 {
     let elastic = (approach - state.residual_approach).max(0.0);
     0.8 * law.hertz * elastic * elastic * elastic.sqrt()
 }
 
 /// Plastic dissipation `D(δ_m)` (J) of a pair loaded to `δ_m`; 0 below `δ_pl` and when elastic.
-pub fn plastic_dissipation(law: &ContactLaw, max_approach: f64) -> f64 {
+pub fn plastic_dissipation(law: &DanylenkoMykulyak, max_approach: f64) -> f64 {
     let yield_approach = law.yield_approach();
     if max_approach.is_nan() || max_approach <= yield_approach {
         return 0.0;
@@ -43,29 +39,8 @@ pub fn plastic_dissipation(law: &ContactLaw, max_approach: f64) -> f64 {
     k * (max_approach * max_approach - 0.2 * yield_approach * yield_approach) - returned
 }
 
-/// Energy (J) of a tangential spring carrying `F_s`: `F_s²/(2C_s)`.
-pub fn spring_energy(law: &ContactLaw, shear_force: f64) -> f64 {
-    if shear_force == 0.0 {
-        0.0
-    } else {
-        shear_force * shear_force / (2.0 * law.shear_stiffness)
-    }
-}
-
-/// Friction dissipation (J) of one step in which the spring went from `old` to `new` under slip
-/// velocity `w_t` over `dt`: the tangential work not stored in the spring.
-pub fn friction_dissipation(
-    law: &ContactLaw,
-    old: f64,
-    new: f64,
-    slip_velocity: f64,
-    dt: f64,
-) -> f64 {
-    -0.5 * (old + new) * slip_velocity * dt - (spring_energy(law, new) - spring_energy(law, old))
-}
-
 /// Elastic energy (J) of an element pressed `δ_w` into a wall: `(2/5)C δ_w^{5/2}`.
-pub fn wall_energy(law: &ContactLaw, wall_approach: f64) -> f64 {
+pub fn wall_energy(law: &DanylenkoMykulyak, wall_approach: f64) -> f64 {
     if wall_approach > 0.0 {
         0.4 * law.hertz * wall_approach * wall_approach * wall_approach.sqrt()
     } else {
@@ -75,12 +50,12 @@ pub fn wall_energy(law: &ContactLaw, wall_approach: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use super::super::normal::{normal_force, residual_approach};
+    use super::super::tests::paper_law;
     use super::*;
-    use crate::contact::normal::{normal_force, residual_approach};
-    use crate::contact::tests::paper_law;
 
     /// `2∫F_n dδ` along the virgin curve by the trapezoidal rule on a fine grid.
-    fn loading_work(law: &ContactLaw, max_approach: f64) -> f64 {
+    fn loading_work(law: &DanylenkoMykulyak, max_approach: f64) -> f64 {
         let n = 200_000;
         let h = max_approach / n as f64;
         let force = |a: f64| normal_force(law, a, NormalState::default()).force;
@@ -144,14 +119,5 @@ mod tests {
             / (2.0 * h);
         let force = normal_force(&law, approach, state).force;
         assert!((slope / (2.0 * force) - 1.0).abs() < 1e-8);
-    }
-
-    #[test]
-    fn sticking_dissipates_nothing() {
-        let law = paper_law(1e9);
-        let (old, slip, dt) = (3.0, 0.7, 1e-6);
-        let new = old - law.shear_stiffness * slip * dt;
-        let loss = friction_dissipation(&law, old, new, slip, dt);
-        assert!(loss.abs() < 1e-15 * spring_energy(&law, old), "{loss}");
     }
 }

@@ -18,31 +18,9 @@
 //!
 //! With `P_pl = ∞` the law is exactly eq. (2) and the state is left untouched.
 
-use super::ContactLaw;
-
-use serde::{Deserialize, Serialize};
-
-/// What a pair remembers of its normal history: `δ_m` and `δ_k` (m).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct NormalState {
-    /// Largest approach reached, `δ_m`.
-    pub max_approach: f64,
-    /// Residual plastic approach left when the force falls to zero, `δ_k` (eq. 5).
-    pub residual_approach: f64,
-}
-
-/// Which branch of the law produced the force.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Branch {
-    /// `δ ≤ δ_k`: no force.
-    Apart,
-    /// Below the largest approach: eq. (4).
-    Reloading,
-    /// Virgin loading below `δ_pl`: eq. (2).
-    Elastic,
-    /// Virgin loading at or beyond `δ_pl`: eq. (3).
-    Plastic,
-}
+use super::DanylenkoMykulyak;
+use crate::contact::law::Branch;
+pub use crate::contact::law::NormalState;
 
 /// The normal force on a pair and its updated memory.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,21 +35,21 @@ pub struct NormalResponse {
 
 /// Residual approach `δ_k = δ_m − (2π r P_pl δ_m / C)^{2/3}` after plastic loading to `δ_m`
 /// (eq. 5). Only meaningful for `δ_m ≥ δ_pl`.
-pub fn residual_approach(law: &ContactLaw, max_approach: f64) -> f64 {
+pub fn residual_approach(law: &DanylenkoMykulyak, max_approach: f64) -> f64 {
     max_approach - (law.plastic_slope() * max_approach / law.hertz).powf(2.0 / 3.0)
 }
 
 /// Tangent stiffness `dF_n/dδ = (3/2)·C·√δ` (N/m) of the elastic Hertz branch (eq. 2) where it
 /// carries the force `force`, i.e. at `δ = (F/C)^{2/3}`. Against the centre distance of a pair
 /// (the full overlap 2δ) it is half that. The mirror law of a wall has the same form in `δ_w`.
-pub fn hertz_stiffness(law: &ContactLaw, force: f64) -> f64 {
+pub fn hertz_stiffness(law: &DanylenkoMykulyak, force: f64) -> f64 {
     let approach = (force / law.hertz).powf(2.0 / 3.0);
     1.5 * law.hertz * approach.sqrt()
 }
 
 /// The Hertz force `C·x^{3/2}` (N) at an elastic overlap `x > 0` (m): eq. (2) at `x = δ`,
 /// eq. (4) at `x = δ − δ_k`, and the mirror law of a wall at `x = δ_w`. Written once, here.
-pub fn hertz_force(law: &ContactLaw, overlap: f64) -> f64 {
+pub fn hertz_force(law: &DanylenkoMykulyak, overlap: f64) -> f64 {
     law.hertz * overlap * overlap.sqrt()
 }
 
@@ -80,16 +58,14 @@ pub fn hertz_force(law: &ContactLaw, overlap: f64) -> f64 {
 /// The force is continuous where the branches meet, at `δ_pl` (eq. 2 against eq. 3):
 ///
 /// ```
-/// use dem2d::contact::normal::{normal_force, Branch, NormalState};
-/// use dem2d::contact::{ContactLaw, HertzConstant};
+/// use dem2d::contact::law::Branch;
+/// use dem2d::contact::laws::danylenko_mykulyak::normal::{normal_force, NormalState};
+/// use dem2d::contact::laws::danylenko_mykulyak::{DanylenkoMykulyak, HertzConstant};
 ///
-/// let law = ContactLaw {
+/// let law = DanylenkoMykulyak {
 ///     radius: 0.01,
 ///     hertz: HertzConstant::Paper.value(2.0e11, 0.29, 0.01),
 ///     plastic_limit: 1.0e9,
-///     shear_stiffness: 2.7e6,
-///     friction: 0.1,
-///     wall_friction: 0.0,
 ///     memory: true,
 /// };
 /// let yield_approach = law.yield_approach();
@@ -99,7 +75,7 @@ pub fn hertz_force(law: &ContactLaw, overlap: f64) -> f64 {
 /// assert!((below.force / above.force - 1.0).abs() < 1e-10);
 /// assert!((above.force / law.yield_force() - 1.0).abs() < 1e-10);
 /// ```
-pub fn normal_force(law: &ContactLaw, approach: f64, state: NormalState) -> NormalResponse {
+pub fn normal_force(law: &DanylenkoMykulyak, approach: f64, state: NormalState) -> NormalResponse {
     if law.is_plastic() {
         normal_force_as::<true>(law, approach, state)
     } else {
@@ -118,10 +94,10 @@ pub fn elastic_branch(approach: f64) -> Branch {
 }
 
 /// [`normal_force`] compiled for a law known to be plastic (`PLASTIC`, `P_pl` finite) or
-/// elastic; the contact models of [`super::model`] call it with their variant's constant.
+/// elastic; the law's compiled variants ([`super::Variant`]) call it with their constant.
 #[inline(always)]
 pub fn normal_force_as<const PLASTIC: bool>(
-    law: &ContactLaw,
+    law: &DanylenkoMykulyak,
     approach: f64,
     state: NormalState,
 ) -> NormalResponse {
@@ -171,8 +147,8 @@ pub fn normal_force_as<const PLASTIC: bool>(
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::paper_law;
     use super::*;
-    use crate::contact::tests::paper_law;
 
     fn fresh() -> NormalState {
         NormalState::default()

@@ -10,23 +10,11 @@
 //! Otherwise the pair starts fresh; what it dissipated stays booked in the ledger.
 
 use super::normal::NormalState;
-use super::ContactLaw;
-
-use serde::{Deserialize, Serialize};
-
-/// Orientation of a pair when it separated (rad).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SeparationPose {
-    /// Body angle of element i.
-    pub angle_i: f64,
-    /// Body angle of element j.
-    pub angle_j: f64,
-    /// Angle of the line of centres `n = (x_i − x_j)/d`.
-    pub line_angle: f64,
-}
+use super::DanylenkoMykulyak;
+use crate::contact::pair::SeparationPose;
 
 /// Half the angle `φ = 2·arcsin(√(2δ_k/r))` within which a flat of depth `δ_k` is still met.
-pub fn flat_angle(law: &ContactLaw, residual_approach: f64) -> f64 {
+pub fn flat_angle(law: &DanylenkoMykulyak, residual_approach: f64) -> f64 {
     let sine_squared = 2.0 * residual_approach / law.radius;
     if sine_squared >= 1.0 {
         std::f64::consts::PI
@@ -44,7 +32,7 @@ fn wrap(angle: f64) -> f64 {
 /// The normal state a pair brings into a new contact: its memory if the flats still face each
 /// other (eq. 6), else a fresh state.
 pub fn recall(
-    law: &ContactLaw,
+    law: &DanylenkoMykulyak,
     remembered: NormalState,
     at_separation: SeparationPose,
     now: SeparationPose,
@@ -62,8 +50,8 @@ pub fn recall(
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::paper_law;
     use super::*;
-    use crate::contact::tests::paper_law;
 
     const POSE: SeparationPose = SeparationPose {
         angle_i: 0.3,

@@ -1,0 +1,194 @@
+//! A scene's contact law as the engines hold it: a [`NormalLaw`] composed with its springs
+//! ([`crate::contact::model`]) and compiled into the force pass and the stored-energy pass of
+//! its variant, called through one pointer per pass. The passes themselves are generic
+//! ([`super::forces`]); this is where a law of any type, the crate's or a user's, enters the
+//! engines.
+
+use std::sync::Arc;
+
+use super::core::Core;
+use super::forces;
+use super::Fault;
+use crate::contact::law::{Account, ElasticImpact, History, NormalLaw, Recall, WithLaw};
+use crate::contact::laws::Builtin;
+use crate::contact::model::{compose, ContactModel, WithModel};
+use crate::contact::pair::PairState;
+use crate::contact::tangential::Tangential;
+
+/// The passes of one compiled [`ContactModel`], and what the engines and the time step ask of
+/// its law.
+trait Passes: Send + Sync {
+    fn forces(&self, core: &mut Core, dt: Option<f64>, walls: &[(u32, u8)]) -> Result<(), Fault>;
+    fn stored_energy(&self, core: &Core) -> (f64, (usize, usize));
+    fn name(&self) -> &'static str;
+    fn recall(&self) -> Recall;
+    fn account(&self) -> Option<Account>;
+    fn stiffness(&self, force: f64) -> f64;
+    fn yield_force(&self) -> f64;
+    fn elastic_impact(&self, mass: f64, normal_speed: f64) -> ElasticImpact;
+    fn loading(&self, history: [f64; 2]) -> (f64, f64);
+}
+
+impl<M: ContactModel> Passes for M {
+    fn forces(&self, core: &mut Core, dt: Option<f64>, walls: &[(u32, u8)]) -> Result<(), Fault> {
+        forces::force_pass(self, core, dt, walls)
+    }
+
+    fn stored_energy(&self, core: &Core) -> (f64, (usize, usize)) {
+        forces::stored_energy_of(self, core)
+    }
+
+    fn name(&self) -> &'static str {
+        M::Law::NAME
+    }
+
+    fn recall(&self) -> Recall {
+        M::Law::RECALL
+    }
+
+    fn account(&self) -> Option<Account> {
+        M::Law::ACCOUNT
+    }
+
+    fn stiffness(&self, force: f64) -> f64 {
+        self.law().stiffness(force)
+    }
+
+    fn yield_force(&self) -> f64 {
+        self.law().yield_force()
+    }
+
+    fn elastic_impact(&self, mass: f64, normal_speed: f64) -> ElasticImpact {
+        self.law().elastic_impact(mass, normal_speed)
+    }
+
+    fn loading(&self, history: [f64; 2]) -> (f64, f64) {
+        <M::Law as NormalLaw>::History::from_values(history).loading()
+    }
+}
+
+/// A contact law compiled for the engines: the normal law, the elements' radius and the springs.
+#[derive(Clone)]
+pub struct Law {
+    passes: Arc<dyn Passes>,
+    radius: f64,
+    tangential: Tangential,
+}
+
+impl std::fmt::Debug for Law {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Law")
+            .field("name", &self.name())
+            .field("radius", &self.radius)
+            .field("tangential", &self.tangential)
+            .finish()
+    }
+}
+
+struct Compile;
+
+impl WithModel for Compile {
+    type Output = Arc<dyn Passes>;
+    fn apply<M: ContactModel>(self, model: M) -> Arc<dyn Passes> {
+        Arc::new(model)
+    }
+}
+
+struct CompileLaw {
+    radius: f64,
+    tangential: Tangential,
+}
+
+impl WithLaw for CompileLaw {
+    type Output = Law;
+    fn apply<L: NormalLaw>(self, law: L) -> Law {
+        Law::new(law, self.radius, self.tangential)
+    }
+}
+
+impl Law {
+    /// `law` between elements of radius `radius` (m), with the springs `tangential`: any type
+    /// implementing [`NormalLaw`], the crate's or a user's (`examples/custom_law.rs`).
+    pub fn new<L: NormalLaw>(law: L, radius: f64, tangential: Tangential) -> Self {
+        Law {
+            passes: compose(law, radius, tangential, Compile),
+            radius,
+            tangential,
+        }
+    }
+
+    /// One of the laws dem2d ships.
+    pub fn builtin(law: Builtin, radius: f64, tangential: Tangential) -> Self {
+        law.select(CompileLaw { radius, tangential })
+    }
+
+    /// The name `contact.law` gives the normal law.
+    pub fn name(&self) -> &'static str {
+        self.passes.name()
+    }
+
+    /// The elements' radius `r` (m).
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// The springs' constants.
+    pub fn tangential(&self) -> &Tangential {
+        &self.tangential
+    }
+
+    /// True when pairs carry a tangential spring.
+    pub fn has_friction(&self) -> bool {
+        self.tangential.has_friction()
+    }
+
+    /// True when element–plane contacts carry a tangential spring.
+    pub fn has_wall_friction(&self) -> bool {
+        self.tangential.has_wall_friction()
+    }
+
+    /// What becomes of a pair's history once its elements are apart.
+    pub fn recall(&self) -> Recall {
+        self.passes.recall()
+    }
+
+    /// The ledger account of the law's dissipation, if it dissipates.
+    pub fn account(&self) -> Option<Account> {
+        self.passes.account()
+    }
+
+    /// The largest tangent stiffness `dF_n/dδ` (N/m) of a pair carrying up to `force` (N).
+    pub fn stiffness(&self, force: f64) -> f64 {
+        self.passes.stiffness(force)
+    }
+
+    /// The normal force (N) at which a fresh pair yields; infinite for a law that never does.
+    pub fn yield_force(&self) -> f64 {
+        self.passes.yield_force()
+    }
+
+    /// The scales of an elastic impact of two elements of mass `mass` at `normal_speed`.
+    pub fn elastic_impact(&self, mass: f64, normal_speed: f64) -> ElasticImpact {
+        self.passes.elastic_impact(mass, normal_speed)
+    }
+
+    /// The largest approach `δ_m` and the residual approach `δ_k` (m) a pair's history holds.
+    pub fn loading(&self, state: &PairState) -> (f64, f64) {
+        self.passes.loading(state.history)
+    }
+
+    /// Forces and torques at the current positions ([`forces::force_pass`]).
+    pub(crate) fn forces(
+        &self,
+        core: &mut Core,
+        dt: Option<f64>,
+        walls: &[(u32, u8)],
+    ) -> Result<(), Fault> {
+        self.passes.forces(core, dt, walls)
+    }
+
+    /// The stored energy and the pressing and plastic pairs ([`forces::stored_energy_of`]).
+    pub(crate) fn stored_energy(&self, core: &Core) -> (f64, (usize, usize)) {
+        self.passes.stored_energy(core)
+    }
+}
