@@ -3,8 +3,9 @@
 //!
 //! The layers, each depending only on those before it (docs/design.md §1):
 //!
-//! * [`contact`]: the law, engine-free: eqs. (1)–(9), the wall contact and the per-contact
-//!   energies, and the [`contact::model::ContactModel`] variants a scene selects;
+//! * [`contact`]: the laws, engine-free: a law is one type implementing
+//!   [`contact::law::NormalLaw`]; the paper's eqs. (1)–(9) and three peers' laws, the spring,
+//!   the wall contact, and the [`contact::model::ContactModel`] variants a scene selects;
 //! * [`engine`]: the two engines (Rapier-backed and hand-written) over one shared state, force
 //!   pass and energy ledger;
 //! * [`harness`]: the experiments driven from code: the piston drive of eq. (10), the run loop

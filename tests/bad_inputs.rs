@@ -106,6 +106,39 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
             &["contact.hertz_constant", "textbook"],
         ),
         ("contact.friction=-0.1", &["contact.friction", "≥ 0"]),
+        ("contact.law=\"hooke\"", &["contact.law", "thornton_ning"]),
+        (
+            "contact.bogus=1",
+            &["contact.bogus", "[contact.walton_braun]"],
+        ),
+        (
+            "contact.thornton_ning.yield_stress=0",
+            &["contact.thornton_ning.yield_stress", "> 0"],
+        ),
+        (
+            "contact.thornton_ning.yield_stress=inf",
+            &["contact.thornton_ning.yield_stress", "finite"],
+        ),
+        (
+            "contact.thornton_ning.unloading=\"hertz\"",
+            &["contact.thornton_ning.unloading", "liggghts"],
+        ),
+        ("contact.thornton_ning.bogus=1", &["bogus", "yield_stress"]),
+        (
+            "contact.walton_braun.loading_stiffness=-1",
+            &["contact.walton_braun.loading_stiffness", "> 0"],
+        ),
+        (
+            "contact.walton_braun.unloading_stiffness=1e6",
+            &[
+                "contact.walton_braun.unloading_stiffness",
+                "≥ loading_stiffness",
+            ],
+        ),
+        (
+            "contact.viscoelastic_hertz.alpha=-0.1",
+            &["contact.viscoelastic_hertz.alpha", "≥ 0"],
+        ),
         (
             "contact.shear_stiffness=0",
             &["contact.shear_stiffness", "> 0"],

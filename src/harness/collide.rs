@@ -11,12 +11,14 @@
 //! velocity along the line of centres), tangential restitution `−w_t,after / w_t,before` of the contact-point slip velocity
 //! (eq. 9; absent when the impact has no slip), the largest approach δ, the residual approach
 //! δ_k, the contact time (the instant of separation interpolated linearly between steps), the
-//! largest `F_n`, the plastic and friction energy it dissipated and the relative energy error.
+//! largest `F_n`, the plastic, friction (and, under a dashpot law, viscous) energy it dissipated
+//! and the relative energy error. Any law of `contact.law` collides: the time step and the
+//! checks take its elastic scales ([`crate::contact::law::NormalLaw::elastic_impact`]).
 
 use nalgebra::Vector2;
 use serde::Serialize;
 
-use crate::contact::law::{Branch, Recall};
+use crate::contact::law::{Account, Branch, Recall};
 use crate::contact::pair::approach;
 use crate::contact::tangential::slip_velocity;
 use crate::engine::{build, short, timestep, Engine, Fault, Pair, Placement};
@@ -146,6 +148,9 @@ pub struct CollisionReport {
     pub plastic_energy: f64,
     /// Friction dissipation (J).
     pub friction_energy: f64,
+    /// Viscous dissipation (J), under a law with a dashpot.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub viscous_energy: Option<f64>,
     /// (E_after − E_before)/E_before, E the ledger's total.
     pub energy_error: f64,
     /// Largest |E − E_before|/E_before during the collision.
@@ -382,6 +387,8 @@ impl Collider {
         let mut previous = (0.0, remembered);
         let mut touched = false;
         let mut max_energy_error = 0.0f64;
+        let mut ended = None;
+        let settles = self.engine.core().law().account() == Some(Account::Viscous);
         let contact_time = loop {
             if self.engine.core().steps() - start_steps >= budget {
                 return Err(CollideError::NoSeparation {
@@ -426,11 +433,18 @@ impl Collider {
                 });
             }
             touched |= pair.state.touching;
-            if touched && !pair.state.touching {
+            if touched && !pair.state.touching && ended.is_none() {
                 // Interpolate the instant at which δ crossed δ_k.
                 let residual = self.engine.core().law().loading(&pair.state).1;
                 let (before, after) = (previous.1 - residual, pair.approach - residual);
-                break time - self.dt * after / (after - before);
+                ended = Some(time - self.dt * after / (after - before));
+            }
+            if let Some(ended) = ended {
+                // A dashpot that holds the force at 0 while the elements still overlap goes on
+                // dissipating what they store until they are apart.
+                if !(settles && pair.state.overlapping) {
+                    break ended;
+                }
             }
             previous = (pair.normal_force, pair.approach);
         };
@@ -455,6 +469,10 @@ impl Collider {
             memory_reused: remembered > 0.0,
             plastic_energy: end.plastic - start.plastic,
             friction_energy: end.friction - start.friction,
+            viscous_energy: end
+                .viscous
+                .zip(start.viscous)
+                .map(|(end, start)| end - start),
             energy_error: (end.total() - start.total()) / start.total(),
             max_energy_error,
             spin_after: [self.engine.core().spin(0), self.engine.core().spin(1)],

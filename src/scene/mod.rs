@@ -260,11 +260,13 @@ const CONTACT_KEYS: [&str; 6] = [
     "memory",
 ];
 
-/// Refuses a key of `[contact]` that is neither one of [`CONTACT_KEYS`] nor a law's table.
+/// Refuses a key of `[contact]` that is neither one of [`CONTACT_KEYS`] nor a law's table, and
+/// a law's table that does not read.
 fn check_contact_keys(table: &toml::Table) -> Result<(), (String, String)> {
     let Some(contact) = table.get("contact").and_then(|c| c.as_table()) else {
         return Ok(());
     };
+    Tables::read_each(contact)?;
     for key in contact.keys() {
         let known = CONTACT_KEYS.contains(&key.as_str())
             || LawName::ALL

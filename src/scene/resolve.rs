@@ -13,7 +13,7 @@ use std::path::Path;
 
 use super::packing::{generate, top_of};
 use super::{InputError, PairSelection, Scene, Setting, Shape};
-use crate::engine::{short, timestep, Choice, Inertia, Placement, Settings};
+use crate::engine::{short, timestep, Choice, Inertia, Law, Placement, Settings};
 
 /// The most steps a run may take: more is a scene whose time step is degenerate.
 pub const MAX_STEPS: f64 = 1e10;
@@ -70,6 +70,8 @@ pub struct Resolved {
     pub pressure_window: f64,
     /// Piston mass M (kg).
     pub piston_mass: f64,
+    /// A law given in code ([`Resolved::with_law`]) instead of the one `contact.law` names.
+    custom_law: Option<Law>,
 }
 
 impl Resolved {
@@ -87,6 +89,26 @@ impl Resolved {
         scene: &Scene,
         scene_file: &Path,
         centres: Vec<[f64; 2]>,
+    ) -> Result<Self, InputError> {
+        Self::resolve(scene, scene_file, centres, None)
+    }
+
+    /// [`Resolved::in_memory`] under a law given in code, of any type implementing
+    /// [`crate::contact::law::NormalLaw`] ([`Law::new`]), instead of the one `contact.law`
+    /// names: the automatic step takes its stiffness. `examples/custom_law.rs` runs one. A
+    /// checkpoint of such a run resumes only from code, with the same law.
+    pub fn with_law(scene: &Scene, law: Law) -> Result<Self, InputError> {
+        let origin = Path::new("(in memory)");
+        scene.validate(&origin.display().to_string())?;
+        let centres = generate(scene, origin)?;
+        Self::resolve(scene, origin, centres, Some(law))
+    }
+
+    fn resolve(
+        scene: &Scene,
+        scene_file: &Path,
+        centres: Vec<[f64; 2]>,
+        custom_law: Option<Law>,
     ) -> Result<Self, InputError> {
         let origin = scene_file.display().to_string();
         scene.validate(&origin)?;
@@ -123,7 +145,8 @@ impl Resolved {
         if scene.material.shape == Shape::Disc && scene.material.thickness == Setting::Auto {
             scene.material.thickness = Setting::Value(2.0 * scene.material.radius);
         }
-        let (law, inertia) = (scene.contact_law(), scene.inertia());
+        let inertia = scene.inertia();
+        let law = custom_law.clone().unwrap_or_else(|| scene.contact_law());
         let per_row = (scene.packing.width / (2.0 * law.radius()))
             .floor()
             .max(1.0);
@@ -215,6 +238,7 @@ impl Resolved {
             record_interval,
             pressure_window,
             piston_mass,
+            custom_law,
         })
     }
 
@@ -244,8 +268,10 @@ impl Resolved {
     }
 
     /// The contact law.
-    pub fn law(&self) -> crate::engine::Law {
-        self.scene.contact_law()
+    pub fn law(&self) -> Law {
+        self.custom_law
+            .clone()
+            .unwrap_or_else(|| self.scene.contact_law())
     }
 
     /// Mass and moment of inertia of one element.

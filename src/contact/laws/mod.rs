@@ -103,6 +103,35 @@ macro_rules! laws {
             }
         }
 
+        impl Tables {
+            /// Reads each law's table of `contact` (a scene's `[contact]`) on its own, so that a
+            /// key or value it refuses is named in full: `contact.NAME.KEY` and the parser's
+            /// message.
+            pub fn read_each(contact: &toml::Table) -> Result<(), (String, String)> {
+                $(
+                    if let Some(table) = contact.get(stringify!($module)) {
+                        table
+                            .clone()
+                            .try_into::<$module::Keys>()
+                            .map_err(|e| {
+                                let message = e.to_string().replace('\n', " ");
+                                let message = message.trim().to_string();
+                                let field = message
+                                    .rsplit_once("in `")
+                                    .and_then(|(_, rest)| rest.split_once('`'))
+                                    .map(|(field, _)| field.to_string());
+                                let key = match field {
+                                    Some(field) => format!("contact.{}.{field}", stringify!($module)),
+                                    None => format!("contact.{}", stringify!($module)),
+                                };
+                                (key, message)
+                            })?;
+                    }
+                )*
+                Ok(())
+            }
+        }
+
         /// A law dem2d ships, with its constants.
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub enum Builtin {
