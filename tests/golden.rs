@@ -1,5 +1,6 @@
 //! The golden baseline: the time series of `small` under every variant of the paper's law the
-//! scene can turn on, on both engines, compared to the bit with the files in `tests/golden/`.
+//! scene can turn on, and under each peer law, on both engines, compared to the bit with the
+//! files in `tests/golden/`.
 //! It is the net under restructuring (issue 18): a change that moves one bit of what the law
 //! computes fails here, naming the variant, the engine and the first row that differs.
 //!
@@ -16,8 +17,8 @@ use dem2d::harness::collide::{Collider, Impact};
 use dem2d::harness::observers::run_folder;
 use dem2d::scene::Scene;
 
-/// The law's variants: what the scene turns on or off.
-const VARIANTS: [(&str, &[&str]); 7] = [
+/// The law's variants: what the scene turns on or off; and the other laws.
+const VARIANTS: [(&str, &[&str]); 10] = [
     ("full-law", &[]),
     ("elastic", &["contact.p_pl=inf"]),
     ("frictionless", &["contact.friction=0"]),
@@ -25,6 +26,12 @@ const VARIANTS: [(&str, &[&str]); 7] = [
     ("no-memory", &["contact.memory=false"]),
     ("wall-friction", &["walls.friction=0.3"]),
     ("discs", &["material.shape=\"disc\""]),
+    ("thornton-ning", &["contact.law=\"thornton_ning\""]),
+    ("walton-braun", &["contact.law=\"walton_braun\""]),
+    (
+        "viscoelastic-hertz",
+        &["contact.law=\"viscoelastic_hertz\""],
+    ),
 ];
 
 /// Where the golden files are.
@@ -122,4 +129,31 @@ fn binary_collisions_give_the_golden_reports() {
     }
     let text = lines.join("\n") + "\n";
     check("collisions.jsonl", "binary collisions", &text).unwrap();
+    // The peers' laws: one oblique impact with spin each.
+    let mut lines = Vec::new();
+    for law in ["thornton_ning", "walton_braun", "viscoelastic_hertz"] {
+        let scene = Scene::with_overrides(&[
+            "material.youngs_modulus=2e11".into(),
+            format!("contact.law=\"{law}\""),
+            "run.engine=\"reference\"".into(),
+        ])
+        .unwrap();
+        let impact = Impact {
+            speed: 5.0,
+            angle_degrees: 30.0,
+            spin: 5.0,
+        };
+        let report = Collider::new(&scene, impact)
+            .unwrap()
+            .collide(None)
+            .unwrap();
+        lines.push(serde_json::to_string(&report).unwrap());
+    }
+    let text = lines.join("\n") + "\n";
+    check(
+        "peer-collisions.jsonl",
+        "binary collisions of the peers' laws",
+        &text,
+    )
+    .unwrap();
 }
