@@ -10,7 +10,7 @@
 use dem2d::contact::law::Branch;
 use dem2d::contact::law::{ElasticImpact, Normal, NormalLaw, Nothing, Recall};
 use dem2d::engine::Law;
-use dem2d::harness::run::run;
+use dem2d::run::run;
 use dem2d::scene::{Resolved, Scene};
 
 /// A linear spring of stiffness `k` (N/m) against the full overlap.

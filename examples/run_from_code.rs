@@ -6,7 +6,7 @@
 //! ```
 
 use dem2d::engine::EngineKind;
-use dem2d::harness::run::run;
+use dem2d::run::run;
 use dem2d::scene::{Resolved, Scene};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

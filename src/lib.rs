@@ -8,9 +8,12 @@
 //!   the wall contact, and the [`contact::model::ContactModel`] variants a scene selects;
 //! * [`engine`]: the two engines (Rapier-backed and hand-written) over one shared state, force
 //!   pass and energy ledger;
-//! * [`harness`]: the experiments driven from code: the piston drive of eq. (10), the run loop
-//!   and its observers, binary collisions, the comparison of the engines;
-//! * the command line (`src/main.rs`) parses, calls the harness and prints.
+//! * [`run`]: the piston experiment as a library: the run loop, the drive of eq. (10), its
+//!   figures, checkpoints and interruption; what it writes are observers;
+//! * [`output`]: the run folder's writers, each an observer of the loop;
+//! * [`studies`]: what is built on runs: sweeps and trends, the trade-off, the benchmark, the
+//!   binary collision, the comparison of the engines;
+//! * the command line (`src/main.rs`) parses, calls the library and prints.
 //!
 //! [`scene`] (the experiment files and their resolution) and [`report`] (SVG charts of plain
 //! series) are data to the others; [`cells`] is the cell list the packings and the reference
@@ -19,6 +22,8 @@
 pub mod cells;
 pub mod contact;
 pub mod engine;
-pub mod harness;
+pub mod output;
 pub mod report;
+pub mod run;
 pub mod scene;
+pub mod studies;

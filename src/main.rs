@@ -7,18 +7,18 @@ use std::path::{Path, PathBuf};
 use clap::{Parser, Subcommand};
 
 use dem2d::engine::EngineKind;
-use dem2d::harness::bench::{bench, Bench};
-use dem2d::harness::collide::{check_overrides, CollideError, Collider, Impact};
-use dem2d::harness::compare::compare;
-use dem2d::harness::interrupt;
-use dem2d::harness::observers::{resume_folder, run_folder};
-use dem2d::harness::run::{RunError, StopReason, Summary};
-use dem2d::harness::sweep::{
-    members, merge, resume as sweep_resume, sweep, Definition, MergeError, Outcome, Shard,
-};
-use dem2d::harness::tradeoff::{tradeoff, Plan};
+use dem2d::output::observers::{resume_folder, run_folder};
+use dem2d::run::interrupt;
+use dem2d::run::{RunError, StopReason, Summary};
 use dem2d::scene::packing::write_file;
 use dem2d::scene::{experiments, InputError, Resolved, Scene, MAX_SEEDS};
+use dem2d::studies::bench::{bench, Bench};
+use dem2d::studies::collide::{check_overrides, CollideError, Collider, Impact};
+use dem2d::studies::compare::compare;
+use dem2d::studies::sweep::{
+    members, merge, resume as sweep_resume, sweep, Definition, MergeError, Outcome, Shard,
+};
+use dem2d::studies::tradeoff::{tradeoff, Plan};
 
 /// Exit code of bad input.
 const BAD_INPUT: u8 = 2;

@@ -6,7 +6,7 @@ mod common;
 use std::path::Path;
 
 use common::resolved;
-use dem2d::harness::run::run;
+use dem2d::run::run;
 use dem2d::scene::experiments;
 
 const ACCURACIES: [(&str, f64); 3] = [("fast", 0.4), ("default", 0.05), ("fine", 0.025)];

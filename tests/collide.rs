@@ -9,8 +9,8 @@ mod common;
 
 use common::scene;
 
-use dem2d::harness::collide::{Collider, CollisionReport, Impact, Sample};
 use dem2d::scene::Scene;
+use dem2d::studies::collide::{Collider, CollisionReport, Impact, Sample};
 
 fn head_on(speed: f64) -> Impact {
     Impact {
@@ -389,14 +389,14 @@ fn a_collision_stops_on_its_energy_criterion_and_refuses_unresolvable_overlaps()
     assert!(
         matches!(
             stopped,
-            Err(dem2d::harness::collide::CollideError::Energy { .. })
+            Err(dem2d::studies::collide::CollideError::Energy { .. })
         ),
         "{stopped:?}"
     );
     // A given step too small for the contact to end within the budget is refused up front.
     assert!(matches!(
         Collider::new(&scene(&["run.dt=1e-300"]), head_on(1.0)),
-        Err(dem2d::harness::collide::CollideError::Input(_))
+        Err(dem2d::studies::collide::CollideError::Input(_))
     ));
     let crawling = Impact {
         speed: 1e-12,
@@ -405,7 +405,7 @@ fn a_collision_stops_on_its_energy_criterion_and_refuses_unresolvable_overlaps()
     };
     assert!(matches!(
         Collider::new(&scene(&[]), crawling),
-        Err(dem2d::harness::collide::CollideError::Input(_))
+        Err(dem2d::studies::collide::CollideError::Input(_))
     ));
 }
 

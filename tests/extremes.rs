@@ -9,8 +9,8 @@ use common::{resolved, scene};
 use std::sync::Arc;
 
 use dem2d::engine::{build, Boundaries, Choice, Engine, Fault, Load, Placement};
-use dem2d::harness::collide::{CollideError, Collider, Impact};
-use dem2d::harness::run::{run, StopReason};
+use dem2d::run::{run, StopReason};
+use dem2d::studies::collide::{CollideError, Collider, Impact};
 
 fn head_on(speed: f64) -> Impact {
     Impact {

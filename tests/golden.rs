@@ -13,9 +13,9 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::resolved;
-use dem2d::harness::collide::{Collider, Impact};
-use dem2d::harness::observers::run_folder;
+use dem2d::output::observers::run_folder;
 use dem2d::scene::Scene;
+use dem2d::studies::collide::{Collider, Impact};
 
 /// The law's variants: what the scene turns on or off; and the other laws.
 const VARIANTS: [(&str, &[&str]); 10] = [

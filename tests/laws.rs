@@ -7,7 +7,7 @@
 mod common;
 
 use common::{dem2d, scene};
-use dem2d::harness::collide::{Collider, CollisionReport, Impact};
+use dem2d::studies::collide::{Collider, CollisionReport, Impact};
 
 /// E* = E/(2(1 − ν²)), R* = r/2 and m* = m/2 of the steel pair.
 const E: f64 = 2.0e11;

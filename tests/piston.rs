@@ -5,8 +5,8 @@ use std::path::Path;
 
 use dem2d::engine::reference::Reference;
 use dem2d::engine::{Engine, Placement};
-use dem2d::harness::observers::run_folder;
-use dem2d::harness::run::{StopReason, Summary, ENERGY_CHECK_STEPS};
+use dem2d::output::observers::run_folder;
+use dem2d::run::{StopReason, Summary, ENERGY_CHECK_STEPS};
 use dem2d::scene::packing::{check, generate};
 use dem2d::scene::{Resolved, Scene};
 

@@ -221,7 +221,7 @@ proptest! {
                     if resolved.total_steps() <= 3000 && resolved.scene.record.pairs
                         == dem2d::scene::PairSelection::default()
                     {
-                        let _ = dem2d::harness::run::run(&resolved, &mut []);
+                        let _ = dem2d::run::run(&resolved, &mut []);
                     }
                 }
             }

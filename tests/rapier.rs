@@ -8,10 +8,10 @@ mod common;
 
 use dem2d::engine::rapier::{Options, Pipeline, Rapier, Response};
 use dem2d::engine::{build, Choice, Engine, Fault, Placement};
-use dem2d::harness::collide::{Collider, Impact};
-use dem2d::harness::compare::compare;
-use dem2d::harness::observers::run_folder;
+use dem2d::output::observers::run_folder;
 use dem2d::scene::{Resolved, Scene};
+use dem2d::studies::collide::{Collider, Impact};
+use dem2d::studies::compare::compare;
 
 fn load(name: &str, settings: &[&str]) -> Scene {
     let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
@@ -168,7 +168,7 @@ fn the_pair_list_misses_no_contact() {
         width: scene.packing.width,
         piston_y: dem2d::scene::packing::top_of(&centres) + law.radius(),
         piston_mass: 1.0,
-        load: Arc::new(dem2d::harness::drive::Drive {
+        load: Arc::new(dem2d::run::drive::Drive {
             amplitude: 0.0,
             duration: scene.piston.t_max,
         }),
@@ -356,7 +356,7 @@ fn rapiers_rotation_clamp_stops_the_every_step_pipeline_and_cannot_touch_the_ski
     assert!(
         matches!(
             outcomes[0],
-            Err(dem2d::harness::collide::CollideError::Fault(
+            Err(dem2d::studies::collide::CollideError::Fault(
                 Fault::Rotation { .. }
             ))
         ),

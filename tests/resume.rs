@@ -9,9 +9,9 @@ use std::path::Path;
 use std::process::Command;
 
 use dem2d::engine::Core;
-use dem2d::harness::checkpoint;
-use dem2d::harness::observers::{resume_folder, run_folder};
-use dem2d::harness::run::{Observer, OutputError, RunError};
+use dem2d::output::observers::{resume_folder, run_folder};
+use dem2d::run::checkpoint;
+use dem2d::run::{Observer, OutputError, RunError};
 use dem2d::scene::Resolved;
 
 /// The folder's resolved scene with `settings`, as a rerun of its `scene.toml` gives it.

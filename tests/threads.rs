@@ -9,7 +9,7 @@ use common::resolved;
 use std::path::Path;
 
 use dem2d::engine::{build, Choice, Fault, Placement, Settings};
-use dem2d::harness::observers::run_folder;
+use dem2d::output::observers::run_folder;
 use dem2d::scene::Scene;
 
 /// `summary.json` without the fields that measure the machine.

@@ -8,7 +8,7 @@
 //!
 //! The engine owns what it integrates: the element state ([`state`]), the pair memory
 //! ([`pairs`]), the energy ledger ([`ledger`]), the time step's stability ([`timestep`]), and
-//! the piston's [`Load`], which the caller supplies (the harness's drive of eq. 10).
+//! the piston's [`Load`], which the caller supplies (`run::drive`, eq. 10).
 
 pub mod core;
 pub mod forces;

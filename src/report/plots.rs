@@ -1,5 +1,5 @@
 //! SVG line charts of plain series: each a label, a colour, a line width and its points. The
-//! harness turns a run's rows into series (the deformation diagram P(ε), the paper's Fig. 1, and
+//! run and its studies turn a run's rows into series (the deformation diagram P(ε), the paper's Fig. 1, and
 //! the energy ledger against time, Fig. 2); this module knows nothing of runs.
 
 use std::path::Path;

@@ -1,9 +1,13 @@
-//! The piston experiment as a library (docs/model.md §5–7, docs/design.md §1).
+//! The piston experiment as a library, the run loop (docs/model.md §5–7, docs/design.md §1),
+//! with what the loop itself needs: the drive of eq. (10) ([`drive`]), the trailing means
+//! ([`average`]), the figures of P(ε) ([`figures`]), checkpoints ([`checkpoint`]) and
+//! interruption ([`interrupt`]). The run folder's files are [`crate::output`]; the studies built
+//! on runs, [`crate::studies`].
 //!
 //! [`run`] steps the engine a [`Resolved`] scene names to `t_end`, the piston driven by eq. (10),
 //! and returns the [`Summary`]. It writes nothing itself: every output is an [`Observer`], told
 //! when the run starts, after every step, at every recorded row and when it ends. `dem2d run`
-//! hands it the observers of a run folder ([`super::observers::run_folder`]); a sweep or a
+//! hands it the observers of a run folder ([`crate::output::observers::run_folder`]); a sweep or a
 //! script may hand it none.
 //!
 //! Every step updates the figures of P(ε); every recording interval makes a [`Row`]. The run
@@ -14,7 +18,7 @@
 //! The observers are told of the end either way.
 //!
 //! ```
-//! use dem2d::harness::run::run;
+//! use dem2d::run::run;
 //! use dem2d::scene::{Resolved, Scene};
 //!
 //! let scene = Scene::from_toml(
@@ -42,18 +46,24 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod average;
+pub mod checkpoint;
+pub mod drive;
+pub mod figures;
+pub mod interrupt;
+pub mod row;
+
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize, Serializer};
 
-use super::average::TrailingMean;
-use super::checkpoint::{self, Checkpoint, RunState};
-use super::drive::{pressure, strain, Drive};
-use super::figures::Figures;
-use super::interrupt;
-use super::record::Row;
+use self::average::TrailingMean;
+use self::checkpoint::{Checkpoint, RunState};
+use self::drive::{pressure, strain, Drive};
+use self::figures::Figures;
+use self::row::Row;
 use crate::engine::ledger::Ledger;
 use crate::engine::phases::Phases;
 use crate::engine::{build, short, Boundaries, Core, EngineKind, Fault};
@@ -138,7 +148,7 @@ pub enum StopReason {
     Completed,
     /// The engine could not go on.
     Fault(Fault),
-    /// SIGINT or SIGTERM asked the run to stop ([`super::interrupt`]).
+    /// SIGINT or SIGTERM asked the run to stop ([`self::interrupt`]).
     Interrupted,
     /// The energy balance failed past `run.max_energy_error`.
     EnergyError {
@@ -366,7 +376,7 @@ impl Gauge {
     }
 }
 
-/// Where a run writes its checkpoints, and how often (see [`super::checkpoint`]).
+/// Where a run writes its checkpoints, and how often (see [`self::checkpoint`]).
 #[derive(Clone, Debug)]
 pub struct Checkpoints {
     /// The file.
@@ -382,9 +392,9 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
 
 /// [`run`], writing checkpoints to `checkpoints` if given (at its interval, at the end and when
 /// interrupted), and continuing from the checkpoint `from` if given: one of this scene
-/// ([`super::checkpoint::read`]) taken with the same observers in the same order (extra ones
+/// ([`self::checkpoint::read`]) taken with the same observers in the same order (extra ones
 /// after them), which are then resumed instead of started. The resumed run's rows and summary
-/// are those of the run that was never stopped (see [`super::observers::resume_folder`] for the
+/// are those of the run that was never stopped (see [`crate::output::observers::resume_folder`] for the
 /// one exception).
 pub fn run_from(
     resolved: &Resolved,

@@ -16,13 +16,13 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use super::checkpoint::{decode, encode};
 use super::record::{read_columns, reopen, written_length};
-use super::run::{run, Context, Observer, OutputError, RunError, Summary};
 use crate::contact::law::Branch;
 use crate::contact::pair::approach;
 use crate::engine::Core;
 use crate::report::plots::{grid, Panel, Series};
+use crate::run::checkpoint::{decode, encode};
+use crate::run::{run, Context, Observer, OutputError, RunError, Summary};
 use crate::scene::{PairSelection, Resolved};
 
 /// The branch's name in `pairs.csv`.

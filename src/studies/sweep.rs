@@ -26,13 +26,13 @@ use std::sync::Mutex;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
-use super::observers::{energy_lines, resume_folder, run_folder};
-use super::record::read_columns_where_present;
-use super::run::{Context, Observer, OutputError, RunError, Summary};
 use super::trends::{markdown, trends};
 use crate::engine::ledger::{columns, Column};
 use crate::engine::Core;
+use crate::output::observers::{energy_lines, resume_folder, run_folder};
+use crate::output::record::read_columns_where_present;
 use crate::report::plots::{grid, line_chart, Panel, PlotError, Series, PALETTE};
+use crate::run::{Context, Observer, OutputError, RunError, Summary};
 use crate::scene::{setting_key, InputError, Resolved, Scene};
 
 /// The figures of a row after the key and the seed, in the order of `sweep.csv`.
@@ -402,7 +402,7 @@ pub fn sweep(
     resume: bool,
 ) -> Result<Outcome, RunError> {
     let mine: Vec<&Member> = members.iter().filter(|m| shard.takes(m.index)).collect();
-    let _held = super::folder::lock(out, "--out")?;
+    let _held = crate::output::folder::lock(out, "--out")?;
     if !resume {
         clear_earlier_sweep(out)?;
     }
@@ -420,7 +420,7 @@ pub fn sweep(
             .into());
         }
         if !resume {
-            super::folder::check(&member.resolved, &out.join(&member.folder))?;
+            crate::output::folder::check(&member.resolved, &out.join(&member.folder))?;
         }
     }
     std::fs::create_dir_all(out).map_err(|e| OutputError::new(out, e))?;
@@ -446,7 +446,7 @@ pub fn sweep(
     std::thread::scope(|scope| {
         for _ in 0..jobs {
             scope.spawn(|| loop {
-                if super::interrupt::requested().is_some() {
+                if crate::run::interrupt::requested().is_some() {
                     break;
                 }
                 let k = next.fetch_add(1, Ordering::Relaxed);
@@ -510,7 +510,7 @@ fn stopped_by_signal(folder: &Path) -> bool {
     let reason = serde_json::from_str::<serde_json::Value>(&summary)
         .map(|s| s["stop_reason"] == "interrupted")
         .unwrap_or(false);
-    reason && folder.join(super::checkpoint::FILE).is_file()
+    reason && folder.join(crate::run::checkpoint::FILE).is_file()
 }
 
 /// `dem2d sweep --resume DIR`: the definition an earlier sweep recorded in `DIR/sweep.toml`,
@@ -631,7 +631,7 @@ fn draw_figures(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
 /// Refuses a folder that holds files but no sweep; removes an earlier sweep's run folders (those
 /// its `sweep.csv` names), so that the folder never mixes two sweeps.
 fn clear_earlier_sweep(out: &Path) -> Result<(), RunError> {
-    if !super::folder::is_empty(out) && !out.join("sweep.toml").is_file() {
+    if !crate::output::folder::is_empty(out) && !out.join("sweep.toml").is_file() {
         return Err(InputError::new(
             "--out",
             &out.display().to_string(),
@@ -747,7 +747,7 @@ fn write_rows(definition: &Definition, rows: &[Row], out: &Path) -> Result<(), O
     let bytes = writer
         .into_inner()
         .map_err(|e| OutputError::new(&path, std::io::Error::other(e.to_string())))?;
-    super::folder::write_atomically(&path, bytes)
+    crate::output::folder::write_atomically(&path, bytes)
 }
 
 /// Mean and sample standard deviation (n − 1; 0 for one sample, NaN for none).
@@ -872,7 +872,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
         (value.unwrap_or(usize::MAX), seed)
     };
     rows.sort_by_key(position);
-    let _held = super::folder::lock(out, "--out")?;
+    let _held = crate::output::folder::lock(out, "--out")?;
     std::fs::create_dir_all(out).map_err(|e| OutputError::new(out, e))?;
     // Every shard checked: only now is anything copied.
     for row in rows.iter().filter(|r| !r.folder().is_empty()) {

@@ -21,7 +21,7 @@
 //! refused as damaged, where postcard alone would read most such bodies as another valid state
 //! (a flipped bit of an f64 is another f64). CRC-32 detects every error of one burst up to 32
 //! bits long, and misses other damage with probability 2⁻³². It is written whole or not at all
-//! ([`super::folder::write_atomically`]).
+//! ([`crate::report::whole::write_whole`]).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -30,8 +30,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use super::figures::SavedFigures;
-use super::folder;
-use super::run::{OutputError, Readings};
+use super::{OutputError, Readings};
 use crate::engine::EngineState;
 use crate::scene::{InputError, Scene};
 
@@ -110,7 +109,7 @@ pub fn write(path: &Path, checkpoint: &Checkpoint) -> Result<(), OutputError> {
     bytes.extend(encode(checkpoint));
     let checksum = crc32fast::hash(&bytes);
     bytes.extend(checksum.to_le_bytes());
-    folder::write_atomically(path, bytes)
+    crate::report::whole::write_whole(path, &bytes).map_err(|(path, e)| OutputError::new(&path, e))
 }
 
 /// Reads the checkpoint at `path` and checks that it belongs to this program and to `scene`

@@ -9,9 +9,9 @@
 
 use serde::Serialize;
 
-use super::run::{run, RunError};
 use crate::engine::phases::Phases;
 use crate::engine::EngineKind;
+use crate::run::{run, RunError};
 use crate::scene::{setting_key, InputError, Resolved, Scene};
 
 /// What to measure.

@@ -16,93 +16,11 @@ use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use serde::ser::{Serialize, SerializeStruct, Serializer};
-
-use super::checkpoint::{decode, encode};
-use super::run::{Context, Observer, OutputError, Summary};
 use crate::engine::ledger::{columns, Ledger};
 use crate::engine::Core;
-
-/// One row of the time series.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Row {
-    /// Time (s).
-    pub t: f64,
-    /// Strain ε.
-    pub strain: f64,
-    /// Pressure of the elements on the piston (Pa).
-    pub pressure: f64,
-    /// Pressure of the drive (Pa).
-    pub applied_pressure: f64,
-    /// Pressure of the elements on the piston averaged over `run.pressure_window` (Pa).
-    pub pressure_avg: f64,
-    /// Strain averaged over the same window.
-    pub strain_avg: f64,
-    /// Height of the piston's face (m).
-    pub piston_y: f64,
-    /// Piston velocity (m/s).
-    pub piston_velocity: f64,
-    /// The ledger (J).
-    pub ledger: Ledger,
-    /// Relative imbalance.
-    pub energy_error: f64,
-    /// Touching pairs.
-    pub contacts: usize,
-    /// Pairs on the plastic branch.
-    pub plastic_contacts: usize,
-    /// Largest δ/r so far.
-    pub max_approach_over_r: f64,
-}
-
-/// The columns before the ledger's.
-pub const FIRST: [&str; 8] = [
-    "t",
-    "strain",
-    "pressure",
-    "applied_pressure",
-    "pressure_avg",
-    "strain_avg",
-    "piston_y",
-    "piston_velocity",
-];
-
-/// The columns after the ledger's.
-pub const LAST: [&str; 4] = [
-    "energy_error",
-    "contacts",
-    "plastic_contacts",
-    "max_approach_over_r",
-];
-
-impl Serialize for Row {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let ledger = columns(self.ledger.viscous.is_some());
-        let mut row =
-            serializer.serialize_struct("Row", FIRST.len() + ledger.len() + LAST.len())?;
-        let first = [
-            self.t,
-            self.strain,
-            self.pressure,
-            self.applied_pressure,
-            self.pressure_avg,
-            self.strain_avg,
-            self.piston_y,
-            self.piston_velocity,
-        ];
-        for (name, value) in FIRST.iter().zip(first) {
-            row.serialize_field(name, &value)?;
-        }
-        for column in &ledger {
-            row.serialize_field(column.name, &(column.value)(&self.ledger))?;
-        }
-        let [error, contacts, plastic, approach] = LAST;
-        row.serialize_field(error, &self.energy_error)?;
-        row.serialize_field(contacts, &self.contacts)?;
-        row.serialize_field(plastic, &self.plastic_contacts)?;
-        row.serialize_field(approach, &self.max_approach_over_r)?;
-        row.end()
-    }
-}
+use crate::run::checkpoint::{decode, encode};
+pub use crate::run::row::{Row, FIRST, LAST};
+use crate::run::{Context, Observer, OutputError, Summary};
 
 /// Writes the rows to `timeseries.csv` in a folder. A row is written whole or not at all: it is
 /// encoded first, and a write that fails (a full disk) cuts the file back to its last row.

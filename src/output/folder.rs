@@ -18,7 +18,7 @@ use std::fs::{File, TryLockError};
 use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
 
-use super::run::OutputError;
+use crate::run::OutputError;
 use crate::scene::{InputError, Resolved};
 
 /// The files a run writes into its folder (and `pair-I-J.svg`).
@@ -62,7 +62,7 @@ impl Drop for FolderLock {
 /// Creates `dir` if need be and holds it; refuses it (naming `key` and the holder's process)
 /// while another process holds it. `None` when `dir` cannot be created: then no one can write
 /// it, and the run's first write reports why (after its input has been checked).
-pub fn lock(dir: &Path, key: &str) -> Result<Option<FolderLock>, super::run::RunError> {
+pub fn lock(dir: &Path, key: &str) -> Result<Option<FolderLock>, crate::run::RunError> {
     if dir.exists() && !dir.is_dir() {
         return Err(not_a_folder(dir, key).into());
     }
@@ -117,7 +117,7 @@ pub fn lock(dir: &Path, key: &str) -> Result<Option<FolderLock>, super::run::Run
 
 /// [`lock`] for a folder that must exist already (one to resume): `None`, touching nothing,
 /// when it does not, for the caller's own error.
-pub fn lock_existing(dir: &Path) -> Result<Option<FolderLock>, super::run::RunError> {
+pub fn lock_existing(dir: &Path) -> Result<Option<FolderLock>, crate::run::RunError> {
     if !dir.is_dir() {
         return Ok(None);
     }

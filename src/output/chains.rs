@@ -8,12 +8,12 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::checkpoint::{decode, encode};
 use super::record::Row;
-use super::run::{Context, Observer, OutputError, Summary};
 use crate::contact::law::Branch;
 use crate::engine::Core;
 use crate::report::plots::{segments, Segment};
+use crate::run::checkpoint::{decode, encode};
+use crate::run::{Context, Observer, OutputError, Summary};
 
 /// The state drawn: the centres and the pressing pairs (i, j, F_n, plastic).
 #[derive(Serialize, Deserialize)]

@@ -23,11 +23,11 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::record::read_columns;
-use super::run::{OutputError, RunError};
 use super::sweep::{mean_and_std, members, sweep, Definition, Row, Shard};
 use crate::engine::EngineKind;
+use crate::output::record::read_columns;
 use crate::report::plots::{grid, Panel, Series, PALETTE};
+use crate::run::{OutputError, RunError};
 use crate::scene::{setting_key, InputError, Resolved, Scene};
 
 /// The figures compared with the reference run, as `summary.json` names them.
@@ -172,8 +172,9 @@ pub fn tradeoff(
             .into());
         }
     }
-    let _held = super::folder::lock(out, "--out")?;
-    let holds_other_data = !super::folder::is_empty(out) && !out.join("tradeoff.csv").is_file();
+    let _held = crate::output::folder::lock(out, "--out")?;
+    let holds_other_data =
+        !crate::output::folder::is_empty(out) && !out.join("tradeoff.csv").is_file();
     if holds_other_data {
         return Err(InputError::new(
             "--out",

@@ -14,10 +14,10 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use super::checkpoint::{decode, encode};
-use super::run::{Context, Observer, OutputError, Summary};
 use crate::contact::law::Branch;
 use crate::engine::Core;
+use crate::run::checkpoint::{decode, encode};
+use crate::run::{Context, Observer, OutputError, Summary};
 
 /// Writes a frame every `interval` of simulated time, and the collection at the end.
 pub struct VtkFrames {

@@ -11,7 +11,7 @@
 //! | [`SvgFigures`] | `deformation.svg`, `energies.svg` | at the end, stopped or not |
 //! | [`SummaryFile`] | `summary.json` | at the end |
 //!
-//! Beside them the loop writes `checkpoint.bin` ([`super::checkpoint`]) at the end, on
+//! Beside them the loop writes `checkpoint.bin` ([`crate::run::checkpoint`]) at the end, on
 //! interruption and every `run.checkpoint_interval`; [`resume_folder`] continues from it.
 //!
 //! With `record.pairs = "auto"` the scene runs once first, to find the pair (see
@@ -23,15 +23,15 @@ use std::path::{Path, PathBuf};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::chains::ForceChains;
-use super::checkpoint::{self, decode, encode, Checkpoint};
 use super::folder;
 use super::pair_history::{choose_pairs, PairRecorder};
 use super::record::{read_rows, CsvRecorder, Row};
-use super::run::{run_from, Checkpoints, Context, Observer, OutputError, RunError, Summary};
 use super::vtk::VtkFrames;
 use crate::engine::ledger::columns;
 use crate::engine::Core;
 use crate::report::plots::{self, Series};
+use crate::run::checkpoint::{self, decode, encode, Checkpoint};
+use crate::run::{run_from, Checkpoints, Context, Observer, OutputError, RunError, Summary};
 use crate::scene::{setting_key, InputError, PairSelection, Resolved, Scene};
 
 /// Runs `resolved` into the run folder `out` (with a progress bar if `show_progress` and

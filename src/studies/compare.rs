@@ -16,11 +16,11 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::observers::run_folder;
-use super::record::{Row, Rows};
-use super::run::{Observer, OutputError, RunError, StopReason, Summary};
 use crate::engine::ledger::COLUMNS;
 use crate::engine::{Core, EngineKind};
+use crate::output::observers::run_folder;
+use crate::output::record::{Row, Rows};
+use crate::run::{Observer, OutputError, RunError, StopReason, Summary};
 use crate::scene::Resolved;
 
 /// Step counts at which positions are compared.
@@ -164,9 +164,9 @@ pub fn compare(
     show_progress: bool,
 ) -> Result<Comparison, RunError> {
     for kind in [EngineKind::Reference, EngineKind::Rapier] {
-        super::folder::check(resolved, &out.join(kind.name()))?;
+        crate::output::folder::check(resolved, &out.join(kind.name()))?;
     }
-    let _held = super::folder::lock(out, "--out")?;
+    let _held = crate::output::folder::lock(out, "--out")?;
     let mut runs = Vec::new();
     for kind in [EngineKind::Reference, EngineKind::Rapier] {
         let (mut snapshots, mut rows) = (Snapshots::default(), Rows::default());

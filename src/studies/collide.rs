@@ -396,7 +396,7 @@ impl Collider {
                     dt: self.dt,
                 });
             }
-            if super::interrupt::requested().is_some() {
+            if crate::run::interrupt::requested().is_some() {
                 return Err(CollideError::Interrupted);
             }
             self.engine.step()?;
