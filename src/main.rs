@@ -40,25 +40,6 @@ fn tell(message: std::fmt::Arguments) {
     let _ = writeln!(std::io::stderr().lock(), "{message}");
 }
 
-/// The engines, as the command line names them.
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum EngineArg {
-    /// Rapier holds the bodies, finds the pairs and carries walls and piston; our law supplies
-    /// the forces.
-    Rapier,
-    /// The hand-written reference engine (cell list + velocity Verlet).
-    Reference,
-}
-
-impl From<EngineArg> for EngineKind {
-    fn from(engine: EngineArg) -> Self {
-        match engine {
-            EngineArg::Rapier => EngineKind::Rapier,
-            EngineArg::Reference => EngineKind::Reference,
-        }
-    }
-}
-
 #[derive(Parser)]
 #[command(
     name = "dem2d",
@@ -96,7 +77,7 @@ enum Command {
         scene: String,
         /// The engine (same as --set run.engine=...).
         #[arg(long, value_enum)]
-        engine: Option<EngineArg>,
+        engine: Option<EngineKind>,
         #[command(flatten)]
         options: RunOptions,
     },
@@ -137,7 +118,7 @@ enum Command {
         seeds: Option<u32>,
         /// The engine (same as --set run.engine=...).
         #[arg(long, value_enum)]
-        engine: Option<EngineArg>,
+        engine: Option<EngineKind>,
         /// Runs at a time (default: the number of cores).
         #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
         jobs: Option<u32>,
@@ -162,7 +143,7 @@ enum Command {
         dt_factors: Vec<f64>,
         /// An engine (repeatable; default both).
         #[arg(long, value_enum)]
-        engine: Vec<EngineArg>,
+        engine: Vec<EngineKind>,
         /// Packings per factor.
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=10_000))]
         seeds: u32,
@@ -198,7 +179,7 @@ enum Command {
     Bench {
         /// The engine.
         #[arg(long, value_enum, default_value = "rapier")]
-        engine: EngineArg,
+        engine: EngineKind,
         /// Number of elements.
         #[arg(long, default_value_t = 10_500, value_parser = clap::value_parser!(u64).range(2..=10_000_000))]
         count: u64,
@@ -228,7 +209,7 @@ enum Command {
         repeat: u32,
         /// The engine (same as --set run.engine=...).
         #[arg(long, value_enum)]
-        engine: Option<EngineArg>,
+        engine: Option<EngineKind>,
         /// Override a scene key, e.g. contact.p_pl=1e9 (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
@@ -236,9 +217,9 @@ enum Command {
 }
 
 /// `--engine NAME` as the `--set` it stands for.
-fn engine_setting(engine: Option<EngineArg>, set: &mut Vec<String>) {
+fn engine_setting(engine: Option<EngineKind>, set: &mut Vec<String>) {
     if let Some(engine) = engine {
-        set.push(format!("run.engine=\"{}\"", EngineKind::from(engine)));
+        set.push(format!("run.engine=\"{}\"", engine));
     }
 }
 
@@ -554,7 +535,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             let engines = if engine.is_empty() {
                 vec![EngineKind::Reference, EngineKind::Rapier]
             } else {
-                engine.into_iter().map(EngineKind::from).collect()
+                engine
             };
             let name = scene_name(&path);
             let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{name}-tradeoff")));
@@ -607,7 +588,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             set,
         } => {
             let options = Bench {
-                engine: engine.into(),
+                engine,
                 count: count as usize,
                 steps,
                 threads,
@@ -616,8 +597,8 @@ fn execute(command: Command) -> Result<(), Failure> {
             let report = bench(&options)?;
             let printed =
                 emit(&serde_json::to_string_pretty(&report).expect("a report serializes"));
-            if report.stop_reason != "completed" {
-                return Err(Failure::Unstable(report.stop_reason));
+            if !report.stop_reason.completed() {
+                return Err(Failure::Unstable(report.stop_reason.to_string()));
             }
             printed
         }

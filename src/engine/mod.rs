@@ -135,8 +135,8 @@ pub fn build(
     })
 }
 
-/// Which engine integrates a scene.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// Which engine integrates a scene (a scene's `run.engine`, the command line's `--engine`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum EngineKind {
     /// Rapier holds the bodies, finds the pairs and carries walls and piston; our law supplies

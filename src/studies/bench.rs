@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::engine::phases::Phases;
 use crate::engine::EngineKind;
-use crate::run::{run, RunError};
+use crate::run::{run, RunError, StopReason};
 use crate::scene::{setting_key, InputError, Resolved, Scene};
 
 /// What to measure.
@@ -62,7 +62,7 @@ pub struct BenchReport {
     /// Candidate pairs, pairs (the law and the sums), walls, integration, checks.
     pub phases: std::collections::BTreeMap<&'static str, Phase>,
     /// How the run ended.
-    pub stop_reason: String,
+    pub stop_reason: StopReason,
 }
 
 /// The keys the bench sets from its own flags, which `--set` may not change.
@@ -137,6 +137,6 @@ pub fn bench(bench: &Bench) -> Result<BenchReport, RunError> {
         particle_steps_per_second: summary.particle_steps_per_second,
         seconds_per_step: summary.wall_seconds / steps,
         phases,
-        stop_reason: summary.stop_reason.to_string(),
+        stop_reason: summary.stop_reason,
     })
 }
