@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The paper's law beside the peers' laws on paper-flat (README): four laws, four packings, the
 # textbook Hertz constant for all (the peers' elastic curve), the peers' constants matched by
-# bench/laws/match.py and kept in experiments/paper-flat.toml. About 3 minutes of runs on two
+# bench/laws/match.py and kept in experiments/paper-flat.toml. About 90 s of runs on two
 # cores. Writes runs/laws-sweep/ and copies its figures to docs/figures/laws-*.svg.
 set -euo pipefail
 cd "$(dirname "$0")/../.."

@@ -43,6 +43,15 @@ pub struct Normal {
     pub dissipation: f64,
 }
 
+impl Normal {
+    /// No force, no loss: apart, or at or below the residual approach of a flat.
+    pub const APART: Normal = Normal {
+        force: 0.0,
+        branch: Branch::Apart,
+        dissipation: 0.0,
+    };
+}
+
 /// What becomes of a pair's history once its elements are apart (δ ≤ 0).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Recall {

@@ -3,8 +3,8 @@
 //! tens of microseconds a thread pool's sleep and wake-up cost on a virtual machine.
 //!
 //! [`Team::run`] publishes the job, runs member 0's share on the calling thread and waits until
-//! every helper has run its share. A helper waits for the next job spinning, then, after
-//! `SPIN` (2 ms) without one, yielding its core, then asleep: it burns no core between runs, and
+//! every helper has run its share. A helper waits for the next job spinning (1024 turns), then
+//! yielding its core until `SPIN` (2 ms) has passed without one, then asleep: it burns no core between runs, and
 //! while a run steps it answers at once. Jobs borrow the caller's data: `run` does not return,
 //! nor unwind, before every helper is done with the job, which is what makes lending the
 //! borrowed closure to the helpers sound (the `unsafe` below); callers on two threads take turns.

@@ -107,7 +107,7 @@ fn relative(a: f64, b: f64) -> f64 {
     }
 }
 
-/// The numeric figures of a summary, nested ones as `energies.kinetic`, without those that
+/// The numeric figures of a summary, nested ones as `energies.E_k`, without those that
 /// measure the machine.
 fn figures(summary: &Summary) -> BTreeMap<String, f64> {
     let value = serde_json::to_value(summary).expect("a summary serializes");

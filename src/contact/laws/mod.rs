@@ -17,6 +17,7 @@
 //! [`laws!`] list below, and its tests.
 
 pub mod danylenko_mykulyak;
+pub mod hertz;
 pub mod thornton_ning;
 pub mod viscoelastic_hertz;
 pub mod walton_braun;
@@ -50,6 +51,21 @@ pub trait Keys:
     fn check(&self) -> Result<(), (&'static str, String)>;
     /// The law of these constants between `elements`.
     fn law(&self, elements: &Elements) -> Self::Law;
+}
+
+/// A key's check: `Err` naming `key`, what it allows and the value found, unless `holds`.
+pub(crate) fn require(
+    key: &'static str,
+    holds: bool,
+    allowed: &str,
+    value: f64,
+) -> Result<(), (&'static str, String)> {
+    if holds {
+        Ok(())
+    } else {
+        let found = crate::engine::short(value);
+        Err((key, format!("must be {allowed}, found {found}")))
+    }
 }
 
 /// The laws besides the paper's: each `name: module::Type`, its keys being `module::Keys`.

@@ -26,7 +26,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::danylenko_mykulyak::HERTZ_TIME_FACTOR;
+use super::hertz::{effective_modulus, Hertz};
 use crate::contact::law::{Account, Branch, ElasticImpact, Normal, NormalLaw, NormalState, Recall};
 
 /// `[contact.thornton_ning]`: the law's keys.
@@ -52,16 +52,12 @@ impl super::Keys for Keys {
     type Law = ThorntonNing;
 
     fn check(&self) -> Result<(), (&'static str, String)> {
-        if !(self.yield_stress > 0.0 && self.yield_stress.is_finite()) {
-            return Err((
-                "contact.thornton_ning.yield_stress",
-                format!(
-                    "must be a finite pressure > 0 Pa, found {}",
-                    crate::engine::short(self.yield_stress)
-                ),
-            ));
-        }
-        Ok(())
+        super::require(
+            "contact.thornton_ning.yield_stress",
+            self.yield_stress > 0.0 && self.yield_stress.is_finite(),
+            "a finite pressure > 0 Pa",
+            self.yield_stress,
+        )
     }
 
     fn law(&self, elements: &super::Elements) -> ThorntonNing {
@@ -94,7 +90,9 @@ pub struct ThorntonNing {
     effective_modulus: f64,
     /// `R*` (m).
     effective_radius: f64,
-    /// `C* = (4/3)E*√R*` (N/m^{3/2}).
+    /// Hertz's law of the elastic range, `C* = (4/3)E*√R*`.
+    elastic: Hertz,
+    /// `C*` (N/m^{3/2}).
     hertz: f64,
     /// `p_y` (Pa).
     yield_stress: f64,
@@ -127,12 +125,14 @@ impl ThorntonNing {
         yield_stress: f64,
         unloading: Unloading,
     ) -> Self {
-        let effective_modulus = youngs_modulus / (2.0 * (1.0 - poisson_ratio * poisson_ratio));
+        let effective_modulus = effective_modulus(youngs_modulus, poisson_ratio);
         let effective_radius = 0.5 * radius;
-        let hertz = 4.0 / 3.0 * effective_modulus * effective_radius.sqrt();
+        let elastic = Hertz::of_spheres(youngs_modulus, poisson_ratio, radius);
+        let hertz = elastic.constant;
         let ratio = std::f64::consts::PI * yield_stress / (2.0 * effective_modulus);
         let yield_overlap = effective_radius * ratio * ratio;
         ThorntonNing {
+            elastic,
             effective_modulus,
             effective_radius,
             hertz,
@@ -285,11 +285,7 @@ impl NormalLaw for ThorntonNing {
             };
         }
         if approach <= history.residual_approach {
-            return Normal {
-                force: 0.0,
-                branch: Branch::Apart,
-                dissipation: 0.0,
-            };
+            return Normal::APART;
         }
         let curve = self.curve(max_overlap);
         let force = self.unloading_force(&curve, overlap);
@@ -312,31 +308,19 @@ impl NormalLaw for ThorntonNing {
 
     fn wall_force(&self, wall_approach: f64) -> f64 {
         // The mirror law: the element against its image, elastic.
-        if wall_approach > 0.0 {
-            let overlap = 2.0 * wall_approach;
-            self.hertz * overlap * overlap.sqrt()
-        } else {
-            0.0
-        }
+        self.elastic.wall_force(wall_approach)
     }
 
     fn wall_energy(&self, wall_approach: f64) -> f64 {
-        // ∫ F dδ_w: the element alone moves.
-        if wall_approach > 0.0 {
-            let overlap = 2.0 * wall_approach;
-            0.2 * self.hertz * overlap * overlap * overlap.sqrt()
-        } else {
-            0.0
-        }
+        self.elastic.wall_energy(wall_approach)
     }
 
     fn stiffness(&self, force: f64) -> f64 {
         // dF/dδ = 2 dF/dx. Hertz's tangent at this force; unloading from a plastic peak of this
         // force is stiffer: (3/2)·F_m/(x_m − x_p) on the 1998 curve, (3/2)C*√x_m on LIGGGHTS's.
-        let elastic = (force / self.hertz).powf(2.0 / 3.0);
-        let hertz_tangent = 1.5 * self.hertz * elastic.sqrt();
+        let hertz_tangent = self.elastic.stiffness(force);
         if force <= self.yield_force {
-            return 2.0 * hertz_tangent;
+            return hertz_tangent;
         }
         let max_overlap = self.yield_overlap + (force - self.yield_force) / self.plastic_slope;
         let curve = self.curve(max_overlap);
@@ -344,7 +328,7 @@ impl NormalLaw for ThorntonNing {
             Unloading::ThorntonNing => 1.5 * force / (max_overlap - curve.residual_overlap),
             Unloading::Liggghts => 1.5 * self.hertz * max_overlap.sqrt(),
         };
-        2.0 * hertz_tangent.max(unloading)
+        hertz_tangent.max(2.0 * unloading)
     }
 
     fn yield_force(&self) -> f64 {
@@ -352,14 +336,7 @@ impl NormalLaw for ThorntonNing {
     }
 
     fn elastic_impact(&self, mass: f64, normal_speed: f64) -> ElasticImpact {
-        // Hertz in the full overlap with m* = m/2: x_m = (5 m* V²/(4 C*))^{2/5}.
-        let max_overlap =
-            (5.0 * 0.5 * mass * normal_speed * normal_speed / (4.0 * self.hertz)).powf(0.4);
-        ElasticImpact {
-            max_approach: 0.5 * max_overlap,
-            contact_time: 2.0 * HERTZ_TIME_FACTOR * max_overlap / normal_speed,
-            peak_force: self.hertz * max_overlap.powf(1.5),
-        }
+        self.elastic.impact(mass, normal_speed)
     }
 }
 

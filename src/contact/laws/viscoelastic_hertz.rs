@@ -20,7 +20,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::danylenko_mykulyak::HERTZ_TIME_FACTOR;
+use super::hertz::Hertz;
 use crate::contact::law::{Account, Branch, ElasticImpact, History, Normal, NormalLaw, Recall};
 
 /// `[contact.viscoelastic_hertz]`: the law's keys.
@@ -41,16 +41,12 @@ impl super::Keys for Keys {
     type Law = ViscoelasticHertz;
 
     fn check(&self) -> Result<(), (&'static str, String)> {
-        if !(self.alpha >= 0.0 && self.alpha.is_finite()) {
-            return Err((
-                "contact.viscoelastic_hertz.alpha",
-                format!(
-                    "must be a finite number ≥ 0, found {}",
-                    crate::engine::short(self.alpha)
-                ),
-            ));
-        }
-        Ok(())
+        super::require(
+            "contact.viscoelastic_hertz.alpha",
+            self.alpha >= 0.0 && self.alpha.is_finite(),
+            "a finite number ≥ 0",
+            self.alpha,
+        )
     }
 
     fn law(&self, elements: &super::Elements) -> ViscoelasticHertz {
@@ -67,8 +63,8 @@ impl super::Keys for Keys {
 /// The constants of the law, in the full overlap.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ViscoelasticHertz {
-    /// `C*` (N/m^{3/2}).
-    hertz: f64,
+    /// The elastic part.
+    hertz: Hertz,
     /// `α·√(m*·C*)` (kg^{1/2}·N^{1/2}/m^{3/4}), the dashpot per `x^{1/4}·ẋ`.
     damping: f64,
 }
@@ -99,17 +95,16 @@ impl ViscoelasticHertz {
         mass: f64,
         alpha: f64,
     ) -> Self {
-        let effective_modulus = youngs_modulus / (2.0 * (1.0 - poisson_ratio * poisson_ratio));
-        let hertz = 4.0 / 3.0 * effective_modulus * (0.5 * radius).sqrt();
+        let hertz = Hertz::of_spheres(youngs_modulus, poisson_ratio, radius);
         ViscoelasticHertz {
             hertz,
-            damping: alpha * (0.5 * mass * hertz).sqrt(),
+            damping: alpha * (0.5 * mass * hertz.constant).sqrt(),
         }
     }
 
     /// The elastic force `C*·x^{3/2}` (N) at the full overlap `x > 0`.
     fn elastic(&self, overlap: f64) -> f64 {
-        self.hertz * overlap * overlap.sqrt()
+        self.hertz.force(overlap)
     }
 }
 
@@ -144,44 +139,23 @@ impl NormalLaw for ViscoelasticHertz {
     }
 
     fn stored_energy(&self, approach: f64, _: &Dashpot) -> f64 {
-        let overlap = 2.0 * approach;
-        if overlap > 0.0 {
-            0.4 * self.elastic(overlap) * overlap
-        } else {
-            0.0
-        }
+        self.hertz.energy(2.0 * approach.max(0.0))
     }
 
     fn wall_force(&self, wall_approach: f64) -> f64 {
-        if wall_approach > 0.0 {
-            self.elastic(2.0 * wall_approach)
-        } else {
-            0.0
-        }
+        self.hertz.wall_force(wall_approach)
     }
 
     fn wall_energy(&self, wall_approach: f64) -> f64 {
-        // ∫ F dδ_w: the element alone moves.
-        if wall_approach > 0.0 {
-            0.2 * self.elastic(2.0 * wall_approach) * 2.0 * wall_approach
-        } else {
-            0.0
-        }
+        self.hertz.wall_energy(wall_approach)
     }
 
     fn stiffness(&self, force: f64) -> f64 {
-        let overlap = (force / self.hertz).powf(2.0 / 3.0);
-        2.0 * 1.5 * self.hertz * overlap.sqrt()
+        self.hertz.stiffness(force)
     }
 
     fn elastic_impact(&self, mass: f64, normal_speed: f64) -> ElasticImpact {
-        let max_overlap =
-            (5.0 * 0.5 * mass * normal_speed * normal_speed / (4.0 * self.hertz)).powf(0.4);
-        ElasticImpact {
-            max_approach: 0.5 * max_overlap,
-            contact_time: 2.0 * HERTZ_TIME_FACTOR * max_overlap / normal_speed,
-            peak_force: self.elastic(max_overlap),
-        }
+        self.hertz.impact(mass, normal_speed)
     }
 }
 
@@ -195,7 +169,7 @@ mod tests {
         let mut history = Dashpot::default();
         let out = law.normal(1e-6, 3.0, Some(1e-8), &mut history);
         assert_eq!(out.dissipation, 0.0);
-        assert!((out.force / (law.hertz * (2e-6f64).powf(1.5)) - 1.0).abs() < 1e-12);
+        assert!((out.force / (law.hertz.constant * (2e-6f64).powf(1.5)) - 1.0).abs() < 1e-12);
         let h = 1e-12;
         let slope = (law.stored_energy(1e-6 + h, &history) - law.stored_energy(1e-6 - h, &history))
             / (2.0 * h);

@@ -41,29 +41,23 @@ impl super::Keys for Keys {
     type Law = WaltonBraun;
 
     fn check(&self) -> Result<(), (&'static str, String)> {
-        let short = crate::engine::short;
-        if !(self.loading_stiffness > 0.0 && self.loading_stiffness.is_finite()) {
-            return Err((
-                "contact.walton_braun.loading_stiffness",
-                format!(
-                    "must be a finite stiffness > 0 N/m, found {}",
-                    short(self.loading_stiffness)
-                ),
-            ));
-        }
-        if !(self.unloading_stiffness >= self.loading_stiffness
-            && self.unloading_stiffness.is_finite())
-        {
-            return Err((
-                "contact.walton_braun.unloading_stiffness",
-                format!(
-                    "must be a finite stiffness ≥ loading_stiffness = {} N/m, found {}",
-                    short(self.loading_stiffness),
-                    short(self.unloading_stiffness)
-                ),
-            ));
-        }
-        Ok(())
+        let (k1, k2) = (self.loading_stiffness, self.unloading_stiffness);
+        super::require(
+            "contact.walton_braun.loading_stiffness",
+            k1 > 0.0 && k1.is_finite(),
+            "a finite stiffness > 0 N/m",
+            k1,
+        )?;
+        let allowed = format!(
+            "a finite stiffness ≥ loading_stiffness = {} N/m",
+            crate::engine::short(k1)
+        );
+        super::require(
+            "contact.walton_braun.unloading_stiffness",
+            k2 >= k1 && k2.is_finite(),
+            &allowed,
+            k2,
+        )
     }
 
     fn law(&self, _: &super::Elements) -> WaltonBraun {
@@ -130,11 +124,7 @@ impl NormalLaw for WaltonBraun {
             };
         }
         if approach <= history.residual_approach {
-            return Normal {
-                force: 0.0,
-                branch: Branch::Apart,
-                dissipation: 0.0,
-            };
+            return Normal::APART;
         }
         Normal {
             force: self.unloading_stiffness * (overlap - 2.0 * history.residual_approach),

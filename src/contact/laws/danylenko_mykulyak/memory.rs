@@ -13,7 +13,8 @@ use super::normal::NormalState;
 use super::DanylenkoMykulyak;
 use crate::contact::pair::SeparationPose;
 
-/// Half the angle `φ = 2·arcsin(√(2δ_k/r))` within which a flat of depth `δ_k` is still met.
+/// The angle `φ = 2·arcsin(√(2δ_k/r))` within which a flat of depth `δ_k` is still met: each
+/// element's turn is held to it (π once `2δ_k/r ≥ 1`).
 pub fn flat_angle(law: &DanylenkoMykulyak, residual_approach: f64) -> f64 {
     let sine_squared = 2.0 * residual_approach / law.radius;
     if sine_squared >= 1.0 {
