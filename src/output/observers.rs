@@ -27,6 +27,7 @@ use super::folder;
 use super::pair_history::{choose_pairs, PairRecorder};
 use super::record::{read_rows, CsvRecorder, Row};
 use super::vtk::VtkFrames;
+use crate::contact::laws::LawName;
 use crate::engine::ledger::columns;
 use crate::engine::Core;
 use crate::report::plots::{self, Series};
@@ -302,9 +303,16 @@ impl Observer for SvgFigures {
 
     fn finish(&mut self, run: &Context, summary: &Summary) -> Result<(), OutputError> {
         let scene = &run.resolved.scene;
+        // The paper's law is named by its P_pl; another law by its name.
+        let name = run.resolved.law().name();
+        let law = if name == LawName::DanylenkoMykulyak.name() {
+            format!("P_pl = {:e} Pa", scene.contact.p_pl)
+        } else {
+            format!("law {name}")
+        };
         let title = format!(
-            "{} elements, E = {:e} Pa, P_pl = {:e} Pa, {} engine",
-            summary.elements, scene.material.youngs_modulus, scene.contact.p_pl, summary.engine
+            "{} elements, E = {:e} Pa, {law}, {} engine",
+            summary.elements, scene.material.youngs_modulus, summary.engine
         );
         let rows = &self.rows;
         let mpa = |f: fn(&Row) -> (f64, f64)| {

@@ -4,7 +4,7 @@
 //! `pairs.csv` has a row per step and pair: `t, i, j, approach, normal_force, shear_force,
 //! max_approach, residual_approach, branch` (δ, F_n, F_s, δ_m, δ_k in m and N; the branch of
 //! eq. 2–5: apart, reloading, elastic or plastic). `pair-I-J.svg` draws F_n against t, and F_n
-//! against δ with the yield force F_pl as a horizontal line: each contact in which the pair
+//! against δ with the law's yield force (the paper's F_pl) as a horizontal line: each contact in which the pair
 //! yields again starts from a larger δ_k.
 //!
 //! `"auto"` is the pair that entered the plastic branch in the most separate contacts (ties:
@@ -197,7 +197,7 @@ impl Observer for PairRecorder {
                     });
                 if lo < hi {
                     force_approach.push(Series {
-                        label: format!("yield force F_pl = {yield_force:.4e} N"),
+                        label: format!("yield force {yield_force:.4e} N"),
                         colour: [214, 39, 40],
                         width: 1,
                         points: vec![(lo, yield_force), (hi, yield_force)],

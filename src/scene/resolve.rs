@@ -7,7 +7,8 @@
 //!   or giving the pulse fewer than 20 steps, is refused;
 //! * `run.record_interval = "auto"`: `t_end/1000`;
 //! * `run.pressure_window = "auto"`: `t_max/20`;
-//! * `material.thickness = "auto"` of a disc: one diameter.
+//! * `material.thickness = "auto"` of a disc: one diameter;
+//! * the table `[contact.NAME]` of the law `contact.law` names, with its defaults.
 
 use std::path::Path;
 
@@ -142,6 +143,12 @@ impl Resolved {
             let absolute = std::path::absolute(dir.join(file)).unwrap_or_else(|_| dir.join(file));
             scene.packing.file = Some(absolute);
         }
+        // The law's constants as run, defaults included.
+        scene.contact.tables = scene
+            .contact
+            .tables
+            .clone()
+            .with_defaults_of(scene.contact.law);
         if scene.material.shape == Shape::Disc && scene.material.thickness == Setting::Auto {
             scene.material.thickness = Setting::Value(2.0 * scene.material.radius);
         }

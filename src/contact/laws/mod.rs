@@ -120,6 +120,20 @@ macro_rules! laws {
         }
 
         impl Tables {
+            /// The table of the law `name` made explicit, its defaults written out where the
+            /// scene gave none: what a resolved scene records of the law it ran.
+            pub fn with_defaults_of(mut self, name: LawName) -> Self {
+                match name {
+                    LawName::DanylenkoMykulyak => {}
+                    $(
+                        LawName::$name => {
+                            self.$module.get_or_insert_with(Default::default);
+                        }
+                    )*
+                }
+                self
+            }
+
             /// Reads each law's table of `contact` (a scene's `[contact]`) on its own, so that a
             /// key or value it refuses is named in full: `contact.NAME.KEY` and the parser's
             /// message.
