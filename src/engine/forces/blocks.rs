@@ -1,100 +1,20 @@
-//! The force pass both engines run, and the stored energy it implies.
-//!
-//! Every candidate pair is evaluated in (i, j) order, then every element–plane contact in
-//! (element, plane) order, so that two engines given the same candidates sum the same forces in
-//! the same order. With `run.threads` above 1 the pairs are evaluated on several threads and
-//! their forces summed per element in the same order ([`super::parallel`]): the same bits. The pass is compiled once per variant of the contact model
-//! ([`crate::contact::model`], held by [`super::law::Law`]): a scene without friction or
-//! plasticity runs a pass without them.
-//! The planes are the left wall (x = 0), the right wall (x = W), the floor (y = 0) and the
-//! piston's face, each touched by the mirror law (docs/model.md §5).
-
-use std::time::Instant;
+//! The pair pass, block by block: each block's pairs evaluated in order by the compiled law
+//! ([`evaluate_block`], the loop of docs/design.md §9), its forces added to the elements on one
+//! thread ([`serial_pairs`]) or gathered per element from the threads ([`parallel_pairs`]), and
+//! what it books taken into the accounts and the pair store in block order ([`book`]).
 
 use nalgebra::Vector2;
 
-use super::core::Core;
-use super::ledger::Accounts;
-use super::pairs::Pair;
-use super::pairs::{Listed, PairStore};
-use super::parallel::{PairForce, Parallel};
-use super::phases::lap;
-use super::state::Elements;
-use super::Fault;
+use super::super::core::Core;
+use super::super::ledger::Accounts;
+use super::super::pairs::{Listed, Pair, PairStore};
+use super::super::parallel::{PairForce, Parallel};
+use super::super::state::Elements;
+use super::super::Fault;
+use super::packed::{PackedRun, RUN};
 use crate::contact::law::{Account, Branch, NormalLaw};
 use crate::contact::model::ContactModel;
-use crate::contact::pair::{
-    has_direction, packed_contact, packed_outcome, CentresCoincide, Element, PackedContact,
-    PairOutcome, Pose,
-};
-use crate::contact::wall::WallSlip;
-
-/// The planes of the box, in the order the force pass takes them.
-pub const WALLS: usize = 4;
-/// Their names, for messages.
-pub const WALL_NAMES: [&str; WALLS] = ["left wall", "right wall", "bottom wall", "piston"];
-/// Their inward unit normals.
-const INWARD: [[f64; 2]; WALLS] = [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]];
-/// Index of the piston among the planes.
-pub const PISTON: usize = 3;
-
-/// Forces and torques at the current positions: every candidate pair, then the listed
-/// element–plane pairs `walls` (sorted). `dt` is the step just taken (`None` for the initial
-/// evaluation).
-pub(crate) fn compute_forces(
-    core: &mut Core,
-    dt: Option<f64>,
-    walls: &[(u32, u8)],
-) -> Result<(), Fault> {
-    let law = core.law.clone();
-    law.forces(core, dt, walls)
-}
-
-/// Elastic energy stored in every pair, wall contact and spring (J), the `E_p` of the ledger,
-/// and the pairs pressing now with those of them on the plastic branch: one pass over the
-/// pairs for both, which a recorded row reads together (the list is a few MB).
-pub(crate) fn stored_energy(core: &Core) -> (f64, (usize, usize)) {
-    core.law.stored_energy(core)
-}
-
-/// Distances of element k from the left, right, bottom and piston planes.
-pub(crate) fn wall_distances(core: &Core, width: f64, k: usize) -> [f64; WALLS] {
-    let e = &core.elements;
-    [e.x[k], width - e.x[k], e.y[k], core.piston.y - e.y[k]]
-}
-
-/// [`compute_forces`] under `model`.
-pub(crate) fn force_pass<M: ContactModel>(
-    model: &M,
-    core: &mut Core,
-    dt: Option<f64>,
-    walls: &[(u32, u8)],
-) -> Result<(), Fault> {
-    let mut clock = Instant::now();
-    let mut listed = core.pairs.take_listed();
-    let parallel = core.parallel.take();
-    let outcome = match parallel {
-        Some(mut parallel) if parallel.worth(listed.pairs.len()) => {
-            let outcome = parallel_pairs(core, model, &mut parallel, &mut listed, dt);
-            core.parallel = Some(parallel);
-            outcome
-        }
-        other => {
-            core.parallel = other;
-            serial_pairs(core, model, &mut listed, dt)
-        }
-    };
-    core.pairs.put_back(listed);
-    lap(&mut core.phases.pairs, &mut clock);
-    outcome?;
-    let Some(width) = core.boundaries.as_ref().map(|b| b.width) else {
-        return Ok(());
-    };
-    core.piston.reaction = 0.0;
-    let outcome = wall_pass(core, model, width, walls, dt, limits(core).safe_approach);
-    lap(&mut core.phases.walls, &mut clock);
-    outcome
-}
+use crate::contact::pair::{packed_outcome, CentresCoincide, Element, PairOutcome, Pose};
 
 /// Why the pair pass stopped at a pair.
 #[derive(Clone, Copy, Debug)]
@@ -142,9 +62,9 @@ impl Tally {
 /// The columns the law reads, each cut to the number of elements: one bounds check on an
 /// index then covers all six.
 #[derive(Clone, Copy)]
-struct Columns<'a> {
-    x: &'a [f64],
-    y: &'a [f64],
+pub(super) struct Columns<'a> {
+    pub(super) x: &'a [f64],
+    pub(super) y: &'a [f64],
     vx: &'a [f64],
     vy: &'a [f64],
     angle: &'a [f64],
@@ -215,8 +135,8 @@ struct Pass<'a, M> {
 
 /// The limits a pair is held to.
 #[derive(Clone, Copy)]
-struct Limits {
-    safe_approach: f64,
+pub(super) struct Limits {
+    pub(super) safe_approach: f64,
     loaded_force: f64,
 }
 
@@ -480,77 +400,6 @@ fn evaluate_run<M: ContactModel>(
     }
 }
 
-/// Pairs whose packed contacts are found at once.
-const RUN: usize = 32;
-
-/// The [`PackedContact`]s of a run of at most [`RUN`] pairs, column by column, so that the loop
-/// that finds them (two square roots and two divisions a pair under Hertz's law) runs on packed
-/// registers.
-struct PackedRun {
-    approach: [f64; RUN],
-    normal_force: [f64; RUN],
-    fx: [f64; RUN],
-    fy: [f64; RUN],
-}
-
-impl Default for PackedRun {
-    fn default() -> Self {
-        PackedRun {
-            approach: [0.0; RUN],
-            normal_force: [0.0; RUN],
-            fx: [0.0; RUN],
-            fy: [0.0; RUN],
-        }
-    }
-}
-
-impl PackedRun {
-    /// Finds the contacts of `pairs` under `law` between elements of radius `radius`; false if
-    /// the centres of one of them coincide.
-    #[inline(always)]
-    fn find<L: NormalLaw>(
-        &mut self,
-        law: &L,
-        radius: f64,
-        columns: &Columns,
-        pairs: &[Pair],
-    ) -> bool {
-        let n = pairs.len();
-        let (mut dx, mut dy) = ([0.0; RUN], [0.0; RUN]);
-        let (dx, dy) = (&mut dx[..n], &mut dy[..n]);
-        for (k, pair) in pairs.iter().enumerate() {
-            let (i, j) = (pair.i as usize, pair.j as usize);
-            dx[k] = columns.x[i] - columns.x[j];
-            dy[k] = columns.y[i] - columns.y[j];
-        }
-        let approach = &mut self.approach[..n];
-        let normal_force = &mut self.normal_force[..n];
-        let (fx, fy) = (&mut self.fx[..n], &mut self.fy[..n]);
-        let mut directed = true;
-        for k in 0..n {
-            let offset = Vector2::new(dx[k], dy[k]);
-            let distance = offset.norm();
-            directed &= has_direction(distance);
-            let contact = packed_contact(law, radius, offset, distance);
-            approach[k] = contact.approach;
-            normal_force[k] = contact.normal_force;
-            fx[k] = contact.force_on_i.x;
-            fy[k] = contact.force_on_i.y;
-        }
-        directed
-    }
-
-    /// The contact of the run's `k`-th pair.
-    #[inline(always)]
-    fn contact(&self, k: usize) -> PackedContact {
-        PackedContact {
-            approach: self.approach[k],
-            normal_force: self.normal_force[k],
-            force_on_i: Vector2::new(self.fx[k], self.fy[k]),
-        }
-    }
-}
-
 /// Takes a block's tally into the accounts (the normal law's dissipation into `account`) and the
 /// store (`y`: the elements' heights, for where a pair first yielded); where the block stopped,
 /// if it did.
@@ -592,7 +441,7 @@ fn fault(core: &Core, stop: Stop) -> Fault {
     }
 }
 
-fn limits(core: &Core) -> Limits {
+pub(super) fn limits(core: &Core) -> Limits {
     Limits {
         safe_approach: core.settings.max_approach_over_r * core.law.radius(),
         loaded_force: core.settings.loaded_force,
@@ -601,7 +450,7 @@ fn limits(core: &Core) -> Limits {
 
 /// The pairs on one thread, block by block: each pair's force added to its elements as it is
 /// evaluated (`+F` to i, `−F` to j, in pair order), each block booked when it ends.
-fn serial_pairs<M: ContactModel>(
+pub(super) fn serial_pairs<M: ContactModel>(
     core: &mut Core,
     model: &M,
     listed: &mut Listed,
@@ -660,7 +509,7 @@ fn serial_pairs<M: ContactModel>(
 /// The pairs on the threads ([`super::parallel`]): the blocks evaluated at once, booked in block
 /// order, each element's force gathered from its pairs in pair order: the bits of
 /// [`serial_pairs`].
-fn parallel_pairs<M: ContactModel>(
+pub(super) fn parallel_pairs<M: ContactModel>(
     core: &mut Core,
     model: &M,
     parallel: &mut Parallel,
@@ -697,213 +546,4 @@ fn parallel_pairs<M: ContactModel>(
     }
     parallel.gather(fx, fy, torque);
     Ok(())
-}
-
-/// Every element–plane contact `walls` names, in (element, plane) order.
-fn wall_pass<M: ContactModel>(
-    core: &mut Core,
-    model: &M,
-    width: f64,
-    walls: &[(u32, u8)],
-    dt: Option<f64>,
-    safe_approach: f64,
-) -> Result<(), Fault> {
-    for &(k, wall) in walls {
-        wall_force(
-            core,
-            model,
-            width,
-            k as usize,
-            wall as usize,
-            dt,
-            safe_approach,
-        )?;
-    }
-    Ok(())
-}
-
-fn wall_force<M: ContactModel>(
-    core: &mut Core,
-    model: &M,
-    width: f64,
-    k: usize,
-    wall: usize,
-    dt: Option<f64>,
-    safe_approach: f64,
-) -> Result<(), Fault> {
-    let radius = model.radius();
-    let distance = wall_distances(core, width, k)[wall];
-    let shear = if M::WALL_FRICTION {
-        core.wall_shear[k][wall]
-    } else {
-        0.0
-    };
-    if distance >= radius && shear == 0.0 {
-        return Ok(());
-    }
-    if radius - distance > safe_approach {
-        return Err(core.overlap(
-            format!("element {k} and the {}", WALL_NAMES[wall]),
-            radius - distance,
-        ));
-    }
-    let inward = Vector2::new(INWARD[wall][0], INWARD[wall][1]);
-    let e = &core.elements;
-    let slip = dt.filter(|_| M::WALL_FRICTION).map(|dt| {
-        let velocity = Vector2::new(e.vx[k], e.vy[k]);
-        let mut closing = velocity.dot(&inward);
-        if wall == PISTON {
-            closing += core.piston.velocity;
-        }
-        WallSlip {
-            velocity,
-            spin: e.spin[k],
-            mid_distance: distance - closing * 0.5 * dt,
-            dt,
-        }
-    });
-    let out = model.wall(inward, distance, shear, slip);
-    if M::WALL_FRICTION {
-        core.wall_shear[k][wall] = out.shear_force;
-        core.accounts.friction += out.friction_dissipation;
-    }
-    let e = &mut core.elements;
-    e.fx[k] += out.force.x;
-    e.fy[k] += out.force.y;
-    if M::WALL_FRICTION {
-        e.torque[k] += out.torque;
-    }
-    if wall == PISTON {
-        core.piston.reaction -= out.force.y;
-    }
-    Ok(())
-}
-
-/// [`stored_energy`] under `model`.
-pub(crate) fn stored_energy_of<M: ContactModel>(model: &M, core: &Core) -> (f64, (usize, usize)) {
-    let (mut potential, mut contacts) = (0.0, (0, 0));
-    for p in core.pairs.pairs() {
-        potential += model.pair_energy(p.approach, &p.state);
-        let (pressing, plastic) = p.contact();
-        contacts = (contacts.0 + pressing, contacts.1 + plastic);
-    }
-    // A plane stores energy only where an element presses on it or a spring holds it, a few
-    // hundred of the 4n element–plane pairs: the others, whose energy is exactly +0, are
-    // not added, which leaves the sum as it was and spares a chain of 4n additions.
-    if let Some(b) = &core.boundaries {
-        let radius = model.radius();
-        for k in 0..core.elements.len() {
-            let distances = wall_distances(core, b.width, k);
-            for (wall, distance) in distances.iter().enumerate() {
-                if *distance < radius {
-                    potential += model.wall_energy(radius - distance);
-                }
-                if M::WALL_FRICTION && core.wall_shear[k][wall] != 0.0 {
-                    potential += model.spring_energy(core.wall_shear[k][wall]);
-                }
-            }
-        }
-    }
-    (potential, contacts)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::cells::close_pairs;
-    use crate::contact::laws::danylenko_mykulyak::evaluate;
-    use crate::contact::laws::danylenko_mykulyak::tests::paper_law;
-    use crate::contact::laws::Builtin;
-    use crate::contact::pair::PairState;
-    use crate::contact::tangential::Tangential;
-    use crate::engine::Law;
-    use crate::engine::{Inertia, Placement, Settings};
-
-    /// Hertz's law alone over runs of pairs found at once gives, pair by pair, what [`evaluate`]
-    /// gives one pair at a time: the same states and forces to the bit, with events (first
-    /// touches) in the middle of runs and more pairs than several runs hold.
-    #[test]
-    fn hertz_runs_agree_with_the_pair_by_pair_law() {
-        let paper = paper_law(f64::INFINITY);
-        let springs = Tangential {
-            shear_stiffness: 2.7e6,
-            friction: 0.0,
-            wall_friction: 0.0,
-        };
-        let law = Law::builtin(Builtin::DanylenkoMykulyak(paper), paper.radius, springs);
-        let r = paper.radius;
-        let mut seed = 7u64;
-        let mut jitter = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.02 * r
-        };
-        let placements: Vec<Placement> = (0..600)
-            .map(|k| Placement {
-                position: [
-                    (k % 30) as f64 * 1.99 * r + jitter(),
-                    (k / 30) as f64 * 1.99 * r + jitter(),
-                ],
-                velocity: [jitter(), jitter()],
-                spin: 0.0,
-            })
-            .collect();
-        let settings = Settings {
-            dt: 1e-7,
-            margin: 0.2 * r,
-            max_approach_over_r: 0.5,
-            loaded_force: 1e-3,
-            threads: 1,
-        };
-        let inertia = Inertia {
-            mass: 1.0,
-            moment: 1.0,
-        };
-        let mut core = Core::new(law, inertia, settings, &placements, None);
-        let e = &core.elements;
-        let candidates = close_pairs(&e.x, &e.y, core.pair_cutoff());
-        assert!(candidates.len() > 20 * RUN);
-        core.relist(&candidates);
-        compute_forces(&mut core, Some(1e-7), &[]).unwrap();
-
-        let e = &core.elements;
-        let element = |k: usize| Element {
-            position: Vector2::new(e.x[k], e.y[k]),
-            velocity: Vector2::new(e.vx[k], e.vy[k]),
-            angle: e.angle[k],
-            spin: e.spin[k],
-        };
-        let (mut fx, mut fy) = (vec![0.0; e.len()], vec![0.0; e.len()]);
-        let mut touching = 0;
-        for (&(i, j), pair) in candidates.iter().zip(core.pairs.pairs()) {
-            let (i, j) = (i as usize, j as usize);
-            let mut state = PairState::default();
-            let (ei, ej) = (element(i), element(j));
-            let out = evaluate(
-                &paper,
-                &springs,
-                &ei,
-                &ej,
-                Some(1e-7),
-                &mut state,
-                &mut None,
-            )
-            .unwrap();
-            assert_eq!(pair.state, state);
-            assert_eq!(pair.approach.to_bits(), out.approach.to_bits());
-            assert_eq!(pair.normal_force.to_bits(), out.normal_force.to_bits());
-            assert_eq!(pair.branch, out.branch);
-            fx[i] += out.force_on_i.x;
-            fy[i] += out.force_on_i.y;
-            fx[j] -= out.force_on_i.x;
-            fy[j] -= out.force_on_i.y;
-            touching += usize::from(state.touching);
-        }
-        assert!(touching > 100 && touching < candidates.len() - 100);
-        assert_eq!(core.pair_counts().0, touching);
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&e.fx), bits(&fx));
-        assert_eq!(bits(&e.fy), bits(&fy));
-    }
 }
