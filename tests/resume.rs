@@ -115,6 +115,28 @@ fn a_run_extended_by_resume_equals_the_longer_run_on_every_engine_and_pipeline()
 }
 
 #[test]
+fn every_law_resumes_to_the_bits_of_the_run_that_never_stopped() {
+    // Each peer law's history (a dashpot's last force, a loading history) and the viscous
+    // account travel in the checkpoint.
+    for law in ["thornton_ning", "walton_braun", "viscoelastic_hertz"] {
+        let dir = tempfile::tempdir().unwrap();
+        let (long, short) = (dir.path().join("long"), dir.path().join("short"));
+        let law_key = format!("contact.law=\"{law}\"");
+        let settings = [
+            law_key.as_str(),
+            "run.t_end=1.5e-3",
+            "run.engine=\"reference\"",
+        ];
+        run_folder(&resolved("small", &settings), &long, false, &mut []).unwrap();
+        let shorter = rerun_of(&long, &["run.t_end=6.1e-4"]);
+        run_folder(&shorter, &short, false, &mut []).unwrap();
+        let summary = resume_folder(&short, &["run.t_end=1.5e-3".into()], false).unwrap();
+        assert!(summary.stop_reason.completed(), "{law}");
+        assert_same_outputs(&long, &short, &["timeseries.csv"], &[]);
+    }
+}
+
+#[test]
 fn a_crashed_run_resumes_from_its_last_periodic_checkpoint() {
     for engine in ["reference", "rapier"] {
         let dir = tempfile::tempdir().unwrap();
