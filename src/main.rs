@@ -485,39 +485,9 @@ fn execute(command: Command) -> Result<(), Failure> {
         } => {
             engine_setting(engine, &mut set);
             let (loaded, path) = Scene::load(&scene, &set)?;
-            let (key, values, scene_seeds) =
-                match (key, &loaded.sweep) {
-                    (Some(key), _) => (key, values, 1),
-                    (None, Some(spec)) if values.is_empty() => {
-                        (spec.key.clone(), spec.value_texts(), spec.seeds)
-                    }
-                    (None, _) => return Err(Failure::Input(InputError::new(
-                        path.display().to_string(),
-                        "--key",
-                        "name the key and its values (--key contact.p_pl --values inf,1e9), or \
-                         give the scene a [sweep] table",
-                    ))),
-                };
-            let definition = Definition {
-                scene: path.clone(),
-                overrides: set,
-                key,
-                values,
-                seeds: seeds.unwrap_or(scene_seeds),
-                shard: None,
-            };
             let shard = shard.as_deref().map_or(Ok(Shard::WHOLE), Shard::parse)?;
-            let definition = Definition {
-                shard: (shard != Shard::WHOLE).then(|| format!("{}/{}", shard.index, shard.count)),
-                ..definition
-            };
-            let name = scene_name(&path);
-            let default_out = if shard == Shard::WHOLE {
-                format!("{name}-sweep")
-            } else {
-                format!("{name}-sweep-shard-{}-of-{}", shard.index, shard.count)
-            };
-            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(default_out));
+            let definition = Definition::asked(&path, &loaded, set, key, values, seeds, shard)?;
+            let out = out.unwrap_or_else(|| definition.default_out(shard));
             let members = members(&definition)?;
             let jobs = jobs_or_cores(jobs);
             let outcome = sweep(&definition, &members, shard, jobs, &out, !quiet, false)?;
@@ -533,12 +503,10 @@ fn execute(command: Command) -> Result<(), Failure> {
         } => {
             let (_, path) = Scene::load(&scene, &set)?;
             let engines = if engine.is_empty() {
-                vec![EngineKind::Reference, EngineKind::Rapier]
+                Plan::ENGINES.to_vec()
             } else {
                 engine
             };
-            let name = scene_name(&path);
-            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{name}-tradeoff")));
             let plan = Plan {
                 scene: path.clone(),
                 overrides: set,
@@ -546,6 +514,7 @@ fn execute(command: Command) -> Result<(), Failure> {
                 factors: dt_factors,
                 seeds,
             };
+            let out = out.unwrap_or_else(|| plan.default_out());
             let jobs = jobs_or_cores(jobs);
             let (_, convergence, failed) = tradeoff(&plan, jobs, &out, !quiet)?;
             let printed =

@@ -78,6 +78,59 @@ pub struct Definition {
     pub shard: Option<String>,
 }
 
+impl Definition {
+    /// The sweep of the scene file `scene` (`loaded`, with `overrides`) that a command asks
+    /// for: `key` over `values` if it names a key (one packing unless `seeds` says more), else
+    /// the scene's `[sweep]` table (its seeds unless `seeds` says otherwise); `shard` the slice
+    /// to run.
+    pub fn asked(
+        scene: &Path,
+        loaded: &Scene,
+        overrides: Vec<String>,
+        key: Option<String>,
+        values: Vec<String>,
+        seeds: Option<u32>,
+        shard: Shard,
+    ) -> Result<Self, InputError> {
+        let (key, values, scene_seeds) =
+            match (key, &loaded.sweep) {
+                (Some(key), _) => (key, values, 1),
+                (None, Some(spec)) if values.is_empty() => {
+                    (spec.key.clone(), spec.value_texts(), spec.seeds)
+                }
+                (None, _) => return Err(InputError::new(
+                    scene.display().to_string(),
+                    "--key",
+                    "name the key and its values (--key contact.p_pl --values inf,1e9), or give \
+                     the scene a [sweep] table",
+                )),
+            };
+        Ok(Definition {
+            scene: scene.to_path_buf(),
+            overrides,
+            key,
+            values,
+            seeds: seeds.unwrap_or(scene_seeds),
+            shard: (shard != Shard::WHOLE).then(|| format!("{}/{}", shard.index, shard.count)),
+        })
+    }
+
+    /// Where the sweep writes unless told: `runs/NAME-sweep`, or `runs/NAME-sweep-shard-K-of-N`
+    /// for a shard, NAME the scene file's stem.
+    pub fn default_out(&self, shard: Shard) -> PathBuf {
+        let name = self
+            .scene
+            .file_stem()
+            .map_or("run".into(), |s| s.to_string_lossy().into_owned());
+        let folder = if shard == Shard::WHOLE {
+            format!("{name}-sweep")
+        } else {
+            format!("{name}-sweep-shard-{}-of-{}", shard.index, shard.count)
+        };
+        PathBuf::from("runs").join(folder)
+    }
+}
+
 /// One run of the sweep.
 pub struct Member {
     /// Position in the sweep.

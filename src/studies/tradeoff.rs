@@ -55,6 +55,21 @@ pub struct Plan {
     pub seeds: u32,
 }
 
+impl Plan {
+    /// The engines a trade-off compares unless told: both, the reference first.
+    pub const ENGINES: [EngineKind; 2] = [EngineKind::Reference, EngineKind::Rapier];
+
+    /// Where the trade-off writes unless told: `runs/NAME-tradeoff`, NAME the scene file's
+    /// stem.
+    pub fn default_out(&self) -> PathBuf {
+        let name = self
+            .scene
+            .file_stem()
+            .map_or("run".into(), |s| s.to_string_lossy().into_owned());
+        PathBuf::from("runs").join(format!("{name}-tradeoff"))
+    }
+}
+
 /// One engine's convergence.
 #[derive(Clone, Debug, Serialize)]
 pub struct Convergence {
