@@ -60,7 +60,7 @@ fn thornton_ning_restitution_is_their_closed_form_and_falls_as_the_speed_to_the_
     for speed in [0.1, 0.3, 1.0, 3.0, 10.0, 30.0] {
         let report = collide(&["contact.law=\"thornton_ning\""], speed);
         assert!(report.yielded, "{report:?}");
-        // Measured: 1.2e-7 to 3e-7 apart at the automatic 2000 steps a contact.
+        // Measured: 4.8e-8 to 2.0e-7 apart at the automatic 2000 steps a contact.
         assert!(
             (report.restitution / closed(speed) - 1.0).abs() < 2e-6,
             "{speed} m/s: {} vs {}",
@@ -69,9 +69,13 @@ fn thornton_ning_restitution_is_their_closed_form_and_falls_as_the_speed_to_the_
         );
         assert!(report.energy_error.abs() < 1e-7, "{report:?}");
         if let Some((v, e)) = previous {
-            // d ln e / d ln V tends to −1/4 (it is −0.239 between 10 and 30 m/s).
+            // d ln e / d ln V tends to −1/4: measured −0.232 between 0.1 and 0.3 m/s, −0.2498
+            // between 10 and 30.
             let slope = (report.restitution / e).ln() / (speed / v).ln();
-            assert!(slope < 0.0 && (speed < 30.0 || (slope + 0.25).abs() < 0.02));
+            assert!(
+                slope < 0.0 && (speed < 30.0 || (slope + 0.25).abs() < 1e-3),
+                "{slope}"
+            );
         }
         previous = Some((speed, report.restitution));
     }

@@ -72,12 +72,6 @@ impl PairState {
     pub fn is_blank(&self) -> bool {
         !self.touching && !self.overlapping && self.shear_force == 0.0 && self.history == [0.0; 2]
     }
-
-    /// The largest approach `δ_m` and the residual approach `δ_k` (m) its history holds under
-    /// `L` ([`History::loading`]).
-    pub fn loading<L: NormalLaw>(&self) -> (f64, f64) {
-        L::History::from_values(self.history).loading()
-    }
 }
 
 /// What one evaluation produced.

@@ -23,6 +23,7 @@ trait Passes: Send + Sync {
     fn name(&self) -> &'static str;
     fn recall(&self) -> Recall;
     fn account(&self) -> Option<Account>;
+    fn reads_rate(&self) -> bool;
     fn stiffness(&self, force: f64) -> f64;
     fn yield_force(&self) -> f64;
     fn elastic_impact(&self, mass: f64, normal_speed: f64) -> ElasticImpact;
@@ -48,6 +49,10 @@ impl<M: ContactModel> Passes for M {
 
     fn account(&self) -> Option<Account> {
         M::Law::ACCOUNT
+    }
+
+    fn reads_rate(&self) -> bool {
+        M::Law::RATE
     }
 
     fn stiffness(&self, force: f64) -> f64 {
@@ -155,6 +160,12 @@ impl Law {
     /// The ledger account of the law's dissipation, if it dissipates.
     pub fn account(&self) -> Option<Account> {
         self.passes.account()
+    }
+
+    /// Whether the law reads the approach rate ([`NormalLaw::RATE`]): a dashpot, which may hold
+    /// the force at 0 while the elements still overlap, and books a loss while it exerts nothing.
+    pub fn reads_rate(&self) -> bool {
+        self.passes.reads_rate()
     }
 
     /// The largest tangent stiffness `dF_n/dδ` (N/m) of a pair carrying up to `force` (N).

@@ -18,7 +18,7 @@
 use nalgebra::Vector2;
 use serde::Serialize;
 
-use crate::contact::law::{Account, Branch, Recall};
+use crate::contact::law::{Branch, Recall};
 use crate::contact::pair::approach;
 use crate::contact::tangential::slip_velocity;
 use crate::engine::{build, short, timestep, Engine, Fault, Pair, Placement};
@@ -388,7 +388,7 @@ impl Collider {
         let mut touched = false;
         let mut max_energy_error = 0.0f64;
         let mut ended = None;
-        let settles = self.engine.core().law().account() == Some(Account::Viscous);
+        let settles = self.engine.core().law().reads_rate();
         let contact_time = loop {
             if self.engine.core().steps() - start_steps >= budget {
                 return Err(CollideError::NoSeparation {

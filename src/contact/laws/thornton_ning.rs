@@ -144,11 +144,6 @@ impl ThorntonNing {
         }
     }
 
-    /// The yield overlap `x_y` (m, full overlap).
-    pub fn yield_overlap(&self) -> f64 {
-        self.yield_overlap
-    }
-
     /// The force (N) of virgin loading to the full overlap `x` (m).
     pub fn loading_force(&self, overlap: f64) -> f64 {
         if overlap <= 0.0 {
@@ -244,16 +239,15 @@ impl ThorntonNing {
 
     /// The plastic work (J) of loading to `x_m`: `W(x_m) − U(x_m)`, 0 below yield.
     pub fn plastic_work(&self, max_overlap: f64) -> f64 {
-        if max_overlap <= self.yield_overlap {
-            return 0.0;
-        }
-        let curve = self.curve(max_overlap);
-        self.loading_work(max_overlap) - self.unloading_energy(&curve, max_overlap)
+        self.plastic_work_on(&self.curve(max_overlap))
     }
 
-    /// The energy (J) unloading from `x_m` returns, `U(x_m)`.
-    pub fn returned_work(&self, max_overlap: f64) -> f64 {
-        self.unloading_energy(&self.curve(max_overlap), max_overlap)
+    /// [`ThorntonNing::plastic_work`] of the unloading curve `curve`, already found.
+    fn plastic_work_on(&self, curve: &Curve) -> f64 {
+        if curve.max_overlap <= self.yield_overlap {
+            return 0.0;
+        }
+        self.loading_work(curve.max_overlap) - self.unloading_energy(curve, curve.max_overlap)
     }
 }
 
@@ -269,7 +263,7 @@ impl NormalLaw for ThorntonNing {
         let max_overlap = 2.0 * history.max_approach;
         if overlap > max_overlap {
             let curve = self.curve(overlap);
-            let dissipation = self.plastic_work(overlap) - self.plastic_work(max_overlap);
+            let dissipation = self.plastic_work_on(&curve) - self.plastic_work(max_overlap);
             *history = NormalState {
                 max_approach: approach,
                 residual_approach: 0.5 * curve.residual_overlap,
