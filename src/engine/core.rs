@@ -1,26 +1,28 @@
-//! The state both engines share: the elements and the piston ([`super::state`]), the pair store
-//! ([`super::pairs`]), the energy accounts ([`super::ledger`]) and the law; the force pass over
-//! them is [`super::forces`]. An engine decides how the elements move and which pairs are
-//! candidates; everything it observes of a run it reads here.
+//! The state both engines share: the law and the [`Medium`] it acts on (the elements and the
+//! piston, the pair store, the energy accounts); the force pass over them is [`super::forces`].
+//! An engine decides how the elements move and which pairs are candidates, through the methods
+//! here; everything an observer sees of a run it reads here.
 //!
 //! Between steps the velocities are synchronised; at the initial force pass (no step,
 //! `dt = None`) they are the synchronised ones and unused by the law.
 
-use super::forces::{self, WALLS};
-use super::ledger::{Accounts, Ledger};
-use super::pairs::{Pair, PairStore};
-use super::parallel::{on_runs, Parallel};
-use super::phases::{lap, Phases};
-use super::skin::Skin;
-use super::state::{Drifted, Elements, Piston, Rotation};
-use super::team::Team;
 use std::sync::Arc;
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
+use super::fault::Fault;
 use super::law::Law;
-use super::{Boundaries, Fault, Inertia, Placement, Settings};
+use super::ledger::{Accounts, Ledger};
+use super::medium::Medium;
+use super::pairs::{Pair, PairStore};
+use super::parallel::{on_runs, Parallel};
+use super::phases::{lap, Phases};
+use super::planes::WALLS;
+use super::setup::{Boundaries, Inertia, Placement, Settings};
+use super::skin::Skin;
+use super::state::{Drifted, Elements, Piston, Rotation};
+use super::team::Team;
 use crate::contact::law::Account;
 use crate::contact::pair::PairState;
 
@@ -44,23 +46,11 @@ impl CoreState {
     }
 }
 
-/// Elements, piston, pairs and the energy bookkeeping.
+/// Elements, piston, pairs and the energy bookkeeping, with the law that acts on them.
 pub struct Core {
-    pub(crate) law: Law,
-    pub(crate) inertia: Inertia,
-    pub(crate) settings: Settings,
-    pub(crate) boundaries: Option<Boundaries>,
-    pub(crate) steps: u64,
-    pub(crate) elements: Elements,
-    pub(crate) piston: Piston,
-    pub(crate) pairs: PairStore,
-    pub(crate) accounts: Accounts,
-    /// Tangential springs of the element–plane contacts, only when the walls have friction.
-    pub(crate) wall_shear: Vec<[f64; WALLS]>,
-    /// Where the time went.
-    pub(crate) phases: Phases,
-    /// The threads of the force pass, with `settings.threads` above 1.
-    pub(crate) parallel: Option<Parallel>,
+    law: Law,
+    inertia: Inertia,
+    medium: Medium,
     /// Whether some element's spin is not zero, as placed or restored (without a torque, the
     /// spins never change).
     spinning: bool,
@@ -75,8 +65,7 @@ impl Core {
         placements: &[Placement],
         boundaries: Option<Boundaries>,
     ) -> Self {
-        Core {
-            inertia,
+        let medium = Medium {
             settings,
             piston: Piston {
                 y: boundaries.as_ref().map_or(0.0, |b| b.piston_y),
@@ -94,6 +83,10 @@ impl Core {
             },
             phases: Phases::default(),
             parallel: (settings.threads > 1).then(|| Parallel::new(settings.threads)),
+        };
+        Core {
+            inertia,
+            medium,
             spinning: placements.iter().any(|p| p.spin != 0.0),
             law,
         }
@@ -102,20 +95,22 @@ impl Core {
     /// The state as it is now.
     pub(crate) fn state(&self) -> CoreState {
         CoreState {
-            steps: self.steps,
-            elements: self.elements.clone(),
-            piston: self.piston,
-            pairs: self.pairs.clone(),
-            accounts: self.accounts,
-            wall_shear: self.wall_shear.clone(),
-            phases: self.phases,
+            steps: self.medium.steps,
+            elements: self.medium.elements.clone(),
+            piston: self.medium.piston,
+            pairs: self.medium.pairs.clone(),
+            accounts: self.medium.accounts,
+            wall_shear: self.medium.wall_shear.clone(),
+            phases: self.medium.phases,
         }
     }
 
     /// Takes back a state [`Core::state`] gave; refuses one of another number of elements or
     /// another wall law.
     pub(crate) fn restore(&mut self, state: CoreState) -> Result<(), String> {
-        if state.elements.len() != self.len() || state.wall_shear.len() != self.wall_shear.len() {
+        if state.elements.len() != self.len()
+            || state.wall_shear.len() != self.medium.wall_shear.len()
+        {
             return Err(format!(
                 "it holds {} elements{}, the scene {}{}",
                 state.elements.len(),
@@ -125,48 +120,48 @@ impl Core {
                     " with wall friction"
                 },
                 self.len(),
-                if self.wall_shear.is_empty() {
+                if self.medium.wall_shear.is_empty() {
                     ""
                 } else {
                     " with wall friction"
                 },
             ));
         }
-        self.steps = state.steps;
-        self.elements = state.elements;
-        self.piston = state.piston;
-        self.pairs = state.pairs;
-        self.accounts = state.accounts;
-        self.wall_shear = state.wall_shear;
-        self.phases = state.phases;
-        self.spinning = self.elements.spins();
+        self.medium.steps = state.steps;
+        self.medium.elements = state.elements;
+        self.medium.piston = state.piston;
+        self.medium.pairs = state.pairs;
+        self.medium.accounts = state.accounts;
+        self.medium.wall_shear = state.wall_shear;
+        self.medium.phases = state.phases;
+        self.spinning = self.medium.elements.spins();
         self.candidates_changed();
         Ok(())
     }
 
     /// Simulated time (s).
     pub fn time(&self) -> f64 {
-        self.steps as f64 * self.settings.dt
+        self.medium.steps as f64 * self.medium.settings.dt
     }
 
     /// Steps taken.
     pub fn steps(&self) -> u64 {
-        self.steps
+        self.medium.steps
     }
 
     /// The time step (s).
     pub fn dt(&self) -> f64 {
-        self.settings.dt
+        self.medium.settings.dt
     }
 
     /// Number of elements.
     pub fn len(&self) -> usize {
-        self.elements.len()
+        self.medium.elements.len()
     }
 
     /// True when there are no elements.
     pub fn is_empty(&self) -> bool {
-        self.elements.is_empty()
+        self.medium.elements.is_empty()
     }
 
     /// The contact law.
@@ -176,77 +171,83 @@ impl Core {
 
     /// Centre of element k (m).
     pub fn position(&self, k: usize) -> [f64; 2] {
-        [self.elements.x[k], self.elements.y[k]]
+        [self.medium.elements.x[k], self.medium.elements.y[k]]
     }
 
     /// Velocity of element k (m/s), synchronised with the positions.
     pub fn velocity(&self, k: usize) -> [f64; 2] {
-        [self.elements.vx[k], self.elements.vy[k]]
+        [self.medium.elements.vx[k], self.medium.elements.vy[k]]
     }
 
     /// Angular velocity of element k (rad/s).
     pub fn spin(&self, k: usize) -> f64 {
-        self.elements.spin[k]
+        self.medium.elements.spin[k]
     }
 
     /// Height of the piston's lower face (m) and its velocity (m/s).
     pub fn piston(&self) -> (f64, f64) {
-        (self.piston.y, self.piston.velocity)
+        (self.medium.piston.y, self.medium.piston.velocity)
     }
 
     /// Force of the elements on the piston (N, upwards positive).
     pub fn piston_reaction(&self) -> f64 {
-        self.piston.reaction
+        self.medium.piston.reaction
     }
 
     /// The drive's force on the piston at `time` (N, downwards), 0 without a box.
     pub fn load(&self, time: f64) -> f64 {
-        self.boundaries.as_ref().map_or(0.0, |b| b.load.force(time))
+        self.medium
+            .boundaries
+            .as_ref()
+            .map_or(0.0, |b| b.load.force(time))
     }
 
     /// The candidate pairs, sorted by (i, j).
     pub fn pairs(&self) -> &[Pair] {
-        self.pairs.pairs()
+        self.medium.pairs.pairs()
     }
 
     /// Candidate pair (i, j), i < j, if listed.
     pub fn pair(&self, i: u32, j: u32) -> Option<&Pair> {
-        self.pairs.pair(i, j)
+        self.medium.pairs.pair(i, j)
     }
 
     /// The state of pair (i, j), i < j, wherever it is kept.
     pub fn pair_state(&self, i: u32, j: u32) -> Option<PairState> {
-        self.pairs.pair_state(i, j)
+        self.medium.pairs.pair_state(i, j)
     }
 
     /// Pairs that have ever touched, and those of them that went past `δ_pl`.
     pub fn pair_counts(&self) -> (usize, usize) {
-        self.pairs.counts()
+        self.medium.pairs.counts()
     }
 
     /// Height (m) of each pair's contact point when it first went past `δ_pl`.
     pub fn first_yield_heights(&self) -> &[f64] {
-        self.pairs.first_yield_heights()
+        self.medium.pairs.first_yield_heights()
     }
 
     /// Pairs that have ever carried a real load (F_n above [`Settings::loaded_force`]).
     pub fn loaded_pairs(&self) -> usize {
-        self.pairs.loaded_count()
+        self.medium.pairs.loaded_count()
     }
 
     /// Pairs pressing now, and those of them on the plastic branch.
     pub fn contacts(&self) -> (usize, usize) {
-        self.pairs.contacts()
+        self.medium.pairs.contacts()
     }
 
     /// Largest approach δ (m) of any pair so far.
     pub fn max_approach(&self) -> f64 {
-        self.pairs.max_approach()
+        self.medium.pairs.max_approach()
     }
 
     /// Largest speed of any element (m/s), the piston included.
     pub fn max_speed(&self) -> f64 {
-        self.elements.max_speed().max(self.piston.velocity.abs())
+        self.medium
+            .elements
+            .max_speed()
+            .max(self.medium.piston.velocity.abs())
     }
 
     /// Every energy of the ledger at the current, synchronised state.
@@ -256,22 +257,22 @@ impl Core {
 
     /// [`Core::ledger`] and [`Core::contacts`], from one pass over the pairs.
     pub fn ledger_and_contacts(&self) -> (Ledger, (usize, usize)) {
-        let kinetic = self.elements.kinetic_energy(self.inertia.mass);
-        let rotational = self.elements.rotational_energy(self.inertia.moment);
-        let (potential, contacts) = forces::stored_energy(self);
-        let piston = self.boundaries.as_ref().map_or(0.0, |b| {
-            0.5 * b.piston_mass * self.piston.velocity * self.piston.velocity
+        let kinetic = self.medium.elements.kinetic_energy(self.inertia.mass);
+        let rotational = self.medium.elements.rotational_energy(self.inertia.moment);
+        let (potential, contacts) = self.law.stored_energy(&self.medium);
+        let piston = self.medium.boundaries.as_ref().map_or(0.0, |b| {
+            0.5 * b.piston_mass * self.medium.piston.velocity * self.medium.piston.velocity
         });
         let ledger = Ledger {
             kinetic,
             rotational,
             potential,
-            plastic: self.accounts.plastic,
-            friction: self.accounts.friction,
+            plastic: self.medium.accounts.plastic,
+            friction: self.medium.accounts.friction,
             viscous: (self.law.account() == Some(Account::Viscous))
-                .then_some(self.accounts.viscous),
+                .then_some(self.medium.accounts.viscous),
             piston,
-            external_work: self.accounts.external_work,
+            external_work: self.medium.accounts.external_work,
         };
         (ledger, contacts)
     }
@@ -279,12 +280,12 @@ impl Core {
     /// Net force on the piston (N, upwards positive) at `time`: the elements' push minus the
     /// drive.
     pub(crate) fn piston_force(&self, time: f64) -> f64 {
-        self.piston.reaction - self.load(time)
+        self.medium.piston.reaction - self.load(time)
     }
 
     /// Centre distance (m) below which two elements are candidates: `2r` plus the margin.
     pub(crate) fn pair_cutoff(&self) -> f64 {
-        2.0 * self.law.radius() + self.settings.margin
+        2.0 * self.law.radius() + self.medium.settings.margin
     }
 
     /// Whether a torque can act: only a tangential spring, between elements or against a wall,
@@ -307,14 +308,14 @@ impl Core {
 
     /// True when element k lies within `r + margin` of plane `wall`.
     pub(crate) fn within_reach(&self, k: usize, wall: usize, margin: f64) -> bool {
-        self.boundaries.as_ref().is_some_and(|b| {
-            forces::wall_distances(self, b.width, k)[wall] < self.law.radius() + margin
+        self.medium.boundaries.as_ref().is_some_and(|b| {
+            self.medium.wall_distances(b.width, k)[wall] < self.law.radius() + margin
         })
     }
 
     /// Seconds spent in each phase of the steps so far.
     pub fn phases(&self) -> Phases {
-        self.phases
+        self.medium.phases
     }
 
     /// `v ← v + F/m·h` for every element and the piston, at `time`.
@@ -323,16 +324,16 @@ impl Core {
         let (inertia, turning) = (self.inertia, self.turning());
         match self.team_for_elements() {
             Some(team) => {
-                on_runs(&team, &mut self.elements, |run| {
+                on_runs(&team, &mut self.medium.elements, |run| {
                     run.kick(&inertia, h, turning)
                 });
             }
-            None => self.elements.kick(&inertia, h, turning),
+            None => self.medium.elements.kick(&inertia, h, turning),
         }
-        if let Some(b) = &self.boundaries {
-            self.piston.velocity += self.piston_force(time) / b.piston_mass * h;
+        if let Some(b) = &self.medium.boundaries {
+            self.medium.piston.velocity += self.piston_force(time) / b.piston_mass * h;
         }
-        lap(&mut self.phases.integration, &mut clock);
+        lap(&mut self.medium.phases.integration, &mut clock);
     }
 
     /// The first half of a step on the skin: `v ← v + F/m·h` at `time`, then `x ← x + v·dt`,
@@ -346,50 +347,52 @@ impl Core {
         skin: &Skin,
     ) -> Result<(f64, bool), Fault> {
         let mut clock = Instant::now();
-        let (inertia, dt, rotation) = (self.inertia, self.settings.dt, self.rotation());
-        let reach_squared = skin.reach_squared(self.settings.margin);
+        let (inertia, dt, rotation) = (self.inertia, self.medium.settings.dt, self.rotation());
+        let reach_squared = skin.reach_squared(self.medium.settings.margin);
         let drifted = match self.team_for_elements() {
-            Some(team) => Drifted::of_runs(on_runs(&team, &mut self.elements, |run| {
+            Some(team) => Drifted::of_runs(on_runs(&team, &mut self.medium.elements, |run| {
                 let listed = skin.listed(run.first..run.first + run.x.len());
                 run.kick_and_drift(&inertia, h, dt, listed, reach_squared, rotation)
             })),
             None => {
-                let n = self.elements.len();
+                let n = self.medium.elements.len();
                 let listed = skin.listed(0..n);
-                let mut run = self.elements.run(0..n);
+                let mut run = self.medium.elements.run(0..n);
                 run.kick_and_drift(&inertia, h, dt, listed, reach_squared, rotation)
             }
         };
-        if let Some(b) = &self.boundaries {
-            self.piston.velocity += self.piston_force(time) / b.piston_mass * h;
+        if let Some(b) = &self.medium.boundaries {
+            self.medium.piston.velocity += self.piston_force(time) / b.piston_mass * h;
         }
-        let drop = -self.piston.velocity * dt;
-        self.piston.y -= drop;
-        self.steps += 1;
-        lap(&mut self.phases.integration, &mut clock);
+        let drop = -self.medium.piston.velocity * dt;
+        self.medium.piston.y -= drop;
+        self.medium.steps += 1;
+        lap(&mut self.medium.phases.integration, &mut clock);
         if let Some(element) = drifted.not_finite {
             return Err(Fault::NotFinite {
                 what: format!("element {element}"),
                 time: self.time(),
             });
         }
-        let piston_moved = skin.piston_moved(self.piston.y, self.settings.margin);
+        let piston_moved = skin.piston_moved(self.medium.piston.y, self.medium.settings.margin);
         Ok((drop, drifted.moved || piston_moved))
     }
 
     /// Moves every element to a new position, velocity and spin, keeping angles and memory.
     pub(crate) fn place(&mut self, placements: &[Placement]) {
-        self.elements.place(placements);
-        self.spinning = self.elements.spins();
+        self.medium.elements.place(placements);
+        self.spinning = self.medium.elements.spins();
     }
 
-    /// Forces at the current positions (see [`forces`]); `dt` is the step just taken.
+    /// Forces and torques at the current positions (see [`super::forces`]): every candidate
+    /// pair, then the listed element–plane pairs `walls` (sorted). `dt` is the step just taken
+    /// (`None` for the initial evaluation).
     pub(crate) fn compute_forces(
         &mut self,
         dt: Option<f64>,
         walls: &[(u32, u8)],
     ) -> Result<(), Fault> {
-        forces::compute_forces(self, dt, walls)
+        self.law.forces(&mut self.medium, dt, walls)
     }
 
     /// The end of a velocity-Verlet step whose drift has been done: forces at the new positions
@@ -401,13 +404,14 @@ impl Core {
         before: f64,
         drop: f64,
     ) -> Result<(), Fault> {
-        let dt = self.settings.dt;
+        let dt = self.medium.settings.dt;
         self.compute_forces(Some(dt), walls)?;
         let after = self.time();
         self.kick(0.5 * dt, after);
-        if self.boundaries.is_some() {
+        if self.medium.boundaries.is_some() {
             // ½(f(t_n) + f(t_{n+1}))·drop, the quadrature the integrator uses.
-            self.accounts.external_work += 0.5 * (self.load(before) + self.load(after)) * drop;
+            self.medium.accounts.external_work +=
+                0.5 * (self.load(before) + self.load(after)) * drop;
         }
         Ok(())
     }
@@ -416,13 +420,15 @@ impl Core {
     pub(crate) fn check_finite(&mut self) -> Result<(), Fault> {
         let mut clock = Instant::now();
         let bad = match self.team_for_elements() {
-            Some(team) => on_runs(&team, &mut self.elements, |run| run.first_not_finite())
-                .into_iter()
-                .flatten()
-                .next(),
-            None => self.elements.first_not_finite(),
+            Some(team) => on_runs(&team, &mut self.medium.elements, |run| {
+                run.first_not_finite()
+            })
+            .into_iter()
+            .flatten()
+            .next(),
+            None => self.medium.elements.first_not_finite(),
         };
-        lap(&mut self.phases.checks, &mut clock);
+        lap(&mut self.medium.phases.checks, &mut clock);
         match bad {
             Some(element) => Err(Fault::NotFinite {
                 what: format!("element {element}"),
@@ -435,35 +441,133 @@ impl Core {
     /// Replaces the candidate pairs by `candidates` (sorted, i < j), carrying every pair's
     /// state over (see [`PairStore::relist`]).
     pub(crate) fn relist(&mut self, candidates: &[(u32, u32)]) {
-        self.pairs.relist(
+        self.medium.pairs.relist(
             candidates,
             self.law.tangential(),
-            &mut self.accounts.friction,
+            &mut self.medium.accounts.friction,
         );
         self.candidates_changed();
     }
 
     /// The threads, when there are enough elements to share among them.
     pub(crate) fn team_for_elements(&self) -> Option<Arc<Team>> {
-        self.parallel
+        self.medium
+            .parallel
             .as_ref()
-            .filter(|p| p.worth_elements(self.elements.len()))
+            .filter(|p| p.worth_elements(self.medium.elements.len()))
             .map(|p| Arc::clone(&p.team))
     }
 
     /// Tells the threaded force pass to rebuild its adjacency.
     fn candidates_changed(&mut self) {
-        if let Some(parallel) = &mut self.parallel {
+        if let Some(parallel) = &mut self.medium.parallel {
             parallel.stale = true;
         }
     }
 
-    pub(crate) fn overlap(&self, what: String, approach: f64) -> Fault {
-        Fault::Overlap {
-            what,
-            approach_over_r: approach / self.law.radius(),
-            limit: self.settings.max_approach_over_r,
-            time: self.time(),
+    /// The settings the run steps with.
+    pub fn settings(&self) -> Settings {
+        self.medium.settings
+    }
+
+    /// The elements' mass and moment of inertia.
+    pub fn inertia(&self) -> Inertia {
+        self.inertia
+    }
+
+    /// The elements' columns, to read.
+    pub(crate) fn elements(&self) -> &Elements {
+        &self.medium.elements
+    }
+
+    /// Angle of element k (rad).
+    pub fn angle(&self, k: usize) -> f64 {
+        self.medium.elements.angle[k]
+    }
+
+    /// Force on element k from the last force pass (N).
+    pub fn force(&self, k: usize) -> [f64; 2] {
+        [self.medium.elements.fx[k], self.medium.elements.fy[k]]
+    }
+
+    /// Torque on element k from the last force pass (N·m).
+    pub fn torque(&self, k: usize) -> f64 {
+        self.medium.elements.torque[k]
+    }
+
+    /// True when the candidates are exactly `candidates`, in order.
+    pub(crate) fn lists(&self, candidates: &[(u32, u32)]) -> bool {
+        self.medium.pairs.lists(candidates)
+    }
+
+    /// Remembers in `skin` the current positions as those of a new build.
+    pub(crate) fn record_skin(&self, skin: &mut Skin) {
+        skin.record(&self.medium.elements, self.medium.piston.y);
+    }
+
+    /// True when some element, or the piston, moved more than half of `margin` since `skin`
+    /// was recorded.
+    pub(crate) fn used_up(&self, skin: &Skin, margin: f64) -> bool {
+        skin.used_up(&self.medium.elements, self.medium.piston.y, margin)
+    }
+
+    /// Counts a step an engine has integrated itself (Rapier's own step).
+    pub(crate) fn count_step(&mut self) {
+        self.medium.steps += 1;
+    }
+
+    /// Takes the motion of an integrator that moved the elements itself (Rapier's step):
+    /// element k's centre, velocity and spin from `element(k)`, its angle turned by `ω·dt`, and
+    /// the piston's face and velocity.
+    pub(crate) fn take_motion(
+        &mut self,
+        element: impl Fn(usize) -> ([f64; 2], [f64; 2], f64),
+        piston: Option<(f64, f64)>,
+    ) {
+        let dt = self.medium.settings.dt;
+        let e = &mut self.medium.elements;
+        for k in 0..e.len() {
+            let ([x, y], [vx, vy], spin) = element(k);
+            e.x[k] = x;
+            e.y[k] = y;
+            e.vx[k] = vx;
+            e.vy[k] = vy;
+            e.spin[k] = spin;
+            e.angle[k] += e.spin[k] * dt;
+        }
+        if let Some((y, velocity)) = piston {
+            self.medium.piston.y = y;
+            self.medium.piston.velocity = velocity;
         }
     }
+
+    /// The velocities as they are now, to be put back by [`Core::restore_motion`].
+    pub(crate) fn motion(&self) -> Motion {
+        Motion {
+            elements: self.medium.elements.clone(),
+            piston_velocity: self.medium.piston.velocity,
+        }
+    }
+
+    /// Puts back what [`Core::motion`] kept.
+    pub(crate) fn restore_motion(&mut self, motion: Motion) {
+        self.medium.elements = motion.elements;
+        self.medium.piston.velocity = motion.piston_velocity;
+    }
+
+    /// Books the time since `clock` to finding candidates, and restarts it.
+    pub(crate) fn lap_candidates(&mut self, clock: &mut Instant) {
+        lap(&mut self.medium.phases.candidates, clock);
+    }
+
+    /// Forgets the time spent so far (that of setting the run up).
+    pub(crate) fn clear_phases(&mut self) {
+        self.medium.phases = Phases::default();
+    }
+}
+
+/// The elements and the piston's velocity, kept aside while an engine looks at another.
+pub(crate) struct Motion {
+    elements: Elements,
+    piston_velocity: f64,
 }

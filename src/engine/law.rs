@@ -6,9 +6,9 @@
 
 use std::sync::Arc;
 
-use super::core::Core;
+use super::fault::Fault;
 use super::forces;
-use super::Fault;
+use super::medium::Medium;
 use crate::contact::law::{Account, ElasticImpact, History, NormalLaw, Recall, WithLaw};
 use crate::contact::laws::Builtin;
 use crate::contact::model::{compose, ContactModel, WithModel};
@@ -18,8 +18,13 @@ use crate::contact::tangential::Tangential;
 /// The passes of one compiled [`ContactModel`], and what the engines and the time step ask of
 /// its law.
 trait Passes: Send + Sync {
-    fn forces(&self, core: &mut Core, dt: Option<f64>, walls: &[(u32, u8)]) -> Result<(), Fault>;
-    fn stored_energy(&self, core: &Core) -> (f64, (usize, usize));
+    fn forces(
+        &self,
+        medium: &mut Medium,
+        dt: Option<f64>,
+        walls: &[(u32, u8)],
+    ) -> Result<(), Fault>;
+    fn stored_energy(&self, medium: &Medium) -> (f64, (usize, usize));
     fn name(&self) -> &'static str;
     fn recall(&self) -> Recall;
     fn account(&self) -> Option<Account>;
@@ -31,12 +36,17 @@ trait Passes: Send + Sync {
 }
 
 impl<M: ContactModel> Passes for M {
-    fn forces(&self, core: &mut Core, dt: Option<f64>, walls: &[(u32, u8)]) -> Result<(), Fault> {
-        forces::force_pass(self, core, dt, walls)
+    fn forces(
+        &self,
+        medium: &mut Medium,
+        dt: Option<f64>,
+        walls: &[(u32, u8)],
+    ) -> Result<(), Fault> {
+        forces::force_pass(self, medium, dt, walls)
     }
 
-    fn stored_energy(&self, core: &Core) -> (f64, (usize, usize)) {
-        forces::stored_energy_of(self, core)
+    fn stored_energy(&self, medium: &Medium) -> (f64, (usize, usize)) {
+        forces::stored_energy(self, medium)
     }
 
     fn name(&self) -> &'static str {
@@ -188,18 +198,19 @@ impl Law {
         self.passes.loading(state.history)
     }
 
-    /// Forces and torques at the current positions ([`forces::force_pass`]).
-    pub(crate) fn forces(
+    /// Forces and torques at the current positions of `medium` ([`forces::force_pass`]).
+    pub(super) fn forces(
         &self,
-        core: &mut Core,
+        medium: &mut Medium,
         dt: Option<f64>,
         walls: &[(u32, u8)],
     ) -> Result<(), Fault> {
-        self.passes.forces(core, dt, walls)
+        self.passes.forces(medium, dt, walls)
     }
 
-    /// The stored energy and the pressing and plastic pairs ([`forces::stored_energy_of`]).
-    pub(crate) fn stored_energy(&self, core: &Core) -> (f64, (usize, usize)) {
-        self.passes.stored_energy(core)
+    /// The stored energy of `medium` and its pressing and plastic pairs
+    /// ([`forces::stored_energy`]).
+    pub(super) fn stored_energy(&self, medium: &Medium) -> (f64, (usize, usize)) {
+        self.passes.stored_energy(medium)
     }
 }

@@ -11,26 +11,32 @@
 //! the piston's [`Load`], which the caller supplies (`run::drive`, eq. 10).
 
 pub mod core;
+pub mod fault;
 pub mod forces;
 pub mod law;
 pub mod ledger;
+pub mod medium;
 pub mod pairs;
 pub mod parallel;
 pub mod phases;
+pub mod planes;
 pub mod rapier;
 pub mod reference;
+pub mod setup;
 pub mod skin;
 pub mod state;
+pub mod tally;
 pub mod team;
 pub mod timestep;
-
-use std::sync::Arc;
+pub mod verlet;
 
 use serde::{Deserialize, Serialize};
 
 pub use self::core::Core;
+pub use self::fault::{short, Fault};
 pub use self::law::Law;
 pub use self::pairs::Pair;
+pub use self::setup::{Boundaries, Inertia, Load, Placement, Settings};
 
 /// An engine: moves the elements of a [`Core`] one step at a time.
 pub trait Engine {
@@ -73,28 +79,6 @@ pub enum OwnState {
     Reference(reference::Saved),
     /// The Rapier engine's.
     Rapier(rapier::Saved),
-}
-
-/// The force of a piston drive (N, pushing the piston down) at a time (s).
-pub trait Load: Send + Sync {
-    /// The force at `time`.
-    fn force(&self, time: f64) -> f64;
-}
-
-/// Settings every engine reads.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Settings {
-    /// Time step (s).
-    pub dt: f64,
-    /// Margin of the candidate pairs (m): the Verlet skin of the reference engine (pairs closer
-    /// than `2r + margin` are listed), the prediction distance of Rapier's narrow phase.
-    pub margin: f64,
-    /// Largest approach δ/r tolerated before the run stops.
-    pub max_approach_over_r: f64,
-    /// The normal force (N) above which a pair counts as loaded, not merely touching.
-    pub loaded_force: f64,
-    /// Threads of the force pass (at least 1); the result is the same for any number.
-    pub threads: usize,
 }
 
 /// Which engine to build, with the settings only that engine reads.
@@ -160,123 +144,4 @@ impl std::fmt::Display for EngineKind {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
     }
-}
-
-/// Mass and moment of inertia shared by all elements.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Inertia {
-    /// Mass (kg).
-    pub mass: f64,
-    /// Moment of inertia about z (kg·m²).
-    pub moment: f64,
-}
-
-/// The box: walls at `x = 0`, `x = width` and `y = 0`, and a piston on top.
-#[derive(Clone)]
-pub struct Boundaries {
-    /// Box width `W` (m).
-    pub width: f64,
-    /// Initial height of the piston's lower face (m).
-    pub piston_y: f64,
-    /// Piston mass `M` (kg).
-    pub piston_mass: f64,
-    /// The piston's load (eq. 10 in the piston experiment).
-    pub load: Arc<dyn Load>,
-}
-
-/// The initial state of one element.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Placement {
-    /// Centre (m).
-    pub position: [f64; 2],
-    /// Velocity (m/s).
-    pub velocity: [f64; 2],
-    /// Angular velocity (rad/s).
-    pub spin: f64,
-}
-
-/// A number in a message, short: as Rust writes it when that is short, else with six
-/// significant digits (in scientific notation outside [10⁻³, 10⁶)).
-pub fn short(value: f64) -> String {
-    let plain = format!("{value}");
-    if plain.len() <= 10 {
-        return plain;
-    }
-    let trim = |digits: String| {
-        if digits.contains('.') {
-            digits
-                .trim_end_matches('0')
-                .trim_end_matches('.')
-                .to_string()
-        } else {
-            digits
-        }
-    };
-    if (1e-3..1e6).contains(&value.abs()) {
-        trim(format!("{value:.6}"))
-    } else {
-        let text = format!("{value:.5e}");
-        let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
-        format!("{}e{exponent}", trim(mantissa.to_string()))
-    }
-}
-
-/// Why a run cannot continue.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum Fault {
-    /// A position or velocity became NaN or infinite.
-    #[error("{what} has a non-finite state at t = {} s", short(*.time))]
-    NotFinite {
-        /// What went non-finite, e.g. "element 17" or "the piston".
-        what: String,
-        /// Simulated time (s).
-        time: f64,
-    },
-    /// An element moved too far in one step for the candidate pairs to be complete.
-    #[error(
-        "an element moved {} m in one step at t = {} s: Rapier's candidate pairs are complete \
-         only while 2 × 1.25 × that stays within the prediction distance {} m; lower run.dt",
-        short(*.largest_move),
-        short(*.time),
-        short(*.prediction)
-    )]
-    Margin {
-        /// Largest displacement of the step (m).
-        largest_move: f64,
-        /// Prediction distance (m).
-        prediction: f64,
-        /// Simulated time (s).
-        time: f64,
-    },
-    /// A body would turn by more than Rapier's solver allows in one step.
-    #[error(
-        "an element would turn by {} rad in one step at t = {} s: Rapier's solver caps a body's \
-         rotation at π/4 per step (MAX_ROTATION) and would silently slow it; lower run.dt or use \
-         run.rapier_pipeline = \"skin\"",
-        short(*.largest_turn),
-        short(*.time)
-    )]
-    Rotation {
-        /// Largest |ω|·dt (rad).
-        largest_turn: f64,
-        /// Simulated time (s).
-        time: f64,
-    },
-    /// Two elements (or an element and a wall) overlap past the safe limit.
-    #[error(
-        "{what} overlap with approach δ/r = {approach_over_r:.4} at t = {} s, past the safe limit \
-         {} (run.max_approach_over_r): the time step is too large or the medium too soft",
-        short(*.time),
-        short(*.limit)
-    )]
-    Overlap {
-        /// What overlap, e.g. "elements 3 and 17".
-        what: String,
-        /// δ/r reached.
-        approach_over_r: f64,
-        /// The limit.
-        limit: f64,
-        /// Simulated time (s).
-        time: f64,
-    },
 }

@@ -9,10 +9,27 @@ use std::collections::{BTreeMap, HashSet};
 
 use serde::{Deserialize, Serialize};
 
-use super::parallel::block_lengths;
 use crate::contact::law::Branch;
 use crate::contact::pair::{PairState, Pose};
 use crate::contact::tangential::Tangential;
+
+/// Elements per block: fixed, since the sums of a block are part of the order of the sums.
+pub const BLOCK_ELEMENTS: usize = 256;
+
+/// The block of a pair.
+#[inline(always)]
+pub fn block_of(pair: &Pair) -> u32 {
+    pair.i / BLOCK_ELEMENTS as u32
+}
+
+/// The lengths of the runs of `pairs` (sorted by (i, j)) that each lie in one block, in order:
+/// found once per list, so that the pass takes whole blocks without testing each pair.
+pub fn block_lengths(pairs: &[Pair]) -> Vec<usize> {
+    pairs
+        .chunk_by(|a, b| block_of(a) == block_of(b))
+        .map(<[Pair]>::len)
+        .collect()
+}
 
 /// A candidate pair with its state and what its last evaluation found.
 ///
@@ -228,8 +245,50 @@ pub(super) struct Listed {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
+
+    /// A fresh candidate pair (i, j).
+    pub(in crate::engine) fn pair(i: u32, j: u32) -> Pair {
+        Pair {
+            i,
+            j,
+            state: Default::default(),
+            approach: 0.0,
+            normal_force: 0.0,
+            branch: crate::contact::law::Branch::Apart,
+            loaded: false,
+            yielded: false,
+        }
+    }
+
+    #[test]
+    fn the_blocks_cut_the_pairs_where_the_block_of_i_changes() {
+        let b = BLOCK_ELEMENTS as u32;
+        for firsts in [
+            vec![],
+            vec![0],
+            vec![0, 1, 2, b, 3 * b],
+            (0..5 * b).collect::<Vec<_>>(),
+        ] {
+            let pairs: Vec<Pair> = firsts.iter().map(|&i| pair(i, i + 1)).collect();
+            let mut expected = Vec::new();
+            let mut start = 0;
+            for k in 1..=pairs.len() {
+                if k == pairs.len() || block_of(&pairs[k]) != block_of(&pairs[start]) {
+                    expected.push(start..k);
+                    start = k;
+                }
+            }
+            let mut found = Vec::new();
+            let mut start = 0;
+            for length in block_lengths(&pairs) {
+                found.push(start..start + length);
+                start += length;
+            }
+            assert_eq!(found, expected, "{firsts:?}");
+        }
+    }
 
     #[test]
     fn a_listed_pair_fills_one_cache_line() {

@@ -15,31 +15,14 @@
 
 use std::sync::{Arc, Mutex};
 
-use super::forces::Tally;
-use super::pairs::{Listed, Pair};
+use super::pairs::{Listed, Pair, BLOCK_ELEMENTS};
 use super::state::{Elements, Run};
+use super::tally::Tally;
 use super::team::Team;
 use crate::contact::pair::Pose;
 
-/// Elements per block: fixed, since the sums of a block are part of the order of the sums.
-pub const BLOCK_ELEMENTS: usize = 256;
 /// Fewest candidate pairs, and elements, per thread worth sharing among threads.
 const PER_THREAD: usize = 1024;
-
-/// The block of a pair.
-#[inline(always)]
-pub fn block_of(pair: &Pair) -> u32 {
-    pair.i / BLOCK_ELEMENTS as u32
-}
-
-/// The lengths of the runs of `pairs` (sorted by (i, j)) that each lie in one block, in order:
-/// found once per list, so that the pass takes whole blocks without testing each pair.
-pub fn block_lengths(pairs: &[Pair]) -> Vec<usize> {
-    pairs
-        .chunk_by(|a, b| block_of(a) == block_of(b))
-        .map(<[Pair]>::len)
-        .collect()
-}
 
 /// The force of one pair: on i, `(F_x, F_y)` and the torque `τ`; j receives `(−F_x, −F_y)` and
 /// `τ`. Zero for a pair that exerts none.
@@ -181,7 +164,7 @@ impl Parallel {
     }
 
     /// Runs `block` on every block of `pairs` (of `elements` elements; `lengths` from
-    /// [`block_lengths`]), each member on the blocks of the elements it owns: the block's pairs,
+    /// [`super::pairs::block_lengths`]), each member on the blocks of the elements it owns: the block's pairs,
     /// their slots in [`Parallel::forces`] and the block's [`Tally`] (in [`Parallel::tallies`],
     /// member by member, block by block).
     pub(super) fn blocks(
@@ -279,6 +262,7 @@ impl Parallel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::engine::pairs::tests::pair;
 
     #[test]
     fn the_members_own_every_element_once_in_order_in_whole_blocks() {
@@ -290,48 +274,6 @@ mod tests {
                 assert_eq!(pair[0].end, pair[1].start);
                 assert!(pair[0].end % BLOCK_ELEMENTS == 0 || pair[0].end == elements);
             }
-        }
-    }
-
-    /// A fresh candidate pair (i, j).
-    fn pair(i: u32, j: u32) -> Pair {
-        Pair {
-            i,
-            j,
-            state: Default::default(),
-            approach: 0.0,
-            normal_force: 0.0,
-            branch: crate::contact::law::Branch::Apart,
-            loaded: false,
-            yielded: false,
-        }
-    }
-
-    #[test]
-    fn the_blocks_cut_the_pairs_where_the_block_of_i_changes() {
-        let b = BLOCK_ELEMENTS as u32;
-        for firsts in [
-            vec![],
-            vec![0],
-            vec![0, 1, 2, b, 3 * b],
-            (0..5 * b).collect::<Vec<_>>(),
-        ] {
-            let pairs: Vec<Pair> = firsts.iter().map(|&i| pair(i, i + 1)).collect();
-            let mut expected = Vec::new();
-            let mut start = 0;
-            for k in 1..=pairs.len() {
-                if k == pairs.len() || block_of(&pairs[k]) != block_of(&pairs[start]) {
-                    expected.push(start..k);
-                    start = k;
-                }
-            }
-            let mut found = Vec::new();
-            let mut start = 0;
-            for length in block_lengths(&pairs) {
-                found.push(start..start + length);
-                start += length;
-            }
-            assert_eq!(found, expected, "{firsts:?}");
         }
     }
 

@@ -44,11 +44,13 @@ use rapier2d_f64::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::core::Core;
-use super::forces::PISTON;
+use super::fault::Fault;
 use super::law::Law;
-use super::phases::{lap, Phases};
-use super::skin::{Skin, SkinStep};
-use super::{Boundaries, Engine, EngineState, Fault, Inertia, OwnState, Placement, Settings};
+use super::planes::PISTON;
+use super::setup::{Boundaries, Inertia, Placement, Settings};
+use super::skin::Skin;
+use super::verlet::SkinStep;
+use super::{Engine, EngineState, OwnState};
 use std::time::Instant;
 
 /// How the Rapier engine switches Rapier's own contact response off (`run.rapier_response`).
@@ -283,7 +285,7 @@ impl Rapier {
             rapier_seconds: 0.0,
         };
         engine.restart()?;
-        engine.core.phases = Phases::default();
+        engine.core.clear_phases();
         Ok(engine)
     }
 
@@ -296,11 +298,11 @@ impl Rapier {
     /// Rapier's collision detection runs again. What is kept is exactly the reference engine's
     /// list, whenever Rapier last ran.
     fn detect(&mut self) {
-        let margin = self.core.settings.margin;
+        let margin = self.core.settings().margin;
         let reach = (PREDICTION_OVER_MARGIN - 1.0) * margin;
-        if !self.predicted_valid || self.predicted_at.used_up(&self.core, reach) {
+        if !self.predicted_valid || self.core.used_up(&self.predicted_at, reach) {
             let started = std::time::Instant::now();
-            let e = &self.core.elements;
+            let e = self.core.elements();
             for (k, &handle) in self.bodies.iter().enumerate() {
                 self.world.bodies[handle].set_translation(Vector::new(e.x[k], e.y[k]), false);
             }
@@ -312,21 +314,21 @@ impl Rapier {
             self.keep_within(PREDICTION_OVER_MARGIN * margin);
             std::mem::swap(&mut self.predicted, &mut self.candidates);
             std::mem::swap(&mut self.predicted_walls, &mut self.wall_candidates);
-            self.predicted_at.record(&self.core);
+            self.core.record_skin(&mut self.predicted_at);
             self.predicted_valid = true;
         }
         self.candidates.clone_from(&self.predicted);
         self.wall_candidates.clone_from(&self.predicted_walls);
         self.keep_within(margin);
         self.relist();
-        self.skin.record(&self.core);
+        self.core.record_skin(&mut self.skin);
     }
 
     /// Moves the piston's body to the core's piston face; the body's handle, if there is one.
     fn place_piston_body(&mut self) -> Option<RigidBodyHandle> {
         let handle = self.piston?;
         let body = &mut self.world.bodies[handle];
-        let face = Vector::new(body.translation().x, self.core.piston.y);
+        let face = Vector::new(body.translation().x, self.core.piston().0);
         body.set_translation(face, false);
         Some(handle)
     }
@@ -355,12 +357,12 @@ impl Rapier {
         self.collect_candidates();
         self.relist();
         self.core.compute_forces(None, &self.wall_candidates)?;
-        let dt = self.core.settings.dt;
+        let dt = self.core.settings().dt;
         let time = self.core.time();
-        let synchronised = (self.core.elements.clone(), self.core.piston.velocity);
+        let synchronised = self.core.motion();
         self.core.kick(-0.5 * dt, time);
         self.push_velocities();
-        (self.core.elements, self.core.piston.velocity) = synchronised;
+        self.core.restore_motion(synchronised);
         self.push_forces();
         Ok(())
     }
@@ -415,8 +417,8 @@ impl Rapier {
     /// margin of the force pass, what is kept is exactly the reference engine's list.
     fn keep_within(&mut self, margin: f64) {
         let core = &self.core;
-        let e = &core.elements;
-        let cutoff = 2.0 * core.law.radius() + margin;
+        let e = core.elements();
+        let cutoff = 2.0 * core.law().radius() + margin;
         let cutoff_squared = cutoff * cutoff;
         self.candidates.retain(|&(i, j)| {
             let (i, j) = (i as usize, j as usize);
@@ -429,7 +431,7 @@ impl Rapier {
 
     /// Hands the candidates to the core unless they are the pairs it already lists.
     fn relist(&mut self) {
-        if !self.core.pairs.lists(&self.candidates) {
+        if !self.core.lists(&self.candidates) {
             self.core.relist(&self.candidates);
             self.relists += 1;
         }
@@ -437,21 +439,21 @@ impl Rapier {
 
     /// Copies the core's velocities into Rapier's bodies.
     fn push_velocities(&mut self) {
-        let e = &self.core.elements;
+        let e = self.core.elements();
         for (k, &handle) in self.bodies.iter().enumerate() {
             let body = &mut self.world.bodies[handle];
             body.set_linvel(Vector::new(e.vx[k], e.vy[k]), false);
             body.set_angvel(e.spin[k], false);
         }
         if let Some(handle) = self.piston {
-            let velocity = self.core.piston.velocity;
+            let velocity = self.core.piston().1;
             self.world.bodies[handle].set_linvel(Vector::new(0.0, velocity), false);
         }
     }
 
     /// Replaces every body's external force by the core's.
     fn push_forces(&mut self) {
-        let e = &self.core.elements;
+        let e = self.core.elements();
         for (k, &handle) in self.bodies.iter().enumerate() {
             let body = &mut self.world.bodies[handle];
             body.reset_forces(false);
@@ -469,23 +471,23 @@ impl Rapier {
 
     /// Reads positions and half-step velocities back from Rapier.
     fn pull_state(&mut self) {
-        let dt = self.core.settings.dt;
-        let e = &mut self.core.elements;
-        for (k, &handle) in self.bodies.iter().enumerate() {
-            let body = &self.world.bodies[handle];
-            let (position, velocity) = (body.translation(), body.linvel());
-            e.x[k] = position.x;
-            e.y[k] = position.y;
-            e.vx[k] = velocity.x;
-            e.vy[k] = velocity.y;
-            e.spin[k] = body.angvel();
-            e.angle[k] += e.spin[k] * dt;
-        }
-        if let Some(handle) = self.piston {
-            let body = &self.world.bodies[handle];
-            self.core.piston.y = body.translation().y;
-            self.core.piston.velocity = body.linvel().y;
-        }
+        let (bodies, handles) = (&self.world.bodies, &self.bodies);
+        let piston = self.piston.map(|handle| {
+            let body = &bodies[handle];
+            (body.translation().y, body.linvel().y)
+        });
+        self.core.take_motion(
+            |k| {
+                let body = &bodies[handles[k]];
+                let (position, velocity) = (body.translation(), body.linvel());
+                (
+                    [position.x, position.y],
+                    [velocity.x, velocity.y],
+                    body.angvel(),
+                )
+            },
+            piston,
+        );
     }
 
     fn check_quarantine(&self) -> Result<(), Fault> {
@@ -592,7 +594,7 @@ impl Engine for Rapier {
         self.relists = saved.relists;
         self.rapier_seconds = saved.rapier_seconds;
         if self.pipeline == Pipeline::EveryStep {
-            let e = &self.core.elements;
+            let e = self.core.elements();
             for (k, &handle) in self.bodies.iter().enumerate() {
                 let [vx, vy, spin] = saved.half_step_velocities[k];
                 let body = &mut self.world.bodies[handle];
@@ -615,11 +617,11 @@ impl Engine for Rapier {
 impl Rapier {
     /// One step of the every-step pipeline: Rapier's step, then our force pass.
     fn rapier_step(&mut self) -> Result<(), Fault> {
-        let dt = self.core.settings.dt;
+        let dt = self.core.settings().dt;
         let before = self.core.time();
         // The half-step spins Rapier's solver will turn the bodies by: ω_n + τ_n/I·dt/2.
-        let e = &self.core.elements;
-        let inv_moment = 1.0 / self.core.inertia.moment;
+        let e = self.core.elements();
+        let inv_moment = 1.0 / self.core.inertia().moment;
         let largest_turn = (0..e.len())
             .map(|k| (e.spin[k] + e.torque[k] * inv_moment * 0.5 * dt).abs() * dt)
             .fold(0.0, f64::max);
@@ -633,15 +635,15 @@ impl Rapier {
         let hooks = self.hooks();
         self.world.step_with_events(hooks, &());
         self.rapier_seconds += clock.elapsed().as_secs_f64();
-        lap(&mut self.core.phases.candidates, &mut clock);
-        self.core.steps += 1;
+        self.core.lap_candidates(&mut clock);
+        self.core.count_step();
         self.check_quarantine()?;
         self.pull_state();
         self.core.check_finite()?;
         // The piston's drop over the step, as the reference integrates it: −V_{n+1/2}·dt.
-        let drop = -self.core.piston.velocity * dt;
+        let drop = -self.core.piston().1 * dt;
         let largest_move = self.core.max_speed() * dt;
-        let prediction = self.core.settings.margin;
+        let prediction = self.core.settings().margin;
         if 2.0 * largest_move * MARGIN_SAFETY > prediction {
             return Err(Fault::Margin {
                 largest_move,
@@ -653,7 +655,7 @@ impl Rapier {
         if self.collect_candidates() {
             self.relist();
         }
-        lap(&mut self.core.phases.candidates, &mut clock);
+        self.core.lap_candidates(&mut clock);
         self.core.finish_step(&self.wall_candidates, before, drop)?;
         // The kick leaves the forces as they are: Rapier gets them for its next step.
         self.push_forces();

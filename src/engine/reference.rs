@@ -14,11 +14,13 @@
 use serde::{Deserialize, Serialize};
 
 use super::core::Core;
-use super::forces::WALLS;
+use super::fault::Fault;
 use super::law::Law;
-use super::phases::Phases;
-use super::skin::{Skin, SkinStep};
-use super::{Boundaries, Engine, EngineState, Fault, Inertia, OwnState, Placement, Settings};
+use super::planes::WALLS;
+use super::setup::{Boundaries, Inertia, Placement, Settings};
+use super::skin::Skin;
+use super::verlet::SkinStep;
+use super::{Engine, EngineState, OwnState};
 use crate::cells::close_pairs;
 
 /// What the reference engine keeps beside the core: the skin, the element–plane pairs and the
@@ -56,7 +58,7 @@ impl Reference {
         };
         engine.rebuild();
         engine.forces(None)?;
-        engine.core.phases = Phases::default();
+        engine.core.clear_phases();
         Ok(engine)
     }
 
@@ -68,17 +70,18 @@ impl Reference {
     /// Lists the pairs closer than `2r + margin`, carrying every pair's state over.
     fn rebuild(&mut self) {
         let core = &mut self.core;
-        let candidates = close_pairs(&core.elements.x, &core.elements.y, core.pair_cutoff());
+        let e = core.elements();
+        let candidates = close_pairs(&e.x, &e.y, core.pair_cutoff());
         core.relist(&candidates);
         self.walls.clear();
         for k in 0..core.len() {
             for wall in 0..WALLS {
-                if core.within_reach(k, wall, core.settings.margin) {
+                if core.within_reach(k, wall, core.settings().margin) {
                     self.walls.push((k as u32, wall as u8));
                 }
             }
         }
-        self.skin.record(core);
+        core.record_skin(&mut self.skin);
         self.rebuilds += 1;
     }
 }

@@ -3,7 +3,7 @@
 //! Velocities are synchronised (full-step) between steps; during the force pass of a step they
 //! are the half-step velocities of velocity Verlet (docs/model.md §6).
 
-use super::{Inertia, Placement};
+use super::setup::{Inertia, Placement};
 
 use serde::{Deserialize, Serialize};
 

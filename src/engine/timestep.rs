@@ -15,7 +15,8 @@
 //! period is not stepped over (a pulse of 1 ns fell between two steps and did no work). A given
 //! `run.dt` must give the pulse at least [`MIN_PULSE_STEPS`].
 
-use super::{Inertia, Law};
+use super::law::Law;
+use super::setup::Inertia;
 
 /// The fewest steps a given `run.dt` may give the drive's pulse `t_max`.
 pub const MIN_PULSE_STEPS: f64 = 20.0;

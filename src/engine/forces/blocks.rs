@@ -5,59 +5,17 @@
 
 use nalgebra::Vector2;
 
-use super::super::core::Core;
+use super::super::fault::Fault;
 use super::super::ledger::Accounts;
+use super::super::medium::Medium;
 use super::super::pairs::{Listed, Pair, PairStore};
 use super::super::parallel::{PairForce, Parallel};
 use super::super::state::Elements;
-use super::super::Fault;
+use super::super::tally::{Event, Stop, Tally};
 use super::packed::{PackedRun, RUN};
 use crate::contact::law::{Account, Branch, NormalLaw};
 use crate::contact::model::ContactModel;
 use crate::contact::pair::{packed_outcome, CentresCoincide, Element, PairOutcome, Pose};
-
-/// Why the pair pass stopped at a pair.
-#[derive(Clone, Copy, Debug)]
-enum Stop {
-    /// The centres of (i, j) coincide.
-    Coincide(u32, u32),
-    /// (i, j) overlap past the limit, at this approach (m).
-    Overlap(u32, u32, f64),
-}
-
-/// What a pair did for the first time at this evaluation.
-#[derive(Clone, Copy, Debug)]
-struct Event {
-    i: u32,
-    j: u32,
-    touched: bool,
-    loaded: bool,
-    yielded: bool,
-}
-
-/// What a block of pairs books, taken into the store and the accounts in block order: the sums
-/// of its dissipations (each over the block in pair order, from zero: friction, and the normal
-/// law's into its account), its largest approach, the pairs that first touched, carried a load
-/// or yielded, and where it stopped, if it did.
-#[derive(Clone, Debug, Default)]
-pub struct Tally {
-    friction: f64,
-    normal: f64,
-    max_approach: f64,
-    events: Vec<Event>,
-    stop: Option<Stop>,
-}
-
-impl Tally {
-    /// Empty, for the next block.
-    pub fn clear(&mut self) {
-        self.friction = 0.0;
-        self.normal = 0.0;
-        self.max_approach = 0.0;
-        self.events.clear();
-        self.stop = None;
-    }
-}
 
 /// The columns the law reads, each cut to the number of elements: one bounds check on an
 /// index then covers all six.
@@ -434,32 +392,36 @@ fn book(
 }
 
 /// The fault of a pair pass that stopped.
-fn fault(core: &Core, stop: Stop) -> Fault {
+fn fault(medium: &Medium, radius: f64, stop: Stop) -> Fault {
+    let pair = |i, j| format!("elements {i} and {j}");
     match stop {
-        Stop::Coincide(i, j) => core.overlap(format!("elements {i} and {j}"), core.law.radius()),
-        Stop::Overlap(i, j, approach) => core.overlap(format!("elements {i} and {j}"), approach),
+        Stop::Coincide(i, j) => medium.overlap(pair(i, j), radius, radius),
+        Stop::Overlap(i, j, approach) => medium.overlap(pair(i, j), approach, radius),
     }
 }
 
-pub(super) fn limits(core: &Core) -> Limits {
+/// The limits of a medium of elements of `radius`.
+pub(super) fn limits(medium: &Medium, radius: f64) -> Limits {
     Limits {
-        safe_approach: core.settings.max_approach_over_r * core.law.radius(),
-        loaded_force: core.settings.loaded_force,
+        safe_approach: medium.settings.max_approach_over_r * radius,
+        loaded_force: medium.settings.loaded_force,
     }
 }
 
 /// The pairs on one thread, block by block: each pair's force added to its elements as it is
 /// evaluated (`+F` to i, `−F` to j, in pair order), each block booked when it ends.
 pub(super) fn serial_pairs<M: ContactModel>(
-    core: &mut Core,
+    medium: &mut Medium,
     model: &M,
     listed: &mut Listed,
     dt: Option<f64>,
 ) -> Result<(), Fault> {
-    let turning = core.turning();
-    core.elements.clear_forces(turning);
-    let limits = limits(core);
-    let (columns, (fx, fy, torque)) = split(&mut core.elements);
+    // Only a tangential spring, between elements or against a wall, exerts a torque.
+    medium
+        .elements
+        .clear_forces(M::FRICTION || M::WALL_FRICTION);
+    let limits = limits(medium, model.radius());
+    let (columns, (fx, fy, torque)) = split(&mut medium.elements);
     let pass = Pass {
         model: *model,
         columns,
@@ -492,16 +454,16 @@ pub(super) fn serial_pairs<M: ContactModel>(
                 }
             });
             stop = book(
-                &mut core.accounts,
+                &mut medium.accounts,
                 M::Law::ACCOUNT,
-                &mut core.pairs,
+                &mut medium.pairs,
                 columns.y,
                 &tally,
             );
         }
     }
     match stop {
-        Some(stop) => Err(fault(core, stop)),
+        Some(stop) => Err(fault(medium, model.radius(), stop)),
         None => Ok(()),
     }
 }
@@ -510,18 +472,20 @@ pub(super) fn serial_pairs<M: ContactModel>(
 /// order, each element's force gathered from its pairs in pair order: the bits of
 /// [`serial_pairs`].
 pub(super) fn parallel_pairs<M: ContactModel>(
-    core: &mut Core,
+    medium: &mut Medium,
     model: &M,
     parallel: &mut Parallel,
     listed: &mut Listed,
     dt: Option<f64>,
 ) -> Result<(), Fault> {
     if parallel.stale {
-        parallel.adjacency.rebuild(&listed.pairs, core.len());
+        parallel
+            .adjacency
+            .rebuild(&listed.pairs, medium.elements.len());
         parallel.stale = false;
     }
-    let limits = limits(core);
-    let (columns, (fx, fy, torque)) = split(&mut core.elements);
+    let limits = limits(medium, model.radius());
+    let (columns, (fx, fy, torque)) = split(&mut medium.elements);
     let pass = Pass {
         model: *model,
         columns,
@@ -535,13 +499,13 @@ pub(super) fn parallel_pairs<M: ContactModel>(
     });
     for tally in parallel.tallies.iter().flatten() {
         if let Some(stop) = book(
-            &mut core.accounts,
+            &mut medium.accounts,
             M::Law::ACCOUNT,
-            &mut core.pairs,
+            &mut medium.pairs,
             columns.y,
             tally,
         ) {
-            return Err(fault(core, stop));
+            return Err(fault(medium, model.radius(), stop));
         }
     }
     parallel.gather(fx, fy, torque);

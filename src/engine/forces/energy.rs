@@ -1,13 +1,14 @@
 //! The elastic energy the pairs, the planes and the springs store: the `E_p` of the ledger.
 
-use super::super::core::Core;
-use super::wall_distances;
+use super::super::medium::Medium;
 use crate::contact::model::ContactModel;
 
-/// [`super::stored_energy`] under `model`.
-pub(crate) fn stored_energy_of<M: ContactModel>(model: &M, core: &Core) -> (f64, (usize, usize)) {
+/// Elastic energy stored in every pair, wall contact and spring of `medium` under `model` (J),
+/// the `E_p` of the ledger, and the pairs pressing now with those of them on the plastic branch:
+/// one pass over the pairs for both, which a recorded row reads together (the list is a few MB).
+pub(crate) fn stored_energy<M: ContactModel>(model: &M, medium: &Medium) -> (f64, (usize, usize)) {
     let (mut potential, mut contacts) = (0.0, (0, 0));
-    for p in core.pairs.pairs() {
+    for p in medium.pairs.pairs() {
         potential += model.pair_energy(p.approach, &p.state);
         let (pressing, plastic) = p.contact();
         contacts = (contacts.0 + pressing, contacts.1 + plastic);
@@ -15,16 +16,16 @@ pub(crate) fn stored_energy_of<M: ContactModel>(model: &M, core: &Core) -> (f64,
     // A plane stores energy only where an element presses on it or a spring holds it, a few
     // hundred of the 4n element–plane pairs: the others, whose energy is exactly +0, are
     // not added, which leaves the sum as it was and spares a chain of 4n additions.
-    if let Some(b) = &core.boundaries {
+    if let Some(b) = &medium.boundaries {
         let radius = model.radius();
-        for k in 0..core.elements.len() {
-            let distances = wall_distances(core, b.width, k);
+        for k in 0..medium.elements.len() {
+            let distances = medium.wall_distances(b.width, k);
             for (wall, distance) in distances.iter().enumerate() {
                 if *distance < radius {
                     potential += model.wall_energy(radius - distance);
                 }
-                if M::WALL_FRICTION && core.wall_shear[k][wall] != 0.0 {
-                    potential += model.spring_energy(core.wall_shear[k][wall]);
+                if M::WALL_FRICTION && medium.wall_shear[k][wall] != 0.0 {
+                    potential += model.spring_energy(medium.wall_shear[k][wall]);
                 }
             }
         }

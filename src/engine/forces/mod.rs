@@ -6,8 +6,7 @@
 //! their forces summed per element in the same order ([`super::parallel`]): the same bits. The
 //! pass is compiled once per variant of the contact model ([`crate::contact::model`], held by
 //! [`super::law::Law`]): a scene without friction or plasticity runs a pass without them. The
-//! planes are the left wall (x = 0), the right wall (x = W), the floor (y = 0) and the piston's
-//! face, each touched by the mirror law (docs/model.md §5).
+//! pass reads and writes a [`Medium`]; the planes are [`super::planes`].
 //!
 //! * [`blocks`]: the pair pass, block by block, on one thread or several, and what a block books;
 //! * [`packed`]: the packed runs of a law that is a function of the approach alone;
@@ -21,80 +20,54 @@ mod walls;
 
 use std::time::Instant;
 
-use super::core::Core;
+use super::fault::Fault;
+use super::medium::Medium;
 use super::phases::lap;
-use super::Fault;
 use crate::contact::model::ContactModel;
 
-pub(crate) use self::blocks::Tally;
 use self::blocks::{limits, parallel_pairs, serial_pairs};
-pub(crate) use self::energy::stored_energy_of;
+pub(crate) use self::energy::stored_energy;
 use self::walls::wall_pass;
 
-/// The planes of the box, in the order the force pass takes them.
-pub const WALLS: usize = 4;
-/// Their names, for messages.
-pub const WALL_NAMES: [&str; WALLS] = ["left wall", "right wall", "bottom wall", "piston"];
-/// Their inward unit normals.
-pub(super) const INWARD: [[f64; 2]; WALLS] = [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]];
-/// Index of the piston among the planes.
-pub const PISTON: usize = 3;
-
-/// Forces and torques at the current positions: every candidate pair, then the listed
-/// element–plane pairs `walls` (sorted). `dt` is the step just taken (`None` for the initial
-/// evaluation).
-pub(crate) fn compute_forces(
-    core: &mut Core,
-    dt: Option<f64>,
-    walls: &[(u32, u8)],
-) -> Result<(), Fault> {
-    let law = core.law.clone();
-    law.forces(core, dt, walls)
-}
-
-/// Elastic energy stored in every pair, wall contact and spring (J), the `E_p` of the ledger,
-/// and the pairs pressing now with those of them on the plastic branch: one pass over the
-/// pairs for both, which a recorded row reads together (the list is a few MB).
-pub(crate) fn stored_energy(core: &Core) -> (f64, (usize, usize)) {
-    core.law.stored_energy(core)
-}
-
-/// Distances of element k from the left, right, bottom and piston planes.
-pub(crate) fn wall_distances(core: &Core, width: f64, k: usize) -> [f64; WALLS] {
-    let e = &core.elements;
-    [e.x[k], width - e.x[k], e.y[k], core.piston.y - e.y[k]]
-}
-
-/// [`compute_forces`] under `model`.
+/// Forces and torques at the current positions under `model`: every candidate pair, then the
+/// listed element–plane pairs `walls` (sorted). `dt` is the step just taken (`None` for the
+/// initial evaluation).
 pub(crate) fn force_pass<M: ContactModel>(
     model: &M,
-    core: &mut Core,
+    medium: &mut Medium,
     dt: Option<f64>,
     walls: &[(u32, u8)],
 ) -> Result<(), Fault> {
     let mut clock = Instant::now();
-    let mut listed = core.pairs.take_listed();
-    let parallel = core.parallel.take();
+    let mut listed = medium.pairs.take_listed();
+    let parallel = medium.parallel.take();
     let outcome = match parallel {
         Some(mut parallel) if parallel.worth(listed.pairs.len()) => {
-            let outcome = parallel_pairs(core, model, &mut parallel, &mut listed, dt);
-            core.parallel = Some(parallel);
+            let outcome = parallel_pairs(medium, model, &mut parallel, &mut listed, dt);
+            medium.parallel = Some(parallel);
             outcome
         }
         other => {
-            core.parallel = other;
-            serial_pairs(core, model, &mut listed, dt)
+            medium.parallel = other;
+            serial_pairs(medium, model, &mut listed, dt)
         }
     };
-    core.pairs.put_back(listed);
-    lap(&mut core.phases.pairs, &mut clock);
+    medium.pairs.put_back(listed);
+    lap(&mut medium.phases.pairs, &mut clock);
     outcome?;
-    let Some(width) = core.boundaries.as_ref().map(|b| b.width) else {
+    let Some(width) = medium.boundaries.as_ref().map(|b| b.width) else {
         return Ok(());
     };
-    core.piston.reaction = 0.0;
-    let outcome = wall_pass(core, model, width, walls, dt, limits(core).safe_approach);
-    lap(&mut core.phases.walls, &mut clock);
+    medium.piston.reaction = 0.0;
+    let outcome = wall_pass(
+        medium,
+        model,
+        width,
+        walls,
+        dt,
+        limits(medium, model.radius()).safe_approach,
+    );
+    lap(&mut medium.phases.walls, &mut clock);
     outcome
 }
 
@@ -103,7 +76,6 @@ mod tests {
     use nalgebra::Vector2;
 
     use super::packed::RUN;
-    use super::*;
     use crate::cells::close_pairs;
     use crate::contact::laws::danylenko_mykulyak::evaluate;
     use crate::contact::laws::danylenko_mykulyak::tests::paper_law;
@@ -111,8 +83,7 @@ mod tests {
     use crate::contact::pair::Element;
     use crate::contact::pair::PairState;
     use crate::contact::tangential::Tangential;
-    use crate::engine::Law;
-    use crate::engine::{Inertia, Placement, Settings};
+    use crate::engine::{Core, Inertia, Law, Placement, Settings};
 
     /// Hertz's law alone over runs of pairs found at once gives, pair by pair, what [`evaluate`]
     /// gives one pair at a time: the same states and forces to the bit, with events (first
@@ -156,13 +127,13 @@ mod tests {
             moment: 1.0,
         };
         let mut core = Core::new(law, inertia, settings, &placements, None);
-        let e = &core.elements;
+        let e = core.elements();
         let candidates = close_pairs(&e.x, &e.y, core.pair_cutoff());
         assert!(candidates.len() > 20 * RUN);
         core.relist(&candidates);
-        compute_forces(&mut core, Some(1e-7), &[]).unwrap();
+        core.compute_forces(Some(1e-7), &[]).unwrap();
 
-        let e = &core.elements;
+        let e = core.elements();
         let element = |k: usize| Element {
             position: Vector2::new(e.x[k], e.y[k]),
             velocity: Vector2::new(e.vx[k], e.vy[k]),
@@ -171,7 +142,7 @@ mod tests {
         };
         let (mut fx, mut fy) = (vec![0.0; e.len()], vec![0.0; e.len()]);
         let mut touching = 0;
-        for (&(i, j), pair) in candidates.iter().zip(core.pairs.pairs()) {
+        for (&(i, j), pair) in candidates.iter().zip(core.pairs()) {
             let (i, j) = (i as usize, j as usize);
             let mut state = PairState::default();
             let (ei, ej) = (element(i), element(j));

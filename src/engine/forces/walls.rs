@@ -3,15 +3,15 @@
 
 use nalgebra::Vector2;
 
-use super::super::core::Core;
-use super::super::Fault;
-use super::{wall_distances, INWARD, PISTON, WALL_NAMES};
+use super::super::fault::Fault;
+use super::super::medium::Medium;
+use super::super::planes::{INWARD, PISTON, WALL_NAMES};
 use crate::contact::model::ContactModel;
 use crate::contact::wall::WallSlip;
 
 /// Every element–plane contact `walls` names, in (element, plane) order.
 pub(super) fn wall_pass<M: ContactModel>(
-    core: &mut Core,
+    medium: &mut Medium,
     model: &M,
     width: f64,
     walls: &[(u32, u8)],
@@ -20,7 +20,7 @@ pub(super) fn wall_pass<M: ContactModel>(
 ) -> Result<(), Fault> {
     for &(k, wall) in walls {
         wall_force(
-            core,
+            medium,
             model,
             width,
             k as usize,
@@ -33,7 +33,7 @@ pub(super) fn wall_pass<M: ContactModel>(
 }
 
 fn wall_force<M: ContactModel>(
-    core: &mut Core,
+    medium: &mut Medium,
     model: &M,
     width: f64,
     k: usize,
@@ -42,9 +42,9 @@ fn wall_force<M: ContactModel>(
     safe_approach: f64,
 ) -> Result<(), Fault> {
     let radius = model.radius();
-    let distance = wall_distances(core, width, k)[wall];
+    let distance = medium.wall_distances(width, k)[wall];
     let shear = if M::WALL_FRICTION {
-        core.wall_shear[k][wall]
+        medium.wall_shear[k][wall]
     } else {
         0.0
     };
@@ -52,18 +52,19 @@ fn wall_force<M: ContactModel>(
         return Ok(());
     }
     if radius - distance > safe_approach {
-        return Err(core.overlap(
+        return Err(medium.overlap(
             format!("element {k} and the {}", WALL_NAMES[wall]),
             radius - distance,
+            radius,
         ));
     }
     let inward = Vector2::new(INWARD[wall][0], INWARD[wall][1]);
-    let e = &core.elements;
+    let e = &medium.elements;
     let slip = dt.filter(|_| M::WALL_FRICTION).map(|dt| {
         let velocity = Vector2::new(e.vx[k], e.vy[k]);
         let mut closing = velocity.dot(&inward);
         if wall == PISTON {
-            closing += core.piston.velocity;
+            closing += medium.piston.velocity;
         }
         WallSlip {
             velocity,
@@ -74,17 +75,17 @@ fn wall_force<M: ContactModel>(
     });
     let out = model.wall(inward, distance, shear, slip);
     if M::WALL_FRICTION {
-        core.wall_shear[k][wall] = out.shear_force;
-        core.accounts.friction += out.friction_dissipation;
+        medium.wall_shear[k][wall] = out.shear_force;
+        medium.accounts.friction += out.friction_dissipation;
     }
-    let e = &mut core.elements;
+    let e = &mut medium.elements;
     e.fx[k] += out.force.x;
     e.fy[k] += out.force.y;
     if M::WALL_FRICTION {
         e.torque[k] += out.torque;
     }
     if wall == PISTON {
-        core.piston.reaction -= out.force.y;
+        medium.piston.reaction -= out.force.y;
     }
     Ok(())
 }
