@@ -13,7 +13,8 @@
 //! * [`output`]: the run folder's writers, each an observer of the loop;
 //! * [`studies`]: what is built on runs: sweeps and trends, the trade-off, the benchmark, the
 //!   binary collision, the comparison of the engines;
-//! * the command line (`src/main.rs`) parses, calls the library and prints.
+//! * the command line (`src/main.rs`, one file per subcommand in `src/cli/`) parses, calls the
+//!   library and prints.
 //!
 //! [`scene`] (the experiment files and their resolution) and [`report`] (SVG charts of plain
 //! series) are data to the others; [`cells`] is the cell list the packings and the reference

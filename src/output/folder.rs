@@ -21,6 +21,19 @@ use std::path::{Path, PathBuf};
 use crate::run::OutputError;
 use crate::scene::{InputError, Resolved};
 
+/// The scene file's name without its extension, which names what is made of it.
+pub fn scene_name(scene: &Path) -> String {
+    scene
+        .file_stem()
+        .map_or("run".into(), |s| s.to_string_lossy().into_owned())
+}
+
+/// Where a command writes unless told: `runs/NAME{suffix}`, NAME the scene file's stem
+/// (`runs/paper-steel`, `runs/small-compare`, `runs/paper-flat-sweep`).
+pub fn default_folder(scene: &Path, suffix: &str) -> PathBuf {
+    PathBuf::from("runs").join(format!("{}{suffix}", scene_name(scene)))
+}
+
 /// The files a run writes into its folder (and `pair-I-J.svg`).
 pub const OUTPUTS: [&str; 9] = [
     "scene.toml",

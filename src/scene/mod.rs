@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-pub use overrides::{apply_override, setting_key};
+pub use overrides::{apply_override, engine_setting, setting_key};
 pub use resolve::Resolved;
 
 use crate::contact::laws::danylenko_mykulyak::DanylenkoMykulyak;

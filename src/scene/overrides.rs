@@ -5,6 +5,13 @@
 //! type is decided when the scene is deserialized, which names the key.
 
 use super::InputError;
+use crate::engine::EngineKind;
+
+/// `--engine NAME` as the setting it stands for, `run.engine="NAME"`: kept among the other
+/// settings, so that a sweep's folder records it with them and a resume runs the same engine.
+pub fn engine_setting(engine: EngineKind) -> String {
+    format!("run.engine=\"{engine}\"")
+}
 
 /// The key of a `KEY=VALUE` setting, trimmed (the whole text when it has no `=`).
 pub fn setting_key(setting: &str) -> &str {

@@ -29,6 +29,7 @@ use serde::{Deserialize, Serialize};
 use super::trends::{markdown, trends};
 use crate::engine::ledger::{columns, Column};
 use crate::engine::Core;
+use crate::output::folder::default_folder;
 use crate::output::observers::{energy_lines, resume_folder, run_folder};
 use crate::output::record::read_columns_where_present;
 use crate::report::plots::{grid, line_chart, Panel, PlotError, Series, PALETTE};
@@ -118,16 +119,12 @@ impl Definition {
     /// Where the sweep writes unless told: `runs/NAME-sweep`, or `runs/NAME-sweep-shard-K-of-N`
     /// for a shard, NAME the scene file's stem.
     pub fn default_out(&self, shard: Shard) -> PathBuf {
-        let name = self
-            .scene
-            .file_stem()
-            .map_or("run".into(), |s| s.to_string_lossy().into_owned());
-        let folder = if shard == Shard::WHOLE {
-            format!("{name}-sweep")
+        let suffix = if shard == Shard::WHOLE {
+            "-sweep".to_string()
         } else {
-            format!("{name}-sweep-shard-{}-of-{}", shard.index, shard.count)
+            format!("-sweep-shard-{}-of-{}", shard.index, shard.count)
         };
-        PathBuf::from("runs").join(folder)
+        default_folder(&self.scene, &suffix)
     }
 }
 

@@ -25,6 +25,7 @@ use serde::Serialize;
 
 use super::sweep::{mean_and_std, members, sweep, Definition, Row, Shard};
 use crate::engine::EngineKind;
+use crate::output::folder::default_folder;
 use crate::output::record::read_columns;
 use crate::report::plots::{grid, Panel, Series, PALETTE};
 use crate::run::{OutputError, RunError};
@@ -62,11 +63,7 @@ impl Plan {
     /// Where the trade-off writes unless told: `runs/NAME-tradeoff`, NAME the scene file's
     /// stem.
     pub fn default_out(&self) -> PathBuf {
-        let name = self
-            .scene
-            .file_stem()
-            .map_or("run".into(), |s| s.to_string_lossy().into_owned());
-        PathBuf::from("runs").join(format!("{name}-tradeoff"))
+        default_folder(&self.scene, "-tradeoff")
     }
 }
 
