@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 
 use common::resolved;
 use dem2d::output::observers::run_folder;
+use dem2d::run::interrupt::Cancel;
 use dem2d::scene::Scene;
 use dem2d::studies::collide::{Collider, Impact};
 
@@ -67,7 +68,14 @@ fn series(variant: &[&str], settings: &[&str]) -> String {
     let mut all = vec!["run.record_interval=1e-4"];
     all.extend_from_slice(variant);
     all.extend_from_slice(settings);
-    let summary = run_folder(&resolved("small", &all), dir.path(), false, &mut []).unwrap();
+    let summary = run_folder(
+        &resolved("small", &all),
+        dir.path(),
+        false,
+        &mut [],
+        &Cancel::new(),
+    )
+    .unwrap();
     assert!(summary.stop_reason.completed(), "{all:?}");
     std::fs::read_to_string(dir.path().join("timeseries.csv")).unwrap()
 }

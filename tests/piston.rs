@@ -6,6 +6,7 @@ use std::path::Path;
 use dem2d::engine::reference::Reference;
 use dem2d::engine::{Engine, Placement};
 use dem2d::output::observers::run_folder;
+use dem2d::run::interrupt::Cancel;
 use dem2d::run::{StopReason, Summary, ENERGY_CHECK_STEPS};
 use dem2d::scene::packing::{check, generate};
 use dem2d::scene::{Resolved, Scene};
@@ -17,7 +18,7 @@ fn load(name: &str, settings: &[&str]) -> Scene {
 
 fn run_in(scene: &Scene, out: &Path) -> Summary {
     let resolved = Resolved::new(scene, Path::new("experiments/scene.toml")).unwrap();
-    run_folder(&resolved, out, false, &mut []).unwrap()
+    run_folder(&resolved, out, false, &mut [], &Cancel::new()).unwrap()
 }
 
 /// The `small` scene with `settings` at 4, 2 and 1 × its automatic step: each run must pass
@@ -359,7 +360,7 @@ fn the_energy_balance_is_checked_between_sparse_rows() {
         ],
     );
     let resolved = Resolved::new(&scene, Path::new("experiments/small.toml")).unwrap();
-    let summary = run_folder(&resolved, dir.path(), false, &mut []).unwrap();
+    let summary = run_folder(&resolved, dir.path(), false, &mut [], &Cancel::new()).unwrap();
     let checked_from = (0.05 * scene.piston.t_max / resolved.dt).ceil() as u64;
     let first_check = checked_from.div_ceil(ENERGY_CHECK_STEPS) * ENERGY_CHECK_STEPS;
     assert!(

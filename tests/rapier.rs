@@ -9,6 +9,7 @@ mod common;
 use dem2d::engine::rapier::{Options, Pipeline, Rapier, Response};
 use dem2d::engine::{build, Choice, Engine, Fault, Placement};
 use dem2d::output::observers::run_folder;
+use dem2d::run::interrupt::Cancel;
 use dem2d::scene::{Resolved, Scene};
 use dem2d::studies::collide::{Collider, Impact};
 use dem2d::studies::compare::compare;
@@ -34,7 +35,7 @@ fn both_engines_agree_to_round_off_over_the_first_steps() {
     // response left on) shows as differences of 1e-9 m and more within 10 steps.
     let mut short = prepared.clone();
     short.scene.run.t_end = 1000.5 * prepared.dt;
-    let report = compare(&short, dir.path(), false).unwrap();
+    let report = compare(&short, dir.path(), false, &Cancel::new()).unwrap();
     assert!(report.completed());
     assert_eq!(report.positions.len(), 3);
     // Measured: 0, 0 and 2.8e-16 m after 10, 100 and 1000 steps.
@@ -299,7 +300,7 @@ fn every_way_of_switching_the_response_off_gives_identical_runs() {
                 &format!("run.rapier_pipeline={pipeline}"),
             ]);
             let out = dir.path().join(format!("{pipeline}-{response}"));
-            let summary = run_folder(&prepared, &out, false, &mut []).unwrap();
+            let summary = run_folder(&prepared, &out, false, &mut [], &Cancel::new()).unwrap();
             assert!(summary.stop_reason.completed());
             files.push(std::fs::read(out.join("timeseries.csv")).unwrap());
         }
@@ -327,7 +328,8 @@ fn the_skin_pipeline_writes_the_reference_engines_files_byte_for_byte() {
             let engine = format!("run.engine={engine}");
             settings.push(&engine);
             let out = dir.path().join(format!("{k}-{engine}"));
-            let summary = run_folder(&prepared(&settings), &out, false, &mut []).unwrap();
+            let summary =
+                run_folder(&prepared(&settings), &out, false, &mut [], &Cancel::new()).unwrap();
             assert!(summary.stop_reason.completed());
             files.push(std::fs::read(out.join("timeseries.csv")).unwrap());
         }
@@ -380,7 +382,7 @@ fn a_long_run_writes_the_same_files_on_both_engines() {
         let out = dir.path().join(engine);
         let engine = format!("run.engine={engine}");
         let prepared = prepared(&["run.t_end=0.5", &engine]);
-        let summary = run_folder(&prepared, &out, false, &mut []).unwrap();
+        let summary = run_folder(&prepared, &out, false, &mut [], &Cancel::new()).unwrap();
         assert!(summary.stop_reason.completed(), "{engine}");
         let timeseries = std::fs::read(out.join("timeseries.csv")).unwrap();
         outputs.push((timeseries, summary.max_energy_error, summary.total));

@@ -9,8 +9,9 @@ use std::path::Path;
 use std::process::Command;
 
 use dem2d::engine::Core;
+use dem2d::output::checkpoints;
 use dem2d::output::observers::{resume_folder, run_folder};
-use dem2d::run::checkpoint;
+use dem2d::run::interrupt::Cancel;
 use dem2d::run::{Observer, OutputError, RunError};
 use dem2d::scene::Resolved;
 
@@ -96,10 +97,18 @@ fn a_run_extended_by_resume_equals_the_longer_run_on_every_engine_and_pipeline()
             "run.t_end=1.5e-3",
         ];
         settings.extend(records);
-        run_folder(&resolved("small", &settings), &long, false, &mut []).unwrap();
+        run_folder(
+            &resolved("small", &settings),
+            &long,
+            false,
+            &mut [],
+            &Cancel::new(),
+        )
+        .unwrap();
         let shorter = rerun_of(&long, &["run.t_end=6.1e-4"]);
-        run_folder(&shorter, &short, false, &mut []).unwrap();
-        let summary = resume_folder(&short, &["run.t_end=1.5e-3".into()], false).unwrap();
+        run_folder(&shorter, &short, false, &mut [], &Cancel::new()).unwrap();
+        let summary =
+            resume_folder(&short, &["run.t_end=1.5e-3".into()], false, &Cancel::new()).unwrap();
         assert!(summary.stop_reason.completed(), "{engine}/{pipeline}");
         let files = [
             "timeseries.csv",
@@ -127,10 +136,18 @@ fn every_law_resumes_to_the_bits_of_the_run_that_never_stopped() {
             "run.t_end=1.5e-3",
             "run.engine=\"reference\"",
         ];
-        run_folder(&resolved("small", &settings), &long, false, &mut []).unwrap();
+        run_folder(
+            &resolved("small", &settings),
+            &long,
+            false,
+            &mut [],
+            &Cancel::new(),
+        )
+        .unwrap();
         let shorter = rerun_of(&long, &["run.t_end=6.1e-4"]);
-        run_folder(&shorter, &short, false, &mut []).unwrap();
-        let summary = resume_folder(&short, &["run.t_end=1.5e-3".into()], false).unwrap();
+        run_folder(&shorter, &short, false, &mut [], &Cancel::new()).unwrap();
+        let summary =
+            resume_folder(&short, &["run.t_end=1.5e-3".into()], false, &Cancel::new()).unwrap();
         assert!(summary.stop_reason.completed(), "{law}");
         assert_same_outputs(&long, &short, &["timeseries.csv"], &[]);
     }
@@ -147,7 +164,14 @@ fn a_crashed_run_resumes_from_its_last_periodic_checkpoint() {
             "run.t_end=1e-3",
             "run.checkpoint_interval=2e-4",
         ];
-        run_folder(&resolved("small", &settings), &whole, false, &mut []).unwrap();
+        run_folder(
+            &resolved("small", &settings),
+            &whole,
+            false,
+            &mut [],
+            &Cancel::new(),
+        )
+        .unwrap();
         let scene = rerun_of(&whole, &[]);
         let steps = scene.total_steps();
         let crash = run_folder(
@@ -155,10 +179,11 @@ fn a_crashed_run_resumes_from_its_last_periodic_checkpoint() {
             &crashed,
             false,
             &mut [&mut CrashAt { at: steps * 7 / 10 }],
+            &Cancel::new(),
         );
         assert!(matches!(crash, Err(RunError::Output(_))), "{engine}");
         // Threads change no bit, so a resume may pick its own.
-        resume_folder(&crashed, &["run.threads=1".into()], false).unwrap();
+        resume_folder(&crashed, &["run.threads=1".into()], false, &Cancel::new()).unwrap();
         assert_same_outputs(&whole, &crashed, &["timeseries.csv"], &[]);
     }
 }
@@ -241,6 +266,7 @@ fn a_checkpoint_of_another_scene_or_version_or_a_damaged_one_is_refused() {
         &first,
         false,
         &mut [],
+        &Cancel::new(),
     )
     .unwrap();
     let other = resolved(
@@ -251,7 +277,7 @@ fn a_checkpoint_of_another_scene_or_version_or_a_damaged_one_is_refused() {
             "contact.friction=0.3",
         ],
     );
-    run_folder(&other, &second, false, &mut []).unwrap();
+    run_folder(&other, &second, false, &mut [], &Cancel::new()).unwrap();
     let (first_text, second_text) = (first.to_str().unwrap(), second.to_str().unwrap());
     assert_bad_input(
         &["resume", first_text, "--set", "contact.p_pl=2e9"],
@@ -301,10 +327,10 @@ fn a_checkpoint_with_any_one_bit_flipped_is_refused_on_both_engines() {
         let out = dir.path().join(engine);
         let engine = format!("run.engine={engine}");
         let prepared = resolved("small", &[&engine, "run.t_end=2e-4"]);
-        run_folder(&prepared, &out, false, &mut []).unwrap();
+        run_folder(&prepared, &out, false, &mut [], &Cancel::new()).unwrap();
         let path = out.join("checkpoint.bin");
         let bytes = std::fs::read(&path).unwrap();
-        assert!(checkpoint::read(&path, &prepared.scene).is_ok());
+        assert!(checkpoints::read(&path, &prepared.scene).is_ok());
         let stride = (bytes.len() / 400).max(1);
         let offsets = (0..bytes.len())
             .step_by(stride)
@@ -314,7 +340,7 @@ fn a_checkpoint_with_any_one_bit_flipped_is_refused_on_both_engines() {
             damaged[offset] ^= 1 << (offset % 8);
             std::fs::write(&path, &damaged).unwrap();
             assert!(
-                checkpoint::read(&path, &prepared.scene).is_err(),
+                checkpoints::read(&path, &prepared.scene).is_err(),
                 "{engine}: a flip at byte {offset} of {} was accepted",
                 bytes.len()
             );
@@ -350,7 +376,7 @@ fn a_run_that_goes_unstable_keeps_its_last_balanced_checkpoint_and_exits_3() {
         .unwrap()
         .starts_with("unstable: energy error"));
     let prepared = rerun_of(&out, &[]);
-    let saved = checkpoint::read(&out.join("checkpoint.bin"), &prepared.scene).unwrap();
+    let saved = checkpoints::read(&out.join("checkpoint.bin"), &prepared.scene).unwrap();
     let saved_at = saved.engine.core.steps();
     let stopped_at = summary["steps"].as_u64().unwrap();
     assert!(saved_at < stopped_at, "{saved_at} {stopped_at}");
@@ -367,6 +393,7 @@ fn a_resumed_run_keeps_the_reason_of_its_step() {
         &out,
         false,
         &mut [],
+        &Cancel::new(),
     )
     .unwrap();
     assert!(
@@ -374,7 +401,7 @@ fn a_resumed_run_keeps_the_reason_of_its_step() {
         "{}",
         first.dt_reason
     );
-    let resumed = resume_folder(&out, &["run.t_end=4e-4".into()], false).unwrap();
+    let resumed = resume_folder(&out, &["run.t_end=4e-4".into()], false, &Cancel::new()).unwrap();
     assert_eq!(resumed.dt_reason, first.dt_reason);
 }
 
@@ -395,9 +422,23 @@ fn the_every_step_pipeline_resumes_to_the_bits_of_the_run_that_never_stopped() {
         all.push(t_end);
         resolved("small", &all)
     };
-    run_folder(&with_end("run.t_end=2e-3"), &long, false, &mut []).unwrap();
-    run_folder(&with_end("run.t_end=7e-4"), &short, false, &mut []).unwrap();
-    let summary = resume_folder(&short, &["run.t_end=2e-3".into()], false).unwrap();
+    run_folder(
+        &with_end("run.t_end=2e-3"),
+        &long,
+        false,
+        &mut [],
+        &Cancel::new(),
+    )
+    .unwrap();
+    run_folder(
+        &with_end("run.t_end=7e-4"),
+        &short,
+        false,
+        &mut [],
+        &Cancel::new(),
+    )
+    .unwrap();
+    let summary = resume_folder(&short, &["run.t_end=2e-3".into()], false, &Cancel::new()).unwrap();
     assert!(summary.stop_reason.completed());
     let series = |dir: &Path| std::fs::read(dir.join("timeseries.csv")).unwrap();
     assert!(series(&long) == series(&short));
@@ -424,10 +465,24 @@ fn a_resume_needs_no_packing_file() {
         resolved("small", &all)
     };
     let (long, short) = (dir.path().join("long"), dir.path().join("short"));
-    run_folder(&with_end("run.t_end=6e-4"), &long, false, &mut []).unwrap();
-    run_folder(&with_end("run.t_end=3e-4"), &short, false, &mut []).unwrap();
+    run_folder(
+        &with_end("run.t_end=6e-4"),
+        &long,
+        false,
+        &mut [],
+        &Cancel::new(),
+    )
+    .unwrap();
+    run_folder(
+        &with_end("run.t_end=3e-4"),
+        &short,
+        false,
+        &mut [],
+        &Cancel::new(),
+    )
+    .unwrap();
     std::fs::remove_file(&packing).unwrap();
-    let summary = resume_folder(&short, &["run.t_end=6e-4".into()], false).unwrap();
+    let summary = resume_folder(&short, &["run.t_end=6e-4".into()], false, &Cancel::new()).unwrap();
     assert!(summary.stop_reason.completed());
     let series = |dir: &Path| std::fs::read(dir.join("timeseries.csv")).unwrap();
     assert!(series(&long) == series(&short));

@@ -10,6 +10,7 @@ use std::path::Path;
 
 use dem2d::engine::{build, Choice, Fault, Placement, Settings};
 use dem2d::output::observers::run_folder;
+use dem2d::run::interrupt::Cancel;
 use dem2d::scene::Scene;
 
 /// `summary.json` without the fields that measure the machine.
@@ -69,7 +70,14 @@ fn any_number_of_threads_writes_the_same_files() {
                 keys.extend(engine);
                 keys.push(&threads_key);
                 let out = dir.path().join(format!("threads-{threads}"));
-                let result = run_folder(&resolved("small", &keys), &out, false, &mut []).unwrap();
+                let result = run_folder(
+                    &resolved("small", &keys),
+                    &out,
+                    false,
+                    &mut [],
+                    &Cancel::new(),
+                )
+                .unwrap();
                 assert_eq!(result.stop_reason.completed(), completes, "{result:?}");
                 out
             })

@@ -1,11 +1,11 @@
 //! `dem2d collide`: binary collisions of two identical elements, one JSON object each.
 
 use dem2d::engine::EngineKind;
-use dem2d::run::interrupt;
 use dem2d::scene::{engine_setting, Scene};
 use dem2d::studies::collide::{check_overrides, Collider, Impact};
 
 use super::{emit, Failure};
+use dem2d::run::interrupt::Cancel;
 
 #[derive(clap::Args)]
 pub(super) struct Collide {
@@ -30,7 +30,7 @@ pub(super) struct Collide {
 }
 
 impl Collide {
-    pub(super) fn execute(self) -> Result<(), Failure> {
+    pub(super) fn execute(self, cancel: &Cancel) -> Result<(), Failure> {
         let mut set = self.set;
         set.extend(self.engine.map(engine_setting));
         let impact = Impact {
@@ -41,9 +41,9 @@ impl Collide {
         impact.validate()?;
         check_overrides(&set)?;
         let scene = Scene::with_overrides(&set)?;
-        let mut collider = Collider::new(&scene, impact)?;
+        let mut collider = Collider::new(&scene, impact)?.cancelled_by(cancel);
         for _ in 0..self.repeat {
-            if interrupt::requested().is_some() {
+            if cancel.requested().is_some() {
                 break;
             }
             let report = collider.collide(None)?;

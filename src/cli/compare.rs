@@ -5,6 +5,7 @@ use dem2d::scene::{Resolved, Scene};
 use dem2d::studies::compare::compare;
 
 use super::{print_outcome, Failure, RunOptions};
+use dem2d::run::interrupt::Cancel;
 
 #[derive(clap::Args)]
 pub(super) struct Compare {
@@ -16,12 +17,12 @@ pub(super) struct Compare {
 }
 
 impl Compare {
-    pub(super) fn execute(self) -> Result<(), Failure> {
+    pub(super) fn execute(self, cancel: &Cancel) -> Result<(), Failure> {
         let RunOptions { set, out, quiet } = self.options;
         let (loaded, path) = Scene::load(&self.scene, &set)?;
         let out = out.unwrap_or_else(|| default_folder(&path, "-compare"));
         let resolved = Resolved::new(&loaded, &path)?;
-        let comparison = compare(&resolved, &out, !quiet)?;
+        let comparison = compare(&resolved, &out, !quiet, cancel)?;
         let stopped: Vec<String> = [
             ("reference", &comparison.reference),
             ("rapier", &comparison.rapier),

@@ -7,10 +7,11 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use dem2d::run::interrupt;
+use dem2d::run::interrupt::{self, Cancel};
 use dem2d::run::RunError;
 use dem2d::scene::InputError;
 use dem2d::studies::collide::CollideError;
+use dem2d::studies::Execution;
 
 /// `eprintln!` that cannot panic: a message to stderr is lost, never the command's exit code,
 /// when stderr cannot be written (a full disk, a closed pipe).
@@ -144,26 +145,27 @@ pub fn main() -> ExitCode {
             return ExitCode::from(BAD_INPUT);
         }
     };
-    if let Err(e) = interrupt::install() {
+    let cancel = interrupt::on_signals().unwrap_or_else(|e| {
         tell!("warning: SIGINT and SIGTERM will kill runs without their summary: {e}");
-    }
+        Cancel::new()
+    });
     let outcome = match cli.command {
         Command::List => list::execute(),
-        Command::Run(command) => command.execute(),
-        Command::Resume(command) => command.execute(),
-        Command::Compare(command) => command.execute(),
-        Command::Sweep(command) => command.execute(),
-        Command::Tradeoff(command) => command.execute(),
+        Command::Run(command) => command.execute(&cancel),
+        Command::Resume(command) => command.execute(&cancel),
+        Command::Compare(command) => command.execute(&cancel),
+        Command::Sweep(command) => command.execute(&cancel),
+        Command::Tradeoff(command) => command.execute(&cancel),
         Command::Merge(command) => command.execute(),
         Command::Packing(command) => command.execute(),
         Command::Bench(command) => command.execute(),
-        Command::Collide(command) => command.execute(),
+        Command::Collide(command) => command.execute(&cancel),
     };
     if let Err(Failure::UnstableRun(message)) = &outcome {
         tell!("stopped: {message}");
         return ExitCode::from(UNSTABLE);
     }
-    if let Some(signal) = interrupt::requested() {
+    if let Some(signal) = cancel.requested() {
         tell!(
             "interrupted (signal {signal}): every run wrote its last row, figures, summary and \
              checkpoint (dem2d resume DIR continues a run, dem2d sweep --resume DIR a sweep)"
@@ -241,10 +243,14 @@ fn print_outcome(
     Ok(())
 }
 
-/// `--jobs`, or the number of cores.
-fn jobs_or_cores(jobs: Option<u32>) -> usize {
-    jobs.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        |n| n as usize,
-    )
+/// `--jobs` (or the number of cores) runs at a time, a progress bar unless `quiet`, and `cancel`.
+fn execution(jobs: Option<u32>, quiet: bool, cancel: &Cancel) -> Execution {
+    Execution {
+        jobs: jobs.map_or_else(
+            || std::thread::available_parallelism().map_or(1, |n| n.get()),
+            |n| n as usize,
+        ),
+        show_progress: !quiet,
+        cancel: cancel.clone(),
+    }
 }

@@ -6,6 +6,7 @@ use dem2d::output::observers::resume_folder;
 
 use super::run::run_outcome;
 use super::Failure;
+use dem2d::run::interrupt::Cancel;
 
 #[derive(clap::Args)]
 pub(super) struct Resume {
@@ -20,8 +21,8 @@ pub(super) struct Resume {
 }
 
 impl Resume {
-    pub(super) fn execute(self) -> Result<(), Failure> {
-        let summary = resume_folder(&self.dir, &self.set, !self.quiet)?;
+    pub(super) fn execute(self, cancel: &Cancel) -> Result<(), Failure> {
+        let summary = resume_folder(&self.dir, &self.set, !self.quiet, cancel)?;
         run_outcome(&summary, &self.dir)
     }
 }

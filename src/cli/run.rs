@@ -9,6 +9,7 @@ use dem2d::run::{StopReason, Summary};
 use dem2d::scene::{engine_setting, Resolved, Scene};
 
 use super::{print_outcome, Failure, RunOptions};
+use dem2d::run::interrupt::Cancel;
 
 #[derive(clap::Args)]
 pub(super) struct Run {
@@ -23,7 +24,7 @@ pub(super) struct Run {
 }
 
 impl Run {
-    pub(super) fn execute(self) -> Result<(), Failure> {
+    pub(super) fn execute(self, cancel: &Cancel) -> Result<(), Failure> {
         let RunOptions {
             mut set,
             out,
@@ -33,7 +34,7 @@ impl Run {
         let (loaded, path) = Scene::load(&self.scene, &set)?;
         let out = out.unwrap_or_else(|| default_folder(&path, ""));
         let resolved = Resolved::new(&loaded, &path)?;
-        let summary = run_folder(&resolved, &out, !quiet, &mut [])?;
+        let summary = run_folder(&resolved, &out, !quiet, &mut [], cancel)?;
         run_outcome(&summary, &out)
     }
 }

@@ -7,7 +7,8 @@ use dem2d::engine::EngineKind;
 use dem2d::scene::{engine_setting, Scene, MAX_SEEDS};
 use dem2d::studies::sweep::{members, resume, sweep, Definition, Outcome, Shard};
 
-use super::{jobs_or_cores, Failure, RunOptions};
+use super::{execution, Failure, RunOptions};
+use dem2d::run::interrupt::Cancel;
 
 #[derive(clap::Args)]
 pub(super) struct Sweep {
@@ -41,16 +42,16 @@ pub(super) struct Sweep {
 }
 
 impl Sweep {
-    pub(super) fn execute(self) -> Result<(), Failure> {
-        let jobs = jobs_or_cores(self.jobs);
+    pub(super) fn execute(self, cancel: &Cancel) -> Result<(), Failure> {
         let RunOptions {
             mut set,
             out,
             quiet,
         } = self.options;
+        let execution = execution(self.jobs, quiet, cancel);
         if let Some(dir) = self.resume {
             let (definition, members, shard) = resume(&dir)?;
-            let outcome = sweep(&definition, &members, shard, jobs, &dir, !quiet, true)?;
+            let outcome = sweep(&definition, &members, shard, &dir, true, &execution)?;
             return sweep_outcome(&outcome, &dir);
         }
         set.extend(self.engine.map(engine_setting));
@@ -70,7 +71,7 @@ impl Sweep {
         )?;
         let out = out.unwrap_or_else(|| definition.default_out(shard));
         let members = members(&definition)?;
-        let outcome = sweep(&definition, &members, shard, jobs, &out, !quiet, false)?;
+        let outcome = sweep(&definition, &members, shard, &out, false, &execution)?;
         sweep_outcome(&outcome, &out)
     }
 }

@@ -4,7 +4,8 @@ use dem2d::engine::EngineKind;
 use dem2d::scene::Scene;
 use dem2d::studies::tradeoff::{tradeoff, Plan};
 
-use super::{emit_json, jobs_or_cores, Failure, RunOptions};
+use super::{emit_json, execution, Failure, RunOptions};
+use dem2d::run::interrupt::Cancel;
 
 #[derive(clap::Args)]
 pub(super) struct Tradeoff {
@@ -28,7 +29,7 @@ pub(super) struct Tradeoff {
 }
 
 impl Tradeoff {
-    pub(super) fn execute(self) -> Result<(), Failure> {
+    pub(super) fn execute(self, cancel: &Cancel) -> Result<(), Failure> {
         let RunOptions { set, out, quiet } = self.options;
         let (_, path) = Scene::load(&self.scene, &set)?;
         let engines = if self.engine.is_empty() {
@@ -44,7 +45,7 @@ impl Tradeoff {
             seeds: self.seeds,
         };
         let out = out.unwrap_or_else(|| plan.default_out());
-        let (_, convergence, failed) = tradeoff(&plan, jobs_or_cores(self.jobs), &out, !quiet)?;
+        let (_, convergence, failed) = tradeoff(&plan, &out, &execution(self.jobs, quiet, cancel))?;
         let printed = emit_json(&convergence);
         if failed > 0 {
             return Err(Failure::Unstable(format!(

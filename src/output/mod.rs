@@ -1,10 +1,11 @@
 //! What a run writes into its folder, each an [`crate::run::Observer`]: the scene and the
 //! summary, the time series ([`record`]), the figures and the progress ([`observers`], which
 //! composes a run folder), a pair's history ([`pair_history`]), the force chains ([`chains`]),
-//! the VTK frames ([`vtk`]), and the rules of a run folder ([`folder`]: its lock, atomic
-//! writes).
+//! the VTK frames ([`vtk`]); the checkpoint file, the loop's checkpoint sink ([`checkpoints`]);
+//! and the rules of a run folder ([`folder`]: its lock, atomic writes).
 
 pub mod chains;
+pub mod checkpoints;
 pub mod folder;
 pub mod observers;
 pub mod pair_history;

@@ -23,6 +23,7 @@ use std::path::{Path, PathBuf};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::chains::ForceChains;
+use super::checkpoints::{self, CheckpointFile};
 use super::folder;
 use super::pair_history::{choose_pairs, PairRecorder};
 use super::record::{read_rows, CsvRecorder, Row};
@@ -31,25 +32,28 @@ use crate::contact::laws::LawName;
 use crate::engine::ledger::columns;
 use crate::engine::Core;
 use crate::report::plots::{self, Series};
-use crate::run::checkpoint::{self, decode, encode, Checkpoint};
-use crate::run::{run_from, Checkpoints, Context, Observer, OutputError, RunError, Summary};
+use crate::run::checkpoint::{decode, encode, Checkpoint};
+use crate::run::interrupt::Cancel;
+use crate::run::{run_from, Context, Observer, OutputError, RunError, Summary};
 use crate::scene::{setting_key, InputError, PairSelection, Resolved, Scene};
 
 /// Runs `resolved` into the run folder `out` (with a progress bar if `show_progress` and
-/// stderr is a terminal), then tells `extra` observers too. The folder is checked first and an
-/// earlier run's outputs in it are replaced whole ([`folder`]).
+/// stderr is a terminal), then tells `extra` observers too; the run stops early, interrupted,
+/// when `cancel` is set. The folder is checked first and an earlier run's outputs in it are
+/// replaced whole ([`folder`]).
 pub fn run_folder(
     resolved: &Resolved,
     out: &Path,
     show_progress: bool,
     extra: &mut [&mut dyn Observer],
+    cancel: &Cancel,
 ) -> Result<Summary, RunError> {
     folder::check(resolved, out)?;
     let _held = folder::lock(out, "--out")?;
     // Again, now that no other writer can change the folder.
     folder::check(resolved, out)?;
     let resolved = &choose_pairs(resolved)?;
-    in_folder(resolved, out, show_progress, extra, None)
+    in_folder(resolved, out, show_progress, extra, None, cancel)
 }
 
 /// The keys `dem2d resume` may change.
@@ -58,11 +62,13 @@ pub const RESUME_KEYS: [&str; 3] = ["run.t_end", "run.checkpoint_interval", "run
 /// Continues the run in folder `dir` from its checkpoint (`checkpoint.bin`), with `overrides`
 /// of [`RESUME_KEYS`] applied to its `scene.toml`: the rows and the summary come out as those
 /// of the run that was never stopped (with Rapier's every-step pipeline, `neighbour_rebuilds`
-/// aside: the rebuilt world's broad phase lists its candidates afresh).
+/// aside: the rebuilt world's broad phase lists its candidates afresh). `cancel` interrupts it
+/// as it does [`run_folder`].
 pub fn resume_folder(
     dir: &Path,
     overrides: &[String],
     show_progress: bool,
+    cancel: &Cancel,
 ) -> Result<Summary, RunError> {
     for setting in overrides {
         let key = setting_key(setting);
@@ -79,10 +85,10 @@ pub fn resume_folder(
     let (scene, path) = Scene::load(&dir.join("scene.toml").display().to_string(), overrides)?;
     // The folder's scene.toml is resolved already: the checkpoint is read against it, and gives
     // the packing.
-    let from = checkpoint::read(&dir.join(checkpoint::FILE), &scene)?;
+    let from = checkpoints::read(&dir.join(checkpoints::FILE), &scene)?;
     let centres = from.run.initial_centres.clone();
     let resolved = Resolved::with_centres(&scene, &path, centres)?;
-    in_folder(&resolved, dir, show_progress, &mut [], Some(from)).map_err(|e| match e {
+    in_folder(&resolved, dir, show_progress, &mut [], Some(from), cancel).map_err(|e| match e {
         // A file the checkpoint continues that is gone is the folder's fault, not the disk's.
         RunError::Output(e) if e.source.kind() == std::io::ErrorKind::NotFound => InputError::new(
             dir.display().to_string(),
@@ -101,6 +107,7 @@ fn in_folder(
     show_progress: bool,
     extra: &mut [&mut dyn Observer],
     from: Option<Checkpoint>,
+    cancel: &Cancel,
 ) -> Result<Summary, RunError> {
     let mut scene = SceneFile::new(out);
     let mut csv = CsvRecorder::new(out);
@@ -124,11 +131,14 @@ fn in_folder(
     }
     observers.extend([&mut figures as &mut dyn Observer, &mut summary]);
     observers.extend(extra.iter_mut().map(|o| &mut **o as &mut dyn Observer));
-    let checkpoints = Checkpoints {
-        path: out.join(checkpoint::FILE),
-        every: resolved.checkpoint_every(),
-    };
-    run_from(resolved, &mut observers, Some(&checkpoints), from)
+    let mut checkpoints = CheckpointFile::new(out, resolved.checkpoint_every());
+    run_from(
+        resolved,
+        &mut observers,
+        Some(&mut checkpoints),
+        from,
+        cancel,
+    )
 }
 
 /// Writes the resolved scene to `scene.toml`, creating the folder.

@@ -20,8 +20,8 @@
 //! everything before it, four bytes little-endian: a flipped bit, a torn or a spliced file is
 //! refused as damaged, where postcard alone would read most such bodies as another valid state
 //! (a flipped bit of an f64 is another f64). CRC-32 detects every error of one burst up to 32
-//! bits long, and misses other damage with probability 2⁻³². It is written whole or not at all
-//! ([`crate::report::whole::write_whole`]).
+//! bits long, and misses other damage with probability 2⁻³². This module is the format; the file
+//! a run folder keeps, written whole or not at all, is [`crate::output::checkpoints`].
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -34,8 +34,6 @@ use super::{OutputError, Readings};
 use crate::engine::EngineState;
 use crate::scene::{InputError, Scene};
 
-/// The checkpoint's name in a run folder.
-pub const FILE: &str = "checkpoint.bin";
 /// The format of the checkpoint's body; raised whenever what it holds changes.
 pub const FORMAT: u32 = 3;
 /// The first field of every checkpoint.
@@ -99,8 +97,8 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8], path: &Path) -> Result<T, Outpu
     })
 }
 
-/// Writes `checkpoint` to `path`, whole or not at all.
-pub fn write(path: &Path, checkpoint: &Checkpoint) -> Result<(), OutputError> {
+/// `checkpoint` as the bytes of a checkpoint file: the header, the body and the checksum.
+pub fn to_bytes(checkpoint: &Checkpoint) -> Vec<u8> {
     let mut bytes = encode(&Header {
         magic: MAGIC.into(),
         format: FORMAT,
@@ -109,16 +107,14 @@ pub fn write(path: &Path, checkpoint: &Checkpoint) -> Result<(), OutputError> {
     bytes.extend(encode(checkpoint));
     let checksum = crc32fast::hash(&bytes);
     bytes.extend(checksum.to_le_bytes());
-    crate::report::whole::write_whole(path, &bytes).map_err(|(path, e)| OutputError::new(&path, e))
+    bytes
 }
 
-/// Reads the checkpoint at `path` and checks that it belongs to this program and to `scene`
-/// (up to `run.t_end`, `run.checkpoint_interval` and `run.threads`).
-pub fn read(path: &Path, scene: &Scene) -> Result<Checkpoint, InputError> {
-    let origin = path.display().to_string();
-    let refuse = |message: String| InputError::new(&origin, "checkpoint", message);
-    let bytes = std::fs::read(path).map_err(|e| refuse(format!("cannot be read: {e}")))?;
-    let (header, body) = postcard::take_from_bytes::<Header>(&bytes)
+/// The checkpoint in `bytes` ([`to_bytes`]), read from `origin`, checked to belong to this
+/// program and to `scene` (up to `run.t_end`, `run.checkpoint_interval` and `run.threads`).
+pub fn from_bytes(bytes: &[u8], origin: &str, scene: &Scene) -> Result<Checkpoint, InputError> {
+    let refuse = |message: String| InputError::new(origin, "checkpoint", message);
+    let (header, body) = postcard::take_from_bytes::<Header>(bytes)
         .ok()
         .filter(|(h, _)| h.magic == MAGIC)
         .ok_or_else(|| refuse("is not a dem2d checkpoint".into()))?;
@@ -146,7 +142,7 @@ pub fn read(path: &Path, scene: &Scene) -> Result<Checkpoint, InputError> {
         .get(bytes.len() - body.len()..)
         .ok_or_else(|| damaged("its header runs into its checksum"))?;
     let checkpoint: Checkpoint = postcard::from_bytes(body).map_err(|e| damaged(&e.to_string()))?;
-    let mut saved = Scene::from_toml(&checkpoint.scene, &origin, &[])?;
+    let mut saved = Scene::from_toml(&checkpoint.scene, origin, &[])?;
     saved.run.t_end = scene.run.t_end;
     saved.run.checkpoint_interval = scene.run.checkpoint_interval;
     saved.run.threads = scene.run.threads;

@@ -63,6 +63,7 @@ use self::average::TrailingMean;
 use self::checkpoint::{Checkpoint, RunState};
 use self::drive::{pressure, strain, Drive};
 use self::figures::Figures;
+use self::interrupt::Cancel;
 use self::row::Row;
 use crate::engine::ledger::Ledger;
 use crate::engine::phases::Phases;
@@ -376,31 +377,36 @@ impl Gauge {
     }
 }
 
-/// Where a run writes its checkpoints, and how often (see [`self::checkpoint`]).
-#[derive(Clone, Debug)]
-pub struct Checkpoints {
-    /// The file.
-    pub path: PathBuf,
+/// Where a run's checkpoints go: the loop hands each checkpoint to its sink as it hands rows to
+/// its observers, and writes no file itself ([`crate::output::checkpoints`] keeps them in the
+/// run folder).
+pub trait CheckpointSink {
     /// Steps between checkpoints; `None`: only at the end and when interrupted.
-    pub every: Option<u64>,
+    fn every(&self) -> Option<u64>;
+    /// Keeps `checkpoint`, the state to resume from until the next one.
+    fn keep(&mut self, checkpoint: &Checkpoint) -> Result<(), OutputError>;
+    /// Where the checkpoints go, for messages (a file's path).
+    fn name(&self) -> String;
 }
 
 /// Runs `resolved` to its end, telling `observers` (in their order) what happens.
 pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<Summary, RunError> {
-    run_from(resolved, observers, None, None)
+    run_from(resolved, observers, None, None, &Cancel::new())
 }
 
-/// [`run`], writing checkpoints to `checkpoints` if given (at its interval, at the end and when
-/// interrupted), and continuing from the checkpoint `from` if given: one of this scene
-/// ([`self::checkpoint::read`]) taken with the same observers in the same order (extra ones
-/// after them), which are then resumed instead of started. The resumed run's rows and summary
-/// are those of the run that was never stopped (see [`crate::output::observers::resume_folder`] for the
-/// one exception).
+/// [`run`], handing checkpoints to `checkpoints` if given (at its interval, at the end and when
+/// interrupted), continuing from the checkpoint `from` if given, and stopping early when
+/// `cancel` is set ([`StopReason::Interrupted`]). `from` is a checkpoint of this scene
+/// ([`crate::output::checkpoints::read`]) taken with the same observers in the same order (extra
+/// ones after them), which are then resumed instead of started. The resumed run's rows and
+/// summary are those of the run that was never stopped (see
+/// [`crate::output::observers::resume_folder`] for the one exception).
 pub fn run_from(
     resolved: &Resolved,
     observers: &mut [&mut dyn Observer],
-    checkpoints: Option<&Checkpoints>,
+    mut checkpoints: Option<&mut dyn CheckpointSink>,
     from: Option<Checkpoint>,
+    cancel: &Cancel,
 ) -> Result<Summary, RunError> {
     let scene = &resolved.scene;
     let law = resolved.law();
@@ -472,7 +478,9 @@ pub fn run_from(
             }
         }
         Some(checkpoint) => {
-            let origin = checkpoints.map_or("checkpoint".into(), |c| c.path.display().to_string());
+            let origin = checkpoints
+                .as_ref()
+                .map_or("checkpoint".into(), |c| c.name());
             let refuse = |message: String| InputError::new(origin.as_str(), "checkpoint", message);
             if context.from_step > context.total_steps {
                 return Err(InputError::new(
@@ -530,12 +538,12 @@ pub fn run_from(
             }
         }
         let (time, steps) = (engine.core().time(), engine.core().steps());
-        let interrupted = interrupt::requested().is_some();
+        let interrupted = cancel.requested().is_some();
         // A checkpoint is of the state before this step's row, and is written only once the
         // row's balance holds: an unstable state is never saved to be resumed.
         let mut pending = None;
-        if let Some(checkpoints) = checkpoints {
-            let due = checkpoints.every.is_some_and(|every| steps % every == 0)
+        if let Some(checkpoints) = &checkpoints {
+            let due = checkpoints.every().is_some_and(|every| steps % every == 0)
                 || steps == context.total_steps
                 || interrupted;
             if due && !finishing {
@@ -587,8 +595,8 @@ pub fn run_from(
                 break;
             }
         }
-        if let (Some(checkpoint), Some(checkpoints)) = (pending, checkpoints) {
-            checkpoint::write(&checkpoints.path, &checkpoint)?;
+        if let (Some(checkpoint), Some(checkpoints)) = (pending, checkpoints.as_deref_mut()) {
+            checkpoints.keep(&checkpoint)?;
         }
         if interrupted {
             stop_reason = StopReason::Interrupted;

@@ -22,6 +22,7 @@ use crate::contact::law::{Branch, Recall};
 use crate::contact::pair::approach;
 use crate::contact::tangential::slip_velocity;
 use crate::engine::{build, short, timestep, Engine, Fault, Pair, Placement};
+use crate::run::interrupt::Cancel;
 use crate::scene::{InputError, Scene};
 
 /// Steps per estimated contact time when `run.dt = "auto"`.
@@ -231,6 +232,7 @@ pub struct Collider {
     dt: f64,
     max_energy_error: f64,
     count: usize,
+    cancel: Cancel,
 }
 
 impl Collider {
@@ -341,7 +343,17 @@ impl Collider {
             dt,
             max_energy_error: scene.run.max_energy_error,
             count: 0,
+            cancel: Cancel::new(),
         })
+    }
+
+    /// The collider, its collisions interrupted ([`CollideError::Interrupted`]) once `cancel` is
+    /// set.
+    pub fn cancelled_by(self, cancel: &Cancel) -> Self {
+        Collider {
+            cancel: cancel.clone(),
+            ..self
+        }
     }
 
     /// The time step in use (s).
@@ -396,7 +408,7 @@ impl Collider {
                     dt: self.dt,
                 });
             }
-            if crate::run::interrupt::requested().is_some() {
+            if self.cancel.requested().is_some() {
                 return Err(CollideError::Interrupted);
             }
             self.engine.step()?;

@@ -20,6 +20,7 @@ use crate::engine::ledger::COLUMNS;
 use crate::engine::{Core, EngineKind};
 use crate::output::observers::run_folder;
 use crate::output::record::{Row, Rows};
+use crate::run::interrupt::Cancel;
 use crate::run::{Observer, OutputError, RunError, StopReason, Summary};
 use crate::scene::Resolved;
 
@@ -162,6 +163,7 @@ pub fn compare(
     resolved: &Resolved,
     out: &Path,
     show_progress: bool,
+    cancel: &Cancel,
 ) -> Result<Comparison, RunError> {
     for kind in [EngineKind::Reference, EngineKind::Rapier] {
         crate::output::folder::check(resolved, &out.join(kind.name()))?;
@@ -175,6 +177,7 @@ pub fn compare(
             &out.join(kind.name()),
             show_progress,
             &mut [&mut snapshots, &mut rows],
+            cancel,
         )?;
         runs.push((summary, snapshots.0, rows.0));
     }

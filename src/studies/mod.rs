@@ -9,3 +9,17 @@ pub mod compare;
 pub mod sweep;
 pub mod tradeoff;
 pub mod trends;
+
+use crate::run::interrupt::Cancel;
+
+/// How a study carries out its runs.
+#[derive(Clone, Debug)]
+pub struct Execution {
+    /// Runs at a time.
+    pub jobs: usize,
+    /// A progress bar on stderr, when it is a terminal.
+    pub show_progress: bool,
+    /// What interrupts the runs: a run that sees it set stops as interrupted, and no further
+    /// run starts.
+    pub cancel: Cancel,
+}

@@ -27,6 +27,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
 use super::trends::{markdown, trends};
+use super::Execution;
 use crate::engine::ledger::{columns, Column};
 use crate::engine::Core;
 use crate::output::folder::default_folder;
@@ -446,11 +447,15 @@ pub fn sweep(
     definition: &Definition,
     members: &[Member],
     shard: Shard,
-    jobs: usize,
     out: &Path,
-    show_progress: bool,
     resume: bool,
+    execution: &Execution,
 ) -> Result<Outcome, RunError> {
+    let Execution {
+        jobs,
+        show_progress,
+        ref cancel,
+    } = *execution;
     let mine: Vec<&Member> = members.iter().filter(|m| shard.takes(m.index)).collect();
     let _held = crate::output::folder::lock(out, "--out")?;
     if !resume {
@@ -496,7 +501,7 @@ pub fn sweep(
     std::thread::scope(|scope| {
         for _ in 0..jobs {
             scope.spawn(|| loop {
-                if crate::run::interrupt::requested().is_some() {
+                if cancel.requested().is_some() {
                     break;
                 }
                 let k = next.fetch_add(1, Ordering::Relaxed);
@@ -508,10 +513,10 @@ pub fn sweep(
                     Some(row) => (row, Ok(())),
                     None => {
                         let outcome = if resume && stopped_by_signal(&folder) {
-                            resume_folder(&folder, &[], false)
+                            resume_folder(&folder, &[], false, cancel)
                         } else {
                             let resolved = member.resolved.sharing_cores(jobs);
-                            run_folder(&resolved, &folder, false, &mut [&mut progress])
+                            run_folder(&resolved, &folder, false, &mut [&mut progress], cancel)
                         };
                         (Row::of(member, &outcome), outcome.map(|_| ()))
                     }
@@ -560,7 +565,7 @@ fn stopped_by_signal(folder: &Path) -> bool {
     let reason = serde_json::from_str::<serde_json::Value>(&summary)
         .map(|s| s["stop_reason"] == "interrupted")
         .unwrap_or(false);
-    reason && folder.join(crate::run::checkpoint::FILE).is_file()
+    reason && folder.join(crate::output::checkpoints::FILE).is_file()
 }
 
 /// `dem2d sweep --resume DIR`: the definition an earlier sweep recorded in `DIR/sweep.toml`,

@@ -24,12 +24,13 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::sweep::{mean_and_std, members, sweep, Definition, Row, Shard};
+use super::Execution;
 use crate::engine::EngineKind;
 use crate::output::folder::default_folder;
 use crate::output::record::read_columns;
 use crate::report::plots::{grid, Panel, Series, PALETTE};
 use crate::run::{OutputError, RunError};
-use crate::scene::{setting_key, InputError, Resolved, Scene};
+use crate::scene::{engine_setting, setting_key, InputError, Resolved, Scene};
 
 /// The figures compared with the reference run, as `summary.json` names them.
 const FIGURES: [(&str, &str); 6] = [
@@ -148,9 +149,8 @@ fn curve_deviation(run: &Path, reference: &Path) -> Option<f64> {
 /// returns the rows, the convergence and how many runs did not complete (left out of the rows).
 pub fn tradeoff(
     plan: &Plan,
-    jobs: usize,
     out: &Path,
-    show_progress: bool,
+    execution: &Execution,
 ) -> Result<(Vec<Line>, Vec<Convergence>, usize), RunError> {
     if plan.factors.iter().any(|f| !(*f > 0.0 && f.is_finite())) || plan.factors.is_empty() {
         return Err(InputError::new(
@@ -223,7 +223,7 @@ pub fn tradeoff(
     let mut failed = 0;
     for &engine in &plan.engines {
         let mut overrides = plan.overrides.clone();
-        overrides.push(format!("run.engine=\"{engine}\""));
+        overrides.push(engine_setting(engine));
         let definition = Definition {
             scene: path.clone(),
             overrides,
@@ -234,15 +234,7 @@ pub fn tradeoff(
         };
         let folder = out.join(engine.name());
         let all = members(&definition)?;
-        let outcome = sweep(
-            &definition,
-            &all,
-            Shard::WHOLE,
-            jobs,
-            &folder,
-            show_progress,
-            false,
-        )?;
+        let outcome = sweep(&definition, &all, Shard::WHOLE, &folder, false, execution)?;
         failed += outcome.failed;
         let engine_lines = compare(
             &definition,
