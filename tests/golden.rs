@@ -1,5 +1,7 @@
 //! The golden baseline: the time series of `small` under every variant of the paper's law the
-//! scene can turn on, and under each peer law, on both engines, compared to the bit with the
+//! scene can turn on, and under each peer law, on both engines; the force and torque on every
+//! element of a 100-element scene and its ledger after its last step, for every variant and
+//! law, in one file (`forces.txt`); binary collisions. Each is compared to the bit with the
 //! files in `tests/golden/`.
 //! It is the net under restructuring (issue 18): a change that moves one bit of what the law
 //! computes fails here, naming the variant, the engine and the first row that differs.
@@ -13,8 +15,11 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::resolved;
+use dem2d::engine::ledger::columns;
+use dem2d::engine::Core;
 use dem2d::output::observers::run_folder;
 use dem2d::run::interrupt::Cancel;
+use dem2d::run::{run, Observer, OutputError};
 use dem2d::scene::Scene;
 use dem2d::studies::collide::{Collider, Impact};
 
@@ -111,6 +116,50 @@ fn every_variant_of_the_law_gives_the_golden_series_on_both_engines() {
     );
     failures.extend(check("full-law-every-step.csv", "every-step pipeline", &text).err());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// What the last step left: every element's force and torque, and the ledger, each f64 as Rust
+/// writes it (the shortest text that reads back to the same bits).
+#[derive(Default)]
+struct LastForces(String);
+
+impl Observer for LastForces {
+    fn step(&mut self, core: &Core) -> Result<(), OutputError> {
+        let mut text = format!("step {}\n", core.steps());
+        let ledger = core.ledger();
+        for column in columns(ledger.viscous.is_some()) {
+            text += &format!("{} {:?}\n", column.name, (column.value)(&ledger));
+        }
+        for k in 0..core.len() {
+            let [fx, fy] = core.force(k);
+            text += &format!("{k} {fx:?} {fy:?} {:?}\n", core.torque(k));
+        }
+        self.0 = text;
+        Ok(())
+    }
+}
+
+#[test]
+fn every_variant_of_the_law_gives_the_golden_forces_torques_and_ledger() {
+    // 100 elements, 10 across, loaded into the plastic range: f0 keeps `small`'s load per width.
+    let scene = [
+        "packing.count=100",
+        "packing.width=0.2",
+        "piston.f0=2e4",
+        "run.t_end=1.5e-3",
+        "run.engine=\"reference\"",
+        "run.threads=1",
+    ];
+    let mut text = String::new();
+    for (name, variant) in VARIANTS {
+        let mut all = scene.to_vec();
+        all.extend_from_slice(variant);
+        let mut last = LastForces::default();
+        let summary = run(&resolved("small", &all), &mut [&mut last]).unwrap();
+        assert!(summary.stop_reason.completed(), "{name}");
+        text += &format!("# {name}: {}\n{}", variant.join(" "), last.0);
+    }
+    check("forces.txt", "forces, torques and ledger", &text).unwrap();
 }
 
 #[test]
