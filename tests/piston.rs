@@ -381,3 +381,27 @@ fn the_energy_balance_is_checked_between_sparse_rows() {
     );
     assert!(summary.max_energy_error > 1e-9);
 }
+
+/// `summary.json` reads back into a `Summary` that writes the same file, every number to its
+/// bits, under the paper's law and under one with a viscous account.
+#[test]
+fn a_summary_reads_back_to_the_file_it_was_written_as() {
+    for law in ["danylenko_mykulyak", "viscoelastic_hertz"] {
+        let dir = tempfile::tempdir().unwrap();
+        let setting = format!("contact.law=\"{law}\"");
+        run_in(
+            &load("small", &["run.t_end=3e-4", "packing.count=100", &setting]),
+            dir.path(),
+        );
+        let path = dir.path().join("summary.json");
+        let written = std::fs::read_to_string(&path).unwrap();
+        let summary = Summary::read(&path).unwrap();
+        let again = serde_json::to_string_pretty(&summary).unwrap();
+        assert_eq!(again.trim_end(), written.trim_end(), "{law}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("summary.json");
+    std::fs::write(&path, "{\"stop_reason\": \"finished\"}").unwrap();
+    let refused = Summary::read(&path).unwrap_err().to_string();
+    assert!(refused.contains("summary.json"), "{refused}");
+}

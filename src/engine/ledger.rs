@@ -13,7 +13,7 @@
 use serde::{Deserialize, Serialize};
 
 /// One reading of every energy (J).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Ledger {
     /// Translational kinetic energy of the elements.
     #[serde(rename = "E_k")]
@@ -31,7 +31,7 @@ pub struct Ledger {
     #[serde(rename = "E_d")]
     pub friction: f64,
     /// Viscous dissipation, under a law that books one ([`crate::contact::law::Account`]).
-    #[serde(rename = "E_visc", skip_serializing_if = "Option::is_none")]
+    #[serde(rename = "E_visc", default, skip_serializing_if = "Option::is_none")]
     pub viscous: Option<f64>,
     /// Kinetic energy of the piston.
     #[serde(rename = "E_pis")]

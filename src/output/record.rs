@@ -210,16 +210,19 @@ fn read(path: &Path, names: &[&str], allow_missing: bool) -> Result<Vec<Vec<f64>
         })
         .collect::<Result<_, _>>()?;
     let mut columns = vec![Vec::new(); names.len()];
-    for record in reader.records() {
+    for (line, record) in reader.records().enumerate() {
         let record = record.map_err(fail)?;
-        for (column, k) in columns.iter_mut().zip(&positions) {
+        for ((column, k), name) in columns.iter_mut().zip(&positions).zip(names) {
             if let Some(k) = *k {
-                column.push(
-                    record
-                        .get(k)
-                        .and_then(|v| v.parse().ok())
-                        .unwrap_or(f64::NAN),
-                );
+                let text = record.get(k).unwrap_or("");
+                let value = text.parse().map_err(|_| {
+                    let message = format!(
+                        "row {} has {text:?} in column {name}, where a number belongs",
+                        line + 1
+                    );
+                    OutputError::new(path, std::io::Error::other(message))
+                })?;
+                column.push(value);
             }
         }
     }

@@ -8,7 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 /// Running figures of P(ε).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Figures {
     /// Largest pressure (Pa).
     pub peak_pressure: f64,

@@ -57,7 +57,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-use serde::{Deserialize, Serialize, Serializer};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use self::average::TrailingMean;
 use self::checkpoint::{Checkpoint, RunState};
@@ -151,6 +151,9 @@ pub enum StopReason {
     Fault(Fault),
     /// SIGINT or SIGTERM asked the run to stop ([`self::interrupt`]).
     Interrupted,
+    /// An instability as `summary.json` records it, read back ([`Summary::read`]): the sentence
+    /// after `unstable: `.
+    Unstable(String),
     /// The energy balance failed past `run.max_energy_error`.
     EnergyError {
         /// `energy_error` of the row or the check that failed.
@@ -175,6 +178,7 @@ impl std::fmt::Display for StopReason {
             StopReason::Completed => f.write_str("completed"),
             StopReason::Interrupted => f.write_str("interrupted"),
             StopReason::Fault(fault) => write!(f, "unstable: {fault}"),
+            StopReason::Unstable(sentence) => write!(f, "unstable: {sentence}"),
             StopReason::EnergyError { error, limit, time } => write!(
                 f,
                 "unstable: energy error {error:.3e} exceeds run.max_energy_error = {} at t = {} s",
@@ -191,8 +195,24 @@ impl Serialize for StopReason {
     }
 }
 
-/// What a run reports (`summary.json`).
-#[derive(Clone, Debug, Serialize)]
+impl<'de> Deserialize<'de> for StopReason {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let sentence = String::deserialize(deserializer)?;
+        match sentence.as_str() {
+            "completed" => Ok(StopReason::Completed),
+            "interrupted" => Ok(StopReason::Interrupted),
+            other => match other.strip_prefix("unstable: ") {
+                Some(why) => Ok(StopReason::Unstable(why.to_string())),
+                None => Err(serde::de::Error::custom(format!(
+                    "not a stop reason: {other:?} (completed, interrupted, or unstable: …)"
+                ))),
+            },
+        }
+    }
+}
+
+/// What a run reports (`summary.json`); read back by [`Summary::read`].
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Summary {
     /// Engine used.
     pub engine: EngineKind,
@@ -245,7 +265,10 @@ pub struct Summary {
     pub max_approach_over_r: f64,
     /// Yield force F_pl = (2π r P_pl)³/C² (N), for comparison with f0 (docs/model.md §8);
     /// `"inf"` for the elastic law.
-    #[serde(serialize_with = "number_or_inf")]
+    #[serde(
+        serialize_with = "number_or_inf",
+        deserialize_with = "read_number_or_inf"
+    )]
     pub yield_force: f64,
     /// Reference: neighbour-list builds; Rapier: times the element pair list changed; the
     /// first list included in both.
@@ -258,8 +281,19 @@ pub struct Summary {
     pub stop_reason: StopReason,
     /// What the run did not keep of its scene's promises (`run.accuracy = "fast"` past its
     /// energy error); left out of `summary.json` when there is none.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
+}
+
+impl Summary {
+    /// The summary a run wrote to `path` (`summary.json`), every number to its bits.
+    pub fn read(path: &Path) -> Result<Summary, InputError> {
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| InputError::new(origin.as_str(), "summary.json", e))?;
+        serde_json::from_str(&text)
+            .map_err(|e| InputError::new(origin.as_str(), "summary.json", e.to_string()))
+    }
 }
 
 /// A finite number as itself, an infinite one as the string `"inf"` (JSON has no infinity).
@@ -268,6 +302,22 @@ fn number_or_inf<S: Serializer>(value: &f64, serializer: S) -> Result<S::Ok, S::
         serializer.serialize_f64(*value)
     } else {
         serializer.serialize_str(if *value > 0.0 { "inf" } else { "-inf" })
+    }
+}
+
+/// [`number_or_inf`] read back.
+fn read_number_or_inf<'de, D: Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum NumberOrInf {
+        Number(f64),
+        Text(String),
+    }
+    match NumberOrInf::deserialize(deserializer)? {
+        NumberOrInf::Number(value) => Ok(value),
+        NumberOrInf::Text(text) if text == "inf" => Ok(f64::INFINITY),
+        NumberOrInf::Text(text) if text == "-inf" => Ok(f64::NEG_INFINITY),
+        NumberOrInf::Text(text) => Err(serde::de::Error::custom(format!("not a number: {text:?}"))),
     }
 }
 

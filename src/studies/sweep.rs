@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 
 use super::trends::{markdown, trends};
 use super::Execution;
-use crate::engine::ledger::{columns, Column};
+use crate::engine::ledger::{columns, Ledger};
 use crate::engine::Core;
 use crate::output::folder::default_folder;
 use crate::output::observers::{energy_lines, resume_folder, run_folder};
@@ -37,29 +37,66 @@ use crate::report::plots::{grid, line_chart, Panel, PlotError, Series, PALETTE};
 use crate::run::{Context, Observer, OutputError, RunError, Summary};
 use crate::scene::{setting_key, InputError, Resolved, Scene};
 
-/// The figures of a row after the key and the seed, in the order of `sweep.csv`.
-pub const FIGURES: [&str; 14] = [
-    "peak_pressure",
-    "strain_at_peak",
-    "max_strain",
-    "residual_strain",
-    "E_k",
-    "E_r",
-    "E_p",
-    "E_pl",
-    "E_d",
-    "E_visc",
-    "E_pis",
-    "W_ext",
-    "plastic_pair_fraction",
-    "max_energy_error",
-];
+/// A figure of a run, a column of `sweep.csv` and `sweep-mean.csv`: its name and where a
+/// summary holds it.
+#[derive(Clone, Copy)]
+pub struct Figure {
+    /// The column's name.
+    pub name: &'static str,
+    of: Source,
+}
 
-/// The ledger's columns in a row: all but `E_total`, whose balance `max_energy_error` reports,
-/// and `E_visc` (0 under a law without a dashpot), so that a sweep over `contact.law` has one
-/// table.
-fn ledger_columns() -> impl Iterator<Item = Column> {
-    columns(true).into_iter().filter(|c| c.name != "E_total")
+/// Where a [`Figure`] is read.
+#[derive(Clone, Copy)]
+enum Source {
+    Summary(fn(&Summary) -> f64),
+    Ledger(fn(&Ledger) -> f64),
+}
+
+impl Figure {
+    /// The figure of the run `summary` reports.
+    pub fn of(&self, summary: &Summary) -> f64 {
+        match self.of {
+            Source::Summary(of) => of(summary),
+            Source::Ledger(of) => of(&summary.ledger),
+        }
+    }
+}
+
+/// The figures of a row after the key, the seed and the stop reason, in the order of
+/// `sweep.csv`: those of P(ε), the ledger's columns but `E_total` (whose balance
+/// `max_energy_error` reports) with `E_visc` (0 under a law without a dashpot, so that a sweep
+/// over `contact.law` has one table), the share of plastic pairs and the energy error.
+pub fn figures() -> Vec<Figure> {
+    let summary = |name, of| Figure {
+        name,
+        of: Source::Summary(of),
+    };
+    let mut all = vec![
+        summary("peak_pressure", |s| s.figures.peak_pressure),
+        summary("strain_at_peak", |s| s.figures.strain_at_peak),
+        summary("max_strain", |s| s.figures.max_strain),
+        summary("residual_strain", |s| s.residual_strain),
+    ];
+    all.extend(
+        columns(true)
+            .into_iter()
+            .filter(|c| c.name != "E_total")
+            .map(|c| Figure {
+                name: c.name,
+                of: Source::Ledger(c.value),
+            }),
+    );
+    all.extend([
+        summary("plastic_pair_fraction", |s| s.plastic_pair_fraction),
+        summary("max_energy_error", |s| s.max_energy_error),
+    ]);
+    all
+}
+
+/// The position of the figure `name` among [`figures`].
+pub fn figure_index(name: &str) -> Option<usize> {
+    figures().iter().position(|f| f.name == name)
 }
 
 /// What a sweep runs: recorded in `sweep.toml`.
@@ -274,136 +311,161 @@ fn folder_name(text: &str) -> String {
         .collect()
 }
 
-/// One row of `sweep.csv`, as text.
+/// One row of `sweep.csv`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
-    /// The value, the seed, the stop reason, the figures, the timing and the folder.
-    pub fields: Vec<String>,
+    /// The swept key's value, as the sweep gives it.
+    pub value: String,
+    /// The packing's seed.
+    pub seed: u64,
+    /// Why the run stopped: its `stop_reason`, `error: …` for a run that could not start,
+    /// [`NOT_RUN`] for one the sweep never started.
+    pub stop_reason: String,
+    /// What it measured; `None` for a run that could not start or never started.
+    pub measured: Option<Measured>,
+    /// The run's folder, relative to the sweep folder; `None` for a run never started.
+    pub folder: Option<String>,
+}
+
+/// What a run of a sweep measured.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measured {
+    /// Its [`figures`], in their order.
+    pub figures: Vec<f64>,
+    /// Wall-clock seconds of its stepping.
+    pub wall_seconds: f64,
+    /// Its elements × steps per wall-clock second.
+    pub particle_steps_per_second: f64,
 }
 
 impl Row {
     fn of(member: &Member, outcome: &Result<Summary, RunError>) -> Self {
-        let mut fields = vec![member.value.clone(), member.seed.to_string()];
-        match outcome {
-            Ok(s) => {
-                fields.push(s.stop_reason.to_string());
-                let mut figures = vec![
-                    s.figures.peak_pressure,
-                    s.figures.strain_at_peak,
-                    s.figures.max_strain,
-                    s.residual_strain,
-                ];
-                figures.extend(ledger_columns().map(|c| (c.value)(&s.ledger)));
-                figures.extend([
-                    s.plastic_pair_fraction,
-                    s.max_energy_error,
-                    s.wall_seconds,
-                    s.particle_steps_per_second,
-                ]);
-                fields.extend(figures.iter().map(f64::to_string));
-            }
-            Err(e) => {
-                fields.push(format!("error: {e}"));
-                fields.extend((0..FIGURES.len() + 2).map(|_| String::new()));
-            }
-        }
-        fields.push(member.folder.clone());
-        Row { fields }
-    }
-
-    /// The row of a member that never started (the sweep was interrupted first): no figures
-    /// and no folder.
-    fn not_run(member: &Member) -> Self {
-        let mut fields = vec![
-            member.value.clone(),
-            member.seed.to_string(),
-            NOT_RUN.into(),
-        ];
-        fields.extend((0..FIGURES.len() + 3).map(|_| String::new()));
-        Row { fields }
-    }
-
-    /// The row of a member that completed in its folder, read back from its `summary.json`:
-    /// the fields [`Row::of`] gave (serde_json reads every f64 back to its bits); `None` unless
-    /// the summary is there, readable and says "completed".
-    fn completed_in(member: &Member, folder: &Path) -> Option<Self> {
-        let text = std::fs::read_to_string(folder.join("summary.json")).ok()?;
-        let summary: serde_json::Value = serde_json::from_str(&text).ok()?;
-        if summary["stop_reason"] != "completed" {
-            return None;
-        }
-        let number = |value: &serde_json::Value| -> Option<String> {
-            match value {
-                serde_json::Value::Number(n) => n.as_f64().map(|x| x.to_string()),
-                serde_json::Value::String(s) if s == "inf" => Some(f64::INFINITY.to_string()),
-                _ => None,
-            }
+        let (stop_reason, measured) = match outcome {
+            Ok(s) => (
+                s.stop_reason.to_string(),
+                Some(Measured {
+                    figures: figures().iter().map(|f| f.of(s)).collect(),
+                    wall_seconds: s.wall_seconds,
+                    particle_steps_per_second: s.particle_steps_per_second,
+                }),
+            ),
+            Err(e) => (format!("error: {e}"), None),
         };
-        let mut fields = vec![
-            member.value.clone(),
-            member.seed.to_string(),
-            "completed".into(),
-        ];
-        // The figures in the order of Row::of: the summary's, the ledger's, the timing.
-        let pointers = [
-            "peak_pressure",
-            "strain_at_peak",
-            "max_strain",
-            "residual_strain",
-        ]
-        .map(String::from)
-        .into_iter()
-        .chain(ledger_columns().map(|c| format!("energies/{}", c.name)))
-        .chain(
-            [
-                "plastic_pair_fraction",
-                "max_energy_error",
-                "wall_seconds",
-                "particle_steps_per_second",
-            ]
-            .map(String::from),
-        );
-        for pointer in pointers {
-            let value = summary.pointer(&format!("/{pointer}"));
-            // A law without a dashpot writes no E_visc: its row has 0 there, as Row::of gives.
-            let value = match value {
-                None if pointer == "energies/E_visc" => "0".to_string(),
-                value => number(value?)?,
-            };
-            fields.push(value);
+        Row {
+            value: member.value.clone(),
+            seed: member.seed,
+            stop_reason,
+            measured,
+            folder: Some(member.folder.clone()),
         }
-        fields.push(member.folder.clone());
-        Some(Row { fields })
+    }
+
+    /// The row of a member that never started (the sweep was interrupted first).
+    fn not_run(member: &Member) -> Self {
+        Row {
+            value: member.value.clone(),
+            seed: member.seed,
+            stop_reason: NOT_RUN.into(),
+            measured: None,
+            folder: None,
+        }
+    }
+
+    /// The row of a member that completed in its folder, made of its `summary.json` as
+    /// [`Row::of`] makes it of the summary in memory (serde_json reads every f64 back to its
+    /// bits); `None` unless the summary is there, readable and says "completed".
+    fn completed_in(member: &Member, folder: &Path) -> Option<Self> {
+        let summary = Summary::read(&folder.join("summary.json")).ok()?;
+        summary
+            .stop_reason
+            .completed()
+            .then(|| Row::of(member, &Ok(summary)))
+    }
+
+    /// The row as the fields of `sweep.csv` ([`header`]): an empty field where it has nothing.
+    pub fn fields(&self) -> Vec<String> {
+        let mut fields = vec![
+            self.value.clone(),
+            self.seed.to_string(),
+            self.stop_reason.clone(),
+        ];
+        match &self.measured {
+            Some(m) => {
+                fields.extend(m.figures.iter().map(f64::to_string));
+                fields.push(m.wall_seconds.to_string());
+                fields.push(m.particle_steps_per_second.to_string());
+            }
+            None => fields.extend((0..figures().len() + 2).map(|_| String::new())),
+        }
+        fields.push(self.folder.clone().unwrap_or_default());
+        fields
+    }
+
+    /// The row [`Row::fields`] wrote; why not, when `fields` is not such a row.
+    pub fn parse(fields: &[&str]) -> Result<Self, String> {
+        let count = figures().len();
+        if fields.len() != count + 6 {
+            return Err(format!(
+                "has {} fields where a row of sweep.csv has {}",
+                fields.len(),
+                count + 6
+            ));
+        }
+        let number = |text: &str| {
+            text.parse::<f64>()
+                .map_err(|_| format!("has {text:?} where a number belongs"))
+        };
+        let measured = if fields[3].is_empty() {
+            None
+        } else {
+            Some(Measured {
+                figures: fields[3..3 + count]
+                    .iter()
+                    .map(|t| number(t))
+                    .collect::<Result<_, _>>()?,
+                wall_seconds: number(fields[3 + count])?,
+                particle_steps_per_second: number(fields[4 + count])?,
+            })
+        };
+        Ok(Row {
+            value: fields[0].to_string(),
+            seed: fields[1]
+                .parse()
+                .map_err(|_| format!("has the seed {:?}", fields[1]))?,
+            stop_reason: fields[2].to_string(),
+            measured,
+            folder: (!fields[5 + count].is_empty()).then(|| fields[5 + count].to_string()),
+        })
     }
 
     /// True when the run was stopped by a signal, or never started because of one.
     pub fn interrupted(&self) -> bool {
-        self.fields[2] == "interrupted" || self.fields[2] == NOT_RUN
+        self.stop_reason == "interrupted" || self.stop_reason == NOT_RUN
     }
 
     /// True when the run reached its end.
     pub fn completed(&self) -> bool {
-        self.fields[2] == "completed"
+        self.stop_reason == "completed"
     }
 
-    /// Figure `k` of [`FIGURES`], if the run produced it.
+    /// Figure `k` of [`figures`], if the run produced it.
     pub fn figure(&self, k: usize) -> Option<f64> {
-        self.fields[3 + k].parse().ok()
+        self.measured.as_ref().map(|m| m.figures[k])
     }
 
-    /// The run's folder, relative to the sweep folder.
+    /// The run's folder, relative to the sweep folder; empty for a run never started.
     pub fn folder(&self) -> &str {
-        self.fields.last().map_or("", String::as_str)
+        self.folder.as_deref().unwrap_or("")
     }
 }
 
 /// The stop reason of a member that never started.
-const NOT_RUN: &str = "not run (interrupted)";
+pub const NOT_RUN: &str = "not run (interrupted)";
 
 /// The header of `sweep.csv` for `key`.
 pub fn header(key: &str) -> Vec<String> {
     let mut header = vec![key.to_string(), "packing.seed".into(), "stop_reason".into()];
-    header.extend(FIGURES.iter().map(|f| f.to_string()));
+    header.extend(figures().iter().map(|f| f.name.to_string()));
     header.extend(["wall_seconds", "particle_steps_per_second", "folder"].map(String::from));
     header
 }
@@ -606,7 +668,7 @@ fn draw_figures(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
     ];
     names.extend(columns(true).iter().map(|c| c.name));
     for (k, value) in definition.values.iter().enumerate() {
-        let readable = rows.iter().filter(|r| &r.fields[0] == value).find_map(|r| {
+        let readable = rows.iter().filter(|r| &r.value == value).find_map(|r| {
             // A member under a law without a dashpot has no E_visc: an empty column.
             let path = out.join(r.folder()).join("timeseries.csv");
             read_columns_where_present(&path, &names).ok()
@@ -738,13 +800,13 @@ fn write_tables(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
     let path = out.join("sweep-mean.csv");
     let mut writer = csv::Writer::from_path(&path).map_err(csv_error(&path))?;
     let mut header = vec![definition.key.clone(), "runs".into(), "completed".into()];
-    for figure in FIGURES {
-        header.push(format!("{figure}_mean"));
-        header.push(format!("{figure}_std"));
+    for figure in figures() {
+        header.push(format!("{}_mean", figure.name));
+        header.push(format!("{}_std", figure.name));
     }
     writer.write_record(&header).map_err(csv_error(&path))?;
     for value in &definition.values {
-        let of_value: Vec<&Row> = rows.iter().filter(|r| &r.fields[0] == value).collect();
+        let of_value: Vec<&Row> = rows.iter().filter(|r| &r.value == value).collect();
         if of_value.is_empty() {
             continue;
         }
@@ -754,11 +816,11 @@ fn write_tables(definition: &Definition, rows: &[Row], out: &Path) -> Result<(),
             of_value.len().to_string(),
             completed.len().to_string(),
         ];
-        for k in 0..FIGURES.len() {
+        for k in 0..figures().len() {
             let samples: Vec<f64> = completed.iter().filter_map(|r| r.figure(k)).collect();
             let (mean, std) = mean_and_std(&samples);
-            record.push(mean.to_string());
-            record.push(std.to_string());
+            record.push(mean.map_or(String::new(), |m| m.to_string()));
+            record.push(std.map_or(String::new(), |s| s.to_string()));
         }
         writer.write_record(&record).map_err(csv_error(&path))?;
     }
@@ -797,7 +859,9 @@ fn write_rows(definition: &Definition, rows: &[Row], out: &Path) -> Result<(), O
         .write_record(header(&definition.key))
         .map_err(csv_error(&path))?;
     for row in rows {
-        writer.write_record(&row.fields).map_err(csv_error(&path))?;
+        writer
+            .write_record(row.fields())
+            .map_err(csv_error(&path))?;
     }
     let bytes = writer
         .into_inner()
@@ -805,18 +869,19 @@ fn write_rows(definition: &Definition, rows: &[Row], out: &Path) -> Result<(), O
     crate::output::folder::write_atomically(&path, bytes)
 }
 
-/// Mean and sample standard deviation (n − 1; 0 for one sample, NaN for none).
-pub fn mean_and_std(samples: &[f64]) -> (f64, f64) {
+/// Mean and sample standard deviation (n − 1) of `samples`: no mean of none, and no spread of
+/// fewer than two.
+pub fn mean_and_std(samples: &[f64]) -> (Option<f64>, Option<f64>) {
     let n = samples.len() as f64;
     if samples.is_empty() {
-        return (f64::NAN, f64::NAN);
+        return (None, None);
     }
     let mean = samples.iter().sum::<f64>() / n;
     if samples.len() == 1 {
-        return (mean, 0.0);
+        return (Some(mean), None);
     }
     let squares: f64 = samples.iter().map(|x| (x - mean) * (x - mean)).sum();
-    (mean, (squares / (n - 1.0)).sqrt())
+    (Some(mean), Some((squares / (n - 1.0)).sqrt()))
 }
 
 /// Why shards cannot be joined.
@@ -872,9 +937,9 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
             .map_err(|e| InputError::new(origin.as_str(), "sweep.csv", e))?;
         for record in reader.records() {
             let record = record.map_err(|e| InputError::new(origin.as_str(), "sweep.csv", e))?;
-            let row = Row {
-                fields: record.iter().map(String::from).collect(),
-            };
+            let fields: Vec<&str> = record.iter().collect();
+            let row = Row::parse(&fields)
+                .map_err(|e| InputError::new(origin.as_str(), "sweep.csv", format!("a row {e}")))?;
             let folder = shard.join(row.folder());
             if !row.folder().is_empty() && !folder.join("scene.toml").is_file() {
                 return Err(InputError::new(
@@ -922,9 +987,8 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
         .into());
     }
     let position = |row: &Row| {
-        let value = definition.values.iter().position(|v| *v == row.fields[0]);
-        let seed: u64 = row.fields[1].parse().unwrap_or(u64::MAX);
-        (value.unwrap_or(usize::MAX), seed)
+        let value = definition.values.iter().position(|v| *v == row.value);
+        (value.unwrap_or(usize::MAX), row.seed)
     };
     rows.sort_by_key(position);
     let _held = crate::output::folder::lock(out, "--out")?;
@@ -964,8 +1028,34 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_ledger_figures_of_a_row_are_named_as_the_ledger_names_them() {
-        let names: Vec<&str> = ledger_columns().map(|c| c.name).collect();
-        assert_eq!(FIGURES[4..4 + names.len()], names[..]);
+    fn a_row_reads_back_from_its_fields_to_the_bits() {
+        let count = figures().len();
+        let rows = [
+            Row {
+                value: "1e9".into(),
+                seed: 3,
+                stop_reason: "completed".into(),
+                measured: Some(Measured {
+                    figures: (0..count).map(|k| 0.1 + k as f64 / 3.0).collect(),
+                    wall_seconds: 1.0 / 7.0,
+                    particle_steps_per_second: f64::INFINITY,
+                }),
+                folder: Some("p_pl=1e9-seed3".into()),
+            },
+            Row {
+                value: "inf".into(),
+                seed: 1,
+                stop_reason: "error: no".into(),
+                measured: None,
+                folder: Some("p_pl=inf-seed1".into()),
+            },
+        ];
+        for row in rows {
+            let fields = row.fields();
+            assert_eq!(fields.len(), header("contact.p_pl").len());
+            let texts: Vec<&str> = fields.iter().map(String::as_str).collect();
+            assert_eq!(Row::parse(&texts).unwrap(), row);
+        }
+        assert!(Row::parse(&["1e9", "1"]).is_err());
     }
 }

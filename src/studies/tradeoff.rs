@@ -23,23 +23,25 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::sweep::{mean_and_std, members, sweep, Definition, Row, Shard};
+use super::sweep::{
+    figure_index, figures, mean_and_std, members, sweep, Definition, Figure, Row, Shard,
+};
 use super::Execution;
 use crate::engine::EngineKind;
 use crate::output::folder::default_folder;
 use crate::output::record::read_columns;
 use crate::report::plots::{grid, Panel, Series, PALETTE};
-use crate::run::{OutputError, RunError};
+use crate::run::{OutputError, RunError, Summary};
 use crate::scene::{engine_setting, setting_key, InputError, Resolved, Scene};
 
-/// The figures compared with the reference run, as `summary.json` names them.
-const FIGURES: [(&str, &str); 6] = [
-    ("max_strain", "/max_strain"),
-    ("residual_strain", "/residual_strain"),
-    ("peak_pressure", "/peak_pressure"),
-    ("E_pl", "/energies/E_pl"),
-    ("E_d", "/energies/E_d"),
-    ("W_ext", "/energies/W_ext"),
+/// The figures compared with the reference run, among the sweep's ([`figures`]).
+const FIGURES: [&str; 6] = [
+    "max_strain",
+    "residual_strain",
+    "peak_pressure",
+    "E_pl",
+    "E_d",
+    "W_ext",
 ];
 
 /// What to run.
@@ -73,8 +75,9 @@ impl Plan {
 pub struct Convergence {
     /// The engine.
     pub engine: EngineKind,
-    /// Least-squares slope of log(max_energy_error) against log(dt).
-    pub energy_error_order: f64,
+    /// Least-squares slope of log(max_energy_error) against log(dt); `None` with fewer than
+    /// two factors that have an energy error.
+    pub energy_error_order: Option<f64>,
 }
 
 /// One row of `tradeoff.csv`.
@@ -84,8 +87,9 @@ pub struct Line {
     pub engine: EngineKind,
     /// The factor.
     pub factor: f64,
-    /// Its values, after `engine` and `dt_factor`.
-    pub values: Vec<f64>,
+    /// Its values, after `engine` and `dt_factor` (in the order of [`header`]); `None` where
+    /// it has none (no run of the factor gave the figure).
+    pub values: Vec<Option<f64>>,
 }
 
 /// The header of `tradeoff.csv`.
@@ -101,17 +105,17 @@ pub fn header(seeds: u32) -> Vec<String> {
     ]
     .map(String::from)
     .to_vec();
-    header.extend(FIGURES.iter().map(|(name, _)| format!("dev_{name}")));
+    header.extend(FIGURES.iter().map(|name| format!("dev_{name}")));
     header.push("dev_pressure_curve".into());
     if seeds > 1 {
-        header.extend(FIGURES.iter().map(|(name, _)| format!("spread_{name}")));
+        header.extend(FIGURES.iter().map(|name| format!("spread_{name}")));
     }
     header
 }
 
 /// Reads a member's summary.
-fn summary(folder: &Path) -> Option<serde_json::Value> {
-    serde_json::from_str(&std::fs::read_to_string(folder.join("summary.json")).ok()?).ok()
+fn summary(folder: &Path) -> Option<Summary> {
+    Summary::read(&folder.join("summary.json")).ok()
 }
 
 fn relative(a: f64, reference: f64) -> f64 {
@@ -246,8 +250,8 @@ pub fn tradeoff(
         );
         let points: Vec<(f64, f64)> = engine_lines
             .iter()
-            .filter(|l| l.values[4] > 0.0)
-            .map(|l| (l.values[0].ln(), l.values[4].ln()))
+            .filter_map(|l| Some((l.values[0]?, l.values[4].filter(|e| *e > 0.0)?)))
+            .map(|(dt, error)| (dt.ln(), error.ln()))
             .collect();
         convergence.push(Convergence {
             engine,
@@ -268,8 +272,11 @@ fn compare(
     factors: &[f64],
     auto_dt: f64,
 ) -> Vec<Line> {
-    let by_seed =
-        |value: &str| -> Vec<&Row> { rows.iter().filter(|r| r.fields[0] == value).collect() };
+    let by_seed = |value: &str| -> Vec<&Row> { rows.iter().filter(|r| r.value == value).collect() };
+    let compared: Vec<Figure> = FIGURES
+        .iter()
+        .map(|name| figures()[figure_index(name).expect("a sweep figure")])
+        .collect();
     let reference = by_seed(&definition.values[0]);
     factors
         .iter()
@@ -279,7 +286,7 @@ fn compare(
             let mut deviations = vec![Vec::new(); FIGURES.len() + 1];
             let mut samples = vec![Vec::new(); FIGURES.len()];
             let (mut wall, mut rate, mut error, mut steps) =
-                (Vec::new(), Vec::new(), Vec::new(), 0.0);
+                (Vec::new(), Vec::new(), Vec::new(), None);
             for (run, base) in runs.iter().zip(&reference) {
                 if !(run.completed() && base.completed()) {
                     continue;
@@ -290,22 +297,20 @@ fn compare(
                 ) else {
                     continue;
                 };
-                let number = |v: &serde_json::Value, p: &str| v.pointer(p).and_then(|x| x.as_f64());
-                for (k, (_, pointer)) in FIGURES.iter().enumerate() {
-                    if let (Some(a), Some(r)) = (number(&s, pointer), number(&b, pointer)) {
-                        deviations[k].push(relative(a, r));
-                        samples[k].push(a);
-                    }
+                for (k, figure) in compared.iter().enumerate() {
+                    let (a, r) = (figure.of(&s), figure.of(&b));
+                    deviations[k].push(relative(a, r));
+                    samples[k].push(a);
                 }
                 if let Some(d) =
                     curve_deviation(&folder.join(run.folder()), &folder.join(base.folder()))
                 {
                     deviations[FIGURES.len()].push(d);
                 }
-                wall.extend(number(&s, "/wall_seconds"));
-                rate.extend(number(&s, "/particle_steps_per_second"));
-                error.extend(number(&s, "/max_energy_error"));
-                steps = number(&s, "/steps").unwrap_or(f64::NAN);
+                wall.push(s.wall_seconds);
+                rate.push(s.particle_steps_per_second);
+                error.push(s.max_energy_error);
+                steps = Some(s.steps as f64);
             }
             // A factor none of whose runs completed beside its reference has no line.
             if wall.is_empty() {
@@ -313,7 +318,7 @@ fn compare(
             }
             let mean = |v: &[f64]| mean_and_std(v).0;
             let mut values = vec![
-                factor * auto_dt,
+                Some(factor * auto_dt),
                 steps,
                 mean(&wall),
                 mean(&rate),
@@ -323,11 +328,8 @@ fn compare(
             if definition.seeds > 1 {
                 values.extend(samples.iter().map(|s| {
                     let (m, sd) = mean_and_std(s);
-                    if m == 0.0 {
-                        0.0
-                    } else {
-                        sd / m.abs()
-                    }
+                    let (m, sd) = (m?, sd?);
+                    Some(if m == 0.0 { 0.0 } else { sd / m.abs() })
                 }));
             }
             Some(Line {
@@ -339,11 +341,11 @@ fn compare(
         .collect()
 }
 
-/// Least-squares slope of y against x (NaN for fewer than two points).
-fn slope(points: &[(f64, f64)]) -> f64 {
+/// Least-squares slope of y against x; `None` for fewer than two points.
+fn slope(points: &[(f64, f64)]) -> Option<f64> {
     let n = points.len() as f64;
     if points.len() < 2 {
-        return f64::NAN;
+        return None;
     }
     let (mx, my) = (
         points.iter().map(|p| p.0).sum::<f64>() / n,
@@ -351,7 +353,7 @@ fn slope(points: &[(f64, f64)]) -> f64 {
     );
     let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
     let sxx: f64 = points.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
-    sxy / sxx
+    Some(sxy / sxx)
 }
 
 fn write(
@@ -371,7 +373,11 @@ fn write(
         .map_err(fail(&path))?;
     for line in lines {
         let mut record = vec![line.engine.to_string(), line.factor.to_string()];
-        record.extend(line.values.iter().map(f64::to_string));
+        record.extend(
+            line.values
+                .iter()
+                .map(|v| v.map_or(String::new(), |v| v.to_string())),
+        );
         writer.write_record(&record).map_err(fail(&path))?;
     }
     writer.flush().map_err(|e| OutputError::new(&path, e))?;
@@ -388,8 +394,9 @@ fn write(
                 width: 2,
                 points: lines
                     .iter()
-                    .filter(|l| l.engine == *engine && l.values[column] > 0.0)
-                    .map(|l| (l.values[2].log10(), l.values[column].log10()))
+                    .filter(|l| l.engine == *engine)
+                    .filter_map(|l| Some((l.values[2]?, l.values[column].filter(|v| *v > 0.0)?)))
+                    .map(|(wall, value)| (wall.log10(), value.log10()))
                     .collect(),
             })
             .collect()

@@ -19,7 +19,7 @@
 
 use serde::Serialize;
 
-use super::sweep::{mean_and_std, Row, FIGURES};
+use super::sweep::{figure_index, mean_and_std, Row};
 
 /// One figure at one value.
 #[derive(Clone, Debug, Serialize)]
@@ -28,8 +28,8 @@ pub struct Point {
     pub value: String,
     /// Mean over the completed runs.
     pub mean: f64,
-    /// Sample standard deviation (0 for one run).
-    pub std: f64,
+    /// Sample standard deviation; `None` for one run.
+    pub std: Option<f64>,
     /// The completed runs behind the mean.
     pub runs: usize,
 }
@@ -97,22 +97,19 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
         .collect();
     order.sort_by(|a, b| b.0.total_cmp(&a.0));
     let points = |figure: &str| -> Vec<Point> {
-        let k = FIGURES
-            .iter()
-            .position(|f| *f == figure)
-            .expect("a sweep figure");
+        let k = figure_index(figure).expect("a sweep figure");
         order
             .iter()
             .filter_map(|(_, value)| {
                 let samples: Vec<f64> = rows
                     .iter()
-                    .filter(|r| &r.fields[0] == *value && r.completed())
+                    .filter(|r| &r.value == *value && r.completed())
                     .filter_map(|r| r.figure(k))
                     .collect();
                 let (mean, std) = mean_and_std(&samples);
-                (!samples.is_empty()).then(|| Point {
+                Some(Point {
                     value: (*value).clone(),
-                    mean,
+                    mean: mean?,
                     std,
                     runs: samples.len(),
                 })
@@ -120,17 +117,17 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
             .collect()
     };
     let paired = |figure: &str, direction: Direction| -> Option<Paired> {
-        let k = FIGURES.iter().position(|f| *f == figure)?;
+        let k = figure_index(figure)?;
         let (first, last) = (order.first()?.1, order.last()?.1);
-        let at = |value: &String, seed: &String| {
+        let at = |value: &String, seed: u64| {
             rows.iter()
-                .find(|r| &r.fields[0] == value && &r.fields[1] == seed && r.completed())
+                .find(|r| &r.value == value && r.seed == seed && r.completed())
                 .and_then(|r| r.figure(k))
         };
         let ends: Vec<(f64, f64)> = rows
             .iter()
-            .filter(|r| &r.fields[0] == first)
-            .filter_map(|r| Some((at(first, &r.fields[1])?, at(last, &r.fields[1])?)))
+            .filter(|r| &r.value == first)
+            .filter_map(|r| Some((at(first, r.seed)?, at(last, r.seed)?)))
             .collect();
         if ends.len() < 2 {
             return None;
@@ -148,8 +145,8 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
         Some(Paired {
             packings: ends.len(),
             in_direction,
-            mean,
-            std,
+            mean: mean?,
+            std: std?,
         })
     };
     let judge = |figure: &str, direction: Direction| -> Option<Reading> {
@@ -158,11 +155,13 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
         if points.len() < 2 {
             return None;
         }
-        // How far each step goes against the stated direction, beyond its spread.
+        // How far each step goes against the stated direction, beyond its spread (a lone
+        // run has none to allow for).
+        let spread = |p: &Point| p.std.unwrap_or(0.0);
         let against = |sign: f64| {
             points
                 .windows(2)
-                .any(|w| sign * (w[0].mean - w[1].mean) > w[0].std + w[1].std)
+                .any(|w| sign * (w[0].mean - w[1].mean) > spread(&w[0]) + spread(&w[1]))
         };
         let whole = last.mean - first.mean;
         let (holds, change) = match direction {
@@ -176,8 +175,7 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
         Some(Reading {
             figure: figure.to_string(),
             holds,
-            exceeds_spread: (first.runs > 1 && last.runs > 1)
-                .then(|| whole.abs() > first.std + last.std),
+            exceeds_spread: first.std.zip(last.std).map(|(a, b)| whole.abs() > a + b),
             paired: paired(figure, direction),
             points,
             change,
@@ -227,7 +225,10 @@ pub fn markdown(trends: &[Trend]) -> String {
             let values: Vec<String> = f
                 .points
                 .iter()
-                .map(|p| format!("{}: {:.4e} ± {:.1e}", p.value, p.mean, p.std))
+                .map(|p| match p.std {
+                    Some(std) => format!("{}: {:.4e} ± {std:.1e}", p.value, p.mean),
+                    None => format!("{}: {:.4e} (one run)", p.value, p.mean),
+                })
                 .collect();
             let spread = match f.exceeds_spread {
                 Some(true) => "yes",
@@ -259,13 +260,21 @@ pub fn markdown(trends: &[Trend]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::studies::sweep::{figures, Measured};
 
     /// A completed row of `value` and `seed` whose figures are all `x`.
     fn row(value: &str, seed: u64, x: f64) -> Row {
-        let mut fields = vec![value.to_string(), seed.to_string(), "completed".into()];
-        fields.extend((0..FIGURES.len() + 2).map(|_| x.to_string()));
-        fields.push(format!("p_pl={value}-seed{seed}"));
-        Row { fields }
+        Row {
+            value: value.to_string(),
+            seed,
+            stop_reason: "completed".into(),
+            measured: Some(Measured {
+                figures: vec![x; figures().len()],
+                wall_seconds: x,
+                particle_steps_per_second: x,
+            }),
+            folder: Some(format!("p_pl={value}-seed{seed}")),
+        }
     }
 
     #[test]
