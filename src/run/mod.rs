@@ -1,8 +1,9 @@
 //! The piston experiment as a library, the run loop (docs/model.md §5–7, docs/design.md §1),
 //! with what the loop itself needs: the drive of eq. (10) ([`drive`]), the trailing means
 //! ([`average`]), the figures of P(ε) ([`figures`]), checkpoints ([`checkpoint`]) and
-//! interruption ([`interrupt`]). The run folder's files are [`crate::output`]; the studies built
-//! on runs, [`crate::studies`].
+//! interruption ([`interrupt`]). The loop itself is [`steps::step_loop`], which the piston
+//! experiment here and the binary collision ([`crate::studies::collide`]) both run. The run
+//! folder's files are [`crate::output`]; the studies built on runs, [`crate::studies`].
 //!
 //! [`run`] steps the engine a [`Resolved`] scene names to `t_end`, the piston driven by eq. (10),
 //! and returns the [`Summary`]. It writes nothing itself: every output is an [`Observer`], told
@@ -52,7 +53,9 @@ pub mod drive;
 pub mod figures;
 pub mod interrupt;
 pub mod row;
+pub mod steps;
 
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
@@ -65,9 +68,10 @@ use self::drive::{pressure, strain, Drive};
 use self::figures::Figures;
 use self::interrupt::Cancel;
 use self::row::Row;
+use self::steps::{step_loop, Experiment};
 use crate::engine::ledger::Ledger;
 use crate::engine::phases::Phases;
-use crate::engine::{build, short, Boundaries, Core, EngineKind, Fault};
+use crate::engine::{build, short, Boundaries, Core, Engine, EngineKind, Fault};
 use crate::scene::{InputError, Resolved};
 
 /// What an observer learns when a run starts and ends.
@@ -439,6 +443,136 @@ pub trait CheckpointSink {
     fn name(&self) -> String;
 }
 
+/// The piston experiment as the loop runs it ([`steps::Experiment`]): after each step the P(ε)
+/// figures, the observers, a checkpoint when one is due, a row when one is due, and the energy
+/// balance.
+struct PistonRun<'r, 'o, 'p, 'c> {
+    resolved: &'r Resolved,
+    context: &'r Context<'r>,
+    observers: &'o mut [&'p mut dyn Observer],
+    checkpoints: Option<&'c mut dyn CheckpointSink>,
+    gauge: Gauge,
+    figures: Figures,
+    averaged: Figures,
+    record_every: u64,
+    earlier_seconds: f64,
+    started: Instant,
+    step: (String, bool),
+}
+
+impl PistonRun<'_, '_, '_, '_> {
+    /// After a step (or, `!stepped`, at the step a resumed run's checkpoint was taken in):
+    /// why the run stops here, if it does.
+    fn look(
+        &mut self,
+        engine: &dyn Engine,
+        stepped: bool,
+        interrupted: bool,
+    ) -> Result<Option<StopReason>, RunError> {
+        let scene = &self.resolved.scene;
+        if stepped {
+            let core = engine.core();
+            let time = core.time();
+            self.figures.observe(
+                time,
+                self.gauge.strain(core),
+                self.gauge.pressure(core.piston_reaction()),
+            );
+            let (pressure_avg, strain_avg) = self.gauge.average(core);
+            self.averaged.observe(time, strain_avg, pressure_avg);
+            for observer in self.observers.iter_mut() {
+                observer.step(core)?;
+            }
+        }
+        let (time, steps) = (engine.core().time(), engine.core().steps());
+        let total_steps = self.context.total_steps;
+        // A checkpoint is of the state before this step's row, and is kept only once the
+        // row's balance holds: an unstable state is never saved to be resumed.
+        let mut pending = None;
+        if let Some(checkpoints) = &self.checkpoints {
+            let due = checkpoints.every().is_some_and(|every| steps % every == 0)
+                || steps == total_steps
+                || interrupted;
+            if due && stepped {
+                let run = RunState {
+                    readings: self.gauge.readings.clone(),
+                    figures: (&self.figures).into(),
+                    averaged: (&self.averaged).into(),
+                    wall_seconds: self.earlier_seconds + self.started.elapsed().as_secs_f64(),
+                    dt_reason: self.step.0.clone(),
+                    dt_automatic: self.step.1,
+                    initial_centres: self.resolved.centres.clone(),
+                };
+                let mut saved = Vec::with_capacity(self.observers.len());
+                for observer in self.observers.iter_mut() {
+                    saved.push(observer.save()?);
+                }
+                pending = Some(Checkpoint {
+                    scene: scene.to_toml(),
+                    engine: engine.save(),
+                    run,
+                    observers: saved,
+                });
+            }
+        }
+        let core = engine.core();
+        let balance = if steps % self.record_every == 0 || steps == total_steps || interrupted {
+            let row = self.gauge.row(core);
+            for observer in self.observers.iter_mut() {
+                observer.row(&row, core)?;
+            }
+            Some((row.energy_error, row.ledger.total()))
+        } else if steps % ENERGY_CHECK_STEPS == 0 {
+            let ledger = core.ledger();
+            Some((self.gauge.book(&ledger), ledger.total()))
+        } else {
+            None
+        };
+        if let Some((error, total)) = balance {
+            // Written so that a NaN energy stops the run too.
+            let balanced = error.abs() <= scene.run.max_energy_error;
+            let checked =
+                time >= 0.05 * self.gauge.drive.duration && self.gauge.readings.max_work > 0.0;
+            if !total.is_finite() || (checked && !balanced) {
+                return Ok(Some(StopReason::EnergyError {
+                    error,
+                    limit: scene.run.max_energy_error,
+                    time,
+                }));
+            }
+        }
+        if let (Some(checkpoint), Some(checkpoints)) = (pending, self.checkpoints.as_deref_mut()) {
+            checkpoints.keep(&checkpoint)?;
+        }
+        Ok(interrupted.then_some(StopReason::Interrupted))
+    }
+}
+
+impl Experiment for PistonRun<'_, '_, '_, '_> {
+    type End = Result<StopReason, RunError>;
+
+    fn before_step(&mut self, engine: &dyn Engine) -> Option<Self::End> {
+        (engine.core().steps() >= self.context.total_steps).then_some(Ok(StopReason::Completed))
+    }
+
+    fn after_step(
+        &mut self,
+        engine: &dyn Engine,
+        stepped: bool,
+        interrupted: bool,
+    ) -> ControlFlow<Self::End> {
+        match self.look(engine, stepped, interrupted) {
+            Ok(None) => ControlFlow::Continue(()),
+            Ok(Some(reason)) => ControlFlow::Break(Ok(reason)),
+            Err(e) => ControlFlow::Break(Err(e)),
+        }
+    }
+
+    fn fault(&mut self, fault: Fault) -> Self::End {
+        Ok(StopReason::Fault(fault))
+    }
+}
+
 /// Runs `resolved` to its end, telling `observers` (in their order) what happens.
 pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<Summary, RunError> {
     run_from(resolved, observers, None, None, &Cancel::new())
@@ -454,7 +588,7 @@ pub fn run(resolved: &Resolved, observers: &mut [&mut dyn Observer]) -> Result<S
 pub fn run_from(
     resolved: &Resolved,
     observers: &mut [&mut dyn Observer],
-    mut checkpoints: Option<&mut dyn CheckpointSink>,
+    checkpoints: Option<&mut dyn CheckpointSink>,
     from: Option<Checkpoint>,
     cancel: &Cancel,
 ) -> Result<Summary, RunError> {
@@ -475,7 +609,6 @@ pub fn run_from(
         total_steps: resolved.total_steps(),
         from_step: from.as_ref().map_or(0, |c| c.engine.core.steps()),
     };
-    let record_every = resolved.record_every();
     let mut engine = build(
         resolved.engine(),
         law.clone(),
@@ -497,7 +630,7 @@ pub fn run_from(
             format!("the initial state is unusable: {fault}"),
         )
     })?;
-    let mut gauge = Gauge {
+    let gauge = Gauge {
         drive,
         initial_piston_y: resolved.initial_piston_y(),
         width: scene.packing.width,
@@ -510,25 +643,36 @@ pub fn run_from(
             max_imbalance: 0.0,
         },
     };
-    let (mut figures, mut averaged) = (Figures::default(), Figures::default());
-    let mut earlier_seconds = 0.0;
-    // The step's reason and whether it is automatic, as the run first resolved them.
-    let mut step = (resolved.dt_reason.clone(), resolved.dt_automatic);
+    let mut piston = PistonRun {
+        resolved,
+        context: &context,
+        observers,
+        checkpoints,
+        gauge,
+        figures: Figures::default(),
+        averaged: Figures::default(),
+        record_every: resolved.record_every(),
+        earlier_seconds: 0.0,
+        started: Instant::now(),
+        // The step's reason and whether it is automatic, as the run first resolved them.
+        step: (resolved.dt_reason.clone(), resolved.dt_automatic),
+    };
     // A resumed run first finishes the step its checkpoint was taken in: its row and checks.
-    let mut finishing = from.is_some();
+    let resumed = from.is_some();
     match from {
         None => {
-            for observer in observers.iter_mut() {
+            for observer in piston.observers.iter_mut() {
                 observer.start(&context)?;
             }
-            gauge.average(engine.core());
-            let first = gauge.row(engine.core());
-            for observer in observers.iter_mut() {
+            piston.gauge.average(engine.core());
+            let first = piston.gauge.row(engine.core());
+            for observer in piston.observers.iter_mut() {
                 observer.row(&first, engine.core())?;
             }
         }
         Some(checkpoint) => {
-            let origin = checkpoints
+            let origin = piston
+                .checkpoints
                 .as_ref()
                 .map_or("checkpoint".into(), |c| c.name());
             let refuse = |message: String| InputError::new(origin.as_str(), "checkpoint", message);
@@ -549,12 +693,12 @@ pub fn run_from(
                 .restore(checkpoint.engine)
                 .map_err(|m| refuse(format!("does not fit the scene: {m}")))?;
             let state = checkpoint.run;
-            gauge.readings = state.readings;
-            (figures, averaged) = (state.figures.into(), state.averaged.into());
-            earlier_seconds = state.wall_seconds;
-            step = (state.dt_reason, state.dt_automatic);
+            piston.gauge.readings = state.readings;
+            (piston.figures, piston.averaged) = (state.figures.into(), state.averaged.into());
+            piston.earlier_seconds = state.wall_seconds;
+            piston.step = (state.dt_reason, state.dt_automatic);
             // Observers added after the run's own (a sweep's progress bar) saved nothing.
-            for (k, observer) in observers.iter_mut().enumerate() {
+            for (k, observer) in piston.observers.iter_mut().enumerate() {
                 let saved = checkpoint
                     .observers
                     .get(k)
@@ -563,96 +707,18 @@ pub fn run_from(
             }
         }
     }
-    let mut stop_reason = StopReason::Completed;
-    let started = Instant::now();
-    loop {
-        if !finishing {
-            if engine.core().steps() >= context.total_steps {
-                break;
-            }
-            if let Err(fault) = engine.step() {
-                stop_reason = StopReason::Fault(fault);
-                break;
-            }
-            let core = engine.core();
-            let time = core.time();
-            figures.observe(
-                time,
-                gauge.strain(core),
-                gauge.pressure(core.piston_reaction()),
-            );
-            let (pressure_avg, strain_avg) = gauge.average(core);
-            averaged.observe(time, strain_avg, pressure_avg);
-            for observer in observers.iter_mut() {
-                observer.step(core)?;
-            }
-        }
-        let (time, steps) = (engine.core().time(), engine.core().steps());
-        let interrupted = cancel.requested().is_some();
-        // A checkpoint is of the state before this step's row, and is written only once the
-        // row's balance holds: an unstable state is never saved to be resumed.
-        let mut pending = None;
-        if let Some(checkpoints) = &checkpoints {
-            let due = checkpoints.every().is_some_and(|every| steps % every == 0)
-                || steps == context.total_steps
-                || interrupted;
-            if due && !finishing {
-                let run = RunState {
-                    readings: gauge.readings.clone(),
-                    figures: (&figures).into(),
-                    averaged: (&averaged).into(),
-                    wall_seconds: earlier_seconds + started.elapsed().as_secs_f64(),
-                    dt_reason: step.0.clone(),
-                    dt_automatic: step.1,
-                    initial_centres: resolved.centres.clone(),
-                };
-                let mut saved = Vec::with_capacity(observers.len());
-                for observer in observers.iter_mut() {
-                    saved.push(observer.save()?);
-                }
-                pending = Some(Checkpoint {
-                    scene: scene.to_toml(),
-                    engine: engine.save(),
-                    run,
-                    observers: saved,
-                });
-            }
-        }
-        finishing = false;
-        let core = engine.core();
-        let balance = if steps % record_every == 0 || steps == context.total_steps || interrupted {
-            let row = gauge.row(core);
-            for observer in observers.iter_mut() {
-                observer.row(&row, core)?;
-            }
-            Some((row.energy_error, row.ledger.total()))
-        } else if steps % ENERGY_CHECK_STEPS == 0 {
-            let ledger = core.ledger();
-            Some((gauge.book(&ledger), ledger.total()))
-        } else {
-            None
-        };
-        if let Some((error, total)) = balance {
-            // Written so that a NaN energy stops the run too.
-            let balanced = error.abs() <= scene.run.max_energy_error;
-            let checked = time >= 0.05 * drive.duration && gauge.readings.max_work > 0.0;
-            if !total.is_finite() || (checked && !balanced) {
-                stop_reason = StopReason::EnergyError {
-                    error,
-                    limit: scene.run.max_energy_error,
-                    time,
-                };
-                break;
-            }
-        }
-        if let (Some(checkpoint), Some(checkpoints)) = (pending, checkpoints.as_deref_mut()) {
-            checkpoints.keep(&checkpoint)?;
-        }
-        if interrupted {
-            stop_reason = StopReason::Interrupted;
-            break;
-        }
-    }
+    piston.started = Instant::now();
+    let stop_reason = step_loop(engine.as_mut(), &mut piston, cancel, resumed)?;
+    let PistonRun {
+        observers,
+        gauge,
+        figures,
+        averaged,
+        earlier_seconds,
+        started,
+        step,
+        ..
+    } = piston;
     let wall_seconds = earlier_seconds + started.elapsed().as_secs_f64();
 
     let core = engine.core();

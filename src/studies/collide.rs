@@ -15,14 +15,18 @@
 //! and the relative energy error. Any law of `contact.law` collides: the time step and the
 //! checks take its elastic scales ([`crate::contact::law::NormalLaw::elastic_impact`]).
 
+use std::ops::ControlFlow;
+
 use nalgebra::Vector2;
 use serde::Serialize;
 
 use crate::contact::law::{Branch, Recall};
 use crate::contact::pair::approach;
 use crate::contact::tangential::slip_velocity;
+use crate::engine::Core;
 use crate::engine::{build, short, timestep, Engine, Fault, Pair, Placement};
 use crate::run::interrupt::Cancel;
+use crate::run::steps::{step_loop, Experiment};
 use crate::scene::{InputError, Scene};
 
 /// Steps per estimated contact time when `run.dt = "auto"`.
@@ -211,7 +215,7 @@ pub enum CollideError {
         /// The step.
         dt: f64,
     },
-    /// SIGINT or SIGTERM asked the collision to stop.
+    /// The collider's cancel token was set ([`Collider::cancelled_by`]).
     #[error("interrupted")]
     Interrupted,
     /// The pair was still in contact after the step budget.
@@ -369,7 +373,7 @@ impl Collider {
     /// Runs the next collision; with `trace`, records every step.
     pub fn collide(
         &mut self,
-        mut trace: Option<&mut Vec<Sample>>,
+        trace: Option<&mut Vec<Sample>>,
     ) -> Result<CollisionReport, CollideError> {
         // Without eq. (6) (`contact.memory = false`) the pair is sent in again from just apart
         // (d = 2r), where it forgets its flat; with it, from where its flat begins.
@@ -381,97 +385,54 @@ impl Collider {
             0.0
         };
         if self.count > 0 {
-            let placements = launch(self.radius, remembered, self.normal(), &self.impact);
+            let placements = launch(self.radius, remembered, normal(core), &self.impact);
             self.engine.relaunch(&placements)?;
         }
         self.count += 1;
-        let start = self.engine.core().ledger();
-        let normal_before = self.normal();
-        let normal_speed_before = -self.relative_velocity().dot(&normal_before);
-        let slip_before = self.slip(remembered);
-        let (start_steps, start_time) = (self.engine.core().steps(), self.engine.core().time());
-        let budget = 1000 * STEPS_PER_CONTACT as u64;
-
-        let mut max_approach = 0.0f64;
-        let mut max_force = 0.0f64;
-        let mut yielded = false;
-        let mut impulse = 0.0;
-        let mut previous = (0.0, remembered);
-        let mut touched = false;
-        let mut max_energy_error = 0.0f64;
-        let mut ended = None;
-        let settles = self.engine.core().law().reads_rate();
-        let contact_time = loop {
-            if self.engine.core().steps() - start_steps >= budget {
-                return Err(CollideError::NoSeparation {
-                    steps: budget,
-                    dt: self.dt,
-                });
-            }
-            if self.cancel.requested().is_some() {
-                return Err(CollideError::Interrupted);
-            }
-            self.engine.step()?;
-            let pair = self.pair();
-            max_approach = max_approach.max(pair.approach);
-            max_force = max_force.max(pair.normal_force);
-            yielded |= pair.branch == Branch::Plastic;
-            let energy = self.engine.core().ledger().total();
-            let error = (energy / start.total() - 1.0).abs();
-            max_energy_error = max_energy_error.max(error);
-            if error.is_nan() || error > self.max_energy_error {
-                return Err(CollideError::Energy {
-                    error,
-                    limit: self.max_energy_error,
-                    steps: self.engine.core().steps() - start_steps,
-                    dt: self.dt,
-                });
-            }
-            impulse += 0.5 * (previous.0 + pair.normal_force) * self.dt;
-            let time = self.engine.core().time() - start_time;
-            if let Some(samples) = trace.as_deref_mut() {
-                let normal = self.normal();
-                let relative = self.relative_velocity();
-                samples.push(Sample {
-                    normal_velocity: relative.dot(&normal),
-                    tangential_velocity: relative.dot(&Vector2::new(-normal.y, normal.x)),
-                    spin_sum: self.engine.core().spin(0) + self.engine.core().spin(1),
-                    time,
-                    approach: pair.approach,
-                    normal_force: pair.normal_force,
-                    shear_force: pair.state.shear_force,
-                    slip_velocity: self.slip(pair.approach),
-                    normal_impulse: impulse,
-                });
-            }
-            touched |= pair.state.touching;
-            if touched && !pair.state.touching && ended.is_none() {
-                // Interpolate the instant at which δ crossed δ_k.
-                let residual = self.engine.core().law().loading(&pair.state).1;
-                let (before, after) = (previous.1 - residual, pair.approach - residual);
-                ended = Some(time - self.dt * after / (after - before));
-            }
-            if let Some(ended) = ended {
-                // A dashpot that holds the force at 0 while the elements still overlap goes on
-                // dissipating what they store until they are apart.
-                if !(settles && pair.state.overlapping) {
-                    break ended;
-                }
-            }
-            previous = (pair.normal_force, pair.approach);
+        let core = self.engine.core();
+        let start = core.ledger();
+        let normal_before = normal(core);
+        let normal_speed_before = -relative_velocity(core).dot(&normal_before);
+        let slip_before = slip(core, remembered);
+        let start_steps = core.steps();
+        let mut collision = Collision {
+            dt: self.dt,
+            limit: self.max_energy_error,
+            start_total: start.total(),
+            start_steps,
+            start_time: core.time(),
+            budget: 1000 * STEPS_PER_CONTACT as u64,
+            settles: core.law().reads_rate(),
+            trace,
+            max_approach: 0.0,
+            max_force: 0.0,
+            yielded: false,
+            impulse: 0.0,
+            previous: (0.0, remembered),
+            touched: false,
+            max_energy_error: 0.0,
+            ended: None,
         };
+        let contact_time = step_loop(self.engine.as_mut(), &mut collision, &self.cancel, false)?;
+        let Collision {
+            max_approach,
+            max_force,
+            yielded,
+            max_energy_error,
+            ..
+        } = collision;
 
         let end = self.engine.core().ledger();
         let core = self.engine.core();
         let residual = core
             .pair_state(0, 1)
             .map_or(0.0, |s| core.law().loading(&s).1);
-        let slip_after = self.slip(residual);
+        let slip_after = slip(core, residual);
         Ok(CollisionReport {
             collision: self.count,
             v0: self.impact.speed,
             angle: self.impact.angle_degrees,
-            restitution: self.relative_velocity().dot(&self.normal()) / normal_speed_before,
+            restitution: relative_velocity(core).dot(&normal(core)) / normal_speed_before,
             tangential_restitution: (slip_before != 0.0).then(|| -slip_after / slip_before),
             max_approach,
             residual_approach: residual,
@@ -492,48 +453,151 @@ impl Collider {
             steps: self.engine.core().steps() - start_steps,
         })
     }
+}
 
-    /// The pair as the last force pass saw it; a pair no longer listed is far apart.
-    fn pair(&self) -> Pair {
-        let core = self.engine.core();
-        core.pair(0, 1).copied().unwrap_or_else(|| {
-            let [xi, yi] = core.position(0);
-            let [xj, yj] = core.position(1);
-            Pair {
-                i: 0,
-                j: 1,
-                state: core.pair_state(0, 1).unwrap_or_default(),
-                approach: approach(core.law().radius(), (xi - xj).hypot(yi - yj)),
-                normal_force: 0.0,
-                branch: Branch::Apart,
-                loaded: false,
-                yielded: false,
+/// One collision as the loop runs it ([`Experiment`]): after each step the pair's largest
+/// approach and force, its impulse, the energy balance against the state before, the trace, and
+/// the end of the contact (δ back at δ_k), interpolated between steps.
+struct Collision<'t> {
+    dt: f64,
+    limit: f64,
+    start_total: f64,
+    start_steps: u64,
+    start_time: f64,
+    budget: u64,
+    /// Under a law that reads the rate, the pair is followed until it is apart.
+    settles: bool,
+    trace: Option<&'t mut Vec<Sample>>,
+    max_approach: f64,
+    max_force: f64,
+    yielded: bool,
+    impulse: f64,
+    /// The force and the approach of the step before.
+    previous: (f64, f64),
+    touched: bool,
+    max_energy_error: f64,
+    ended: Option<f64>,
+}
+
+impl Experiment for Collision<'_> {
+    /// The contact time (s).
+    type End = Result<f64, CollideError>;
+
+    fn before_step(&mut self, engine: &dyn Engine) -> Option<Self::End> {
+        (engine.core().steps() - self.start_steps >= self.budget).then_some(Err(
+            CollideError::NoSeparation {
+                steps: self.budget,
+                dt: self.dt,
+            },
+        ))
+    }
+
+    fn after_step(
+        &mut self,
+        engine: &dyn Engine,
+        _stepped: bool,
+        interrupted: bool,
+    ) -> ControlFlow<Self::End> {
+        if interrupted {
+            return ControlFlow::Break(Err(CollideError::Interrupted));
+        }
+        let core = engine.core();
+        let pair = pair(core);
+        self.max_approach = self.max_approach.max(pair.approach);
+        self.max_force = self.max_force.max(pair.normal_force);
+        self.yielded |= pair.branch == Branch::Plastic;
+        let energy = core.ledger().total();
+        let error = (energy / self.start_total - 1.0).abs();
+        self.max_energy_error = self.max_energy_error.max(error);
+        if error.is_nan() || error > self.limit {
+            return ControlFlow::Break(Err(CollideError::Energy {
+                error,
+                limit: self.limit,
+                steps: core.steps() - self.start_steps,
+                dt: self.dt,
+            }));
+        }
+        self.impulse += 0.5 * (self.previous.0 + pair.normal_force) * self.dt;
+        let time = core.time() - self.start_time;
+        if let Some(samples) = self.trace.as_deref_mut() {
+            let normal = normal(core);
+            let relative = relative_velocity(core);
+            samples.push(Sample {
+                normal_velocity: relative.dot(&normal),
+                tangential_velocity: relative.dot(&Vector2::new(-normal.y, normal.x)),
+                spin_sum: core.spin(0) + core.spin(1),
+                time,
+                approach: pair.approach,
+                normal_force: pair.normal_force,
+                shear_force: pair.state.shear_force,
+                slip_velocity: slip(core, pair.approach),
+                normal_impulse: self.impulse,
+            });
+        }
+        self.touched |= pair.state.touching;
+        if self.touched && !pair.state.touching && self.ended.is_none() {
+            // Interpolate the instant at which δ crossed δ_k.
+            let residual = core.law().loading(&pair.state).1;
+            let (before, after) = (self.previous.1 - residual, pair.approach - residual);
+            self.ended = Some(time - self.dt * after / (after - before));
+        }
+        if let Some(ended) = self.ended {
+            // A dashpot that holds the force at 0 while the elements still overlap goes on
+            // dissipating what they store until they are apart.
+            if !(self.settles && pair.state.overlapping) {
+                return ControlFlow::Break(Ok(ended));
             }
-        })
+        }
+        self.previous = (pair.normal_force, pair.approach);
+        ControlFlow::Continue(())
     }
 
-    fn normal(&self) -> Vector2<f64> {
-        let [xi, yi] = self.engine.core().position(0);
-        let [xj, yj] = self.engine.core().position(1);
-        Vector2::new(xi - xj, yi - yj).normalize()
+    fn fault(&mut self, fault: Fault) -> Self::End {
+        Err(CollideError::Fault(fault))
     }
+}
 
-    fn relative_velocity(&self) -> Vector2<f64> {
-        let [ui, vi] = self.engine.core().velocity(0);
-        let [uj, vj] = self.engine.core().velocity(1);
-        Vector2::new(ui - uj, vi - vj)
-    }
+/// The pair as the last force pass saw it; a pair no longer listed is far apart.
+fn pair(core: &Core) -> Pair {
+    core.pair(0, 1).copied().unwrap_or_else(|| {
+        let [xi, yi] = core.position(0);
+        let [xj, yj] = core.position(1);
+        Pair {
+            i: 0,
+            j: 1,
+            state: core.pair_state(0, 1).unwrap_or_default(),
+            approach: approach(core.law().radius(), (xi - xj).hypot(yi - yj)),
+            normal_force: 0.0,
+            branch: Branch::Apart,
+            loaded: false,
+            yielded: false,
+        }
+    })
+}
 
-    /// Slip velocity (eq. 9) at the current synchronised state, for approach `approach`.
-    fn slip(&self, approach: f64) -> f64 {
-        let normal = self.normal();
-        let tangent = Vector2::new(-normal.y, normal.x);
-        slip_velocity(
-            self.relative_velocity().dot(&tangent),
-            self.radius - approach,
-            self.engine.core().spin(0) + self.engine.core().spin(1),
-        )
-    }
+/// The unit vector from element 1 to element 0.
+fn normal(core: &Core) -> Vector2<f64> {
+    let [xi, yi] = core.position(0);
+    let [xj, yj] = core.position(1);
+    Vector2::new(xi - xj, yi - yj).normalize()
+}
+
+/// Element 0's velocity relative to element 1's.
+fn relative_velocity(core: &Core) -> Vector2<f64> {
+    let [ui, vi] = core.velocity(0);
+    let [uj, vj] = core.velocity(1);
+    Vector2::new(ui - uj, vi - vj)
+}
+
+/// Slip velocity (eq. 9) at the current synchronised state, for approach `approach`.
+fn slip(core: &Core, approach: f64) -> f64 {
+    let normal = normal(core);
+    let tangent = Vector2::new(-normal.y, normal.x);
+    slip_velocity(
+        relative_velocity(core).dot(&tangent),
+        core.law().radius() - approach,
+        core.spin(0) + core.spin(1),
+    )
 }
 
 /// Placements of the pair touching at `d = 2(r − δ_k)` along `normal`, approaching per `impact`.
