@@ -16,9 +16,11 @@
 //! * the command line (`src/main.rs`, one file per subcommand in `src/cli/`) parses, calls the
 //!   library and prints.
 //!
-//! [`scene`] (the experiment files and their resolution) and [`report`] (SVG charts of plain
-//! series) are data to the others; [`cells`] is the cell list the packings and the reference
-//! engine share. The physics, equation by equation, is docs/model.md.
+//! Beside them: [`scene`] reads the experiment files and resolves them, asking [`engine`] for the
+//! compiled law and the time step's estimate, and every layer from [`run`] up takes the resolved
+//! scene; [`report`] draws SVG charts of plain series for [`output`] and [`studies`]; [`cells`]
+//! is the cell list the packings and the reference engine share. The physics, equation by
+//! equation, is docs/model.md.
 
 pub mod cells;
 pub mod contact;
