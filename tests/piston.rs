@@ -396,6 +396,30 @@ fn a_summary_reads_back_to_the_file_it_was_written_as() {
         let path = dir.path().join("summary.json");
         let written = std::fs::read_to_string(&path).unwrap();
         let summary = Summary::read(&path).unwrap();
+        // What a paper cites the run by: the program, and the experiment, whatever the threads.
+        let scene = Scene::from_toml(
+            &std::fs::read_to_string(dir.path().join("scene.toml")).unwrap(),
+            "scene.toml",
+            &[],
+        )
+        .unwrap();
+        assert_eq!(summary.scene_hash, scene.hash());
+        assert!(summary.scene_hash.starts_with("sha256:") && summary.scene_hash.len() == 71);
+        let mut threaded = scene.clone();
+        threaded.run.threads = dem2d::scene::Setting::Value(7.0);
+        threaded.run.checkpoint_interval = 1e-4;
+        assert_eq!(threaded.hash(), scene.hash());
+        let mut later = scene.clone();
+        later.run.t_end *= 2.0;
+        assert_ne!(later.hash(), scene.hash());
+        assert_eq!(summary.version, env!("CARGO_PKG_VERSION"));
+        if let Some(commit) = &summary.commit {
+            let hash = commit.trim_end_matches("-dirty");
+            assert!(
+                hash.len() == 40 && hash.chars().all(|c| c.is_ascii_hexdigit()),
+                "{commit}"
+            );
+        }
         let again = serde_json::to_string_pretty(&summary).unwrap();
         assert_eq!(again.trim_end(), written.trim_end(), "{law}");
     }

@@ -76,8 +76,13 @@ fn a_sweep_writes_one_row_per_value_and_seed_in_order_and_their_means() {
         "W_ext",
         "plastic_pair_fraction",
         "max_energy_error",
+        "peak_pressure_avg",
+        "strain_at_peak_avg",
         "wall_seconds",
         "particle_steps_per_second",
+        "version",
+        "commit",
+        "scene_hash",
         "folder",
     ];
     assert_eq!(rows[0], header);

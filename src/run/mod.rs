@@ -215,9 +215,26 @@ impl<'de> Deserialize<'de> for StopReason {
     }
 }
 
+/// The program's version.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// The git commit the program was built from, with `-dirty` when its work tree differed;
+/// `None` when it was built from a packaged source or without git (`build.rs`).
+pub const COMMIT: Option<&str> = option_env!("DEM2D_COMMIT");
+
 /// What a run reports (`summary.json`); read back by [`Summary::read`].
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Summary {
+    /// The program's version ([`VERSION`]).
+    #[serde(default)]
+    pub version: String,
+    /// The git commit it was built from ([`COMMIT`]); `null` when unknown.
+    #[serde(default)]
+    pub commit: Option<String>,
+    /// The resolved scene's digest ([`crate::scene::Scene::hash`]), the same for every run of
+    /// the same experiment.
+    #[serde(default)]
+    pub scene_hash: String,
     /// Engine used.
     pub engine: EngineKind,
     /// Number of elements.
@@ -725,6 +742,9 @@ pub fn run_from(
     let ledger = core.ledger();
     let (touched, yielded) = core.pair_counts();
     let mut summary = Summary {
+        version: VERSION.into(),
+        commit: COMMIT.map(String::from),
+        scene_hash: scene.hash(),
         engine: scene.run.engine,
         elements: core.len(),
         steps: core.steps(),

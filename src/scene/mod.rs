@@ -292,6 +292,28 @@ impl Scene {
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scene serializes to TOML")
     }
+
+    /// The keys [`Scene::hash`] leaves out: how many threads step a run and how often it is
+    /// checkpointed, which change no bit of its results (tests/threads.rs, tests/resume.rs).
+    pub const UNHASHED: [&'static str; 2] = ["run.threads", "run.checkpoint_interval"];
+
+    /// `sha256:` and the SHA-256 digest (hexadecimal) of the scene as TOML without the keys
+    /// that change no bit of a run's results, [`Scene::UNHASHED`]: two runs of one hash are
+    /// the same experiment, on however many threads and with whatever checkpoints.
+    pub fn hash(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let mut table = toml::Table::try_from(self).expect("a scene serializes to a table");
+        for key in Self::UNHASHED {
+            let (section, name) = key.split_once('.').expect("a dotted key");
+            if let Some(toml::Value::Table(section)) = table.get_mut(section) {
+                section.remove(name);
+            }
+        }
+        let text = toml::to_string(&table).expect("a table serializes to TOML");
+        let digest = Sha256::digest(text.as_bytes());
+        let hex: String = digest.iter().map(|byte| format!("{byte:02x}")).collect();
+        format!("sha256:{hex}")
+    }
 }
 
 #[cfg(test)]

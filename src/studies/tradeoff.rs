@@ -23,9 +23,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::sweep::{
-    figure_index, figures, mean_and_std, members, sweep, Definition, Figure, Row, Shard,
-};
+use super::statistics::mean_and_std;
+use super::sweep::{figure_index, figures, members, sweep, Definition, Figure, Row, Shard};
 use super::Execution;
 use crate::engine::EngineKind;
 use crate::output::folder::default_folder;

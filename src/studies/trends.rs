@@ -7,19 +7,28 @@
 //! 5. the total energy grows (E_total = E_0 + W_ext, the packing starting at rest: W_ext).
 //!
 //! Each figure is taken as its mean over the completed runs of a value, the values ordered by
-//! falling P_pl. A monotone trend "holds" when the whole change, first value to last, goes the
-//! stated way and no step from one value to the next goes against it by more than the step's
-//! spread (the sum of the two values' standard deviations; 0 with one seed, when any step
-//! against it breaks the trend). With several completed runs at both ends the report also says
-//! whether the whole change exceeds the spread of its ends, i.e. whether it is larger than what
-//! chaos alone moves between packings. Each packing runs at every value, so the report also
-//! gives the change packing by packing ([`Paired`]): on how many packings it goes the stated way,
-//! and the mean difference with its spread. An interrupted sweep is not read (`trends.md` says
-//! so).
+//! falling P_pl. A trend is read three ways, each stated on its own:
+//!
+//! * **on the means**: the whole change, first value to last, goes the stated way and no step
+//!   from one value to the next goes against it by more than the step's spread (the sum of the
+//!   two values' standard deviations; none with one run, when any step against it breaks the
+//!   trend); `monotonic` says whether every step goes the stated way;
+//! * **against the spread between packings**: with several runs at both ends, whether the whole
+//!   change exceeds the sum of the ends' standard deviations;
+//! * **packing by packing** ([`Paired`]): each packing runs at every value, so the change is
+//!   measured on each, free of the spread between packings, and tested by the paired t-test and
+//!   the sign test ([`super::statistics`]). It holds when the mean difference goes the stated
+//!   way with p < 0.05 by the t-test ("hardly changes": the mean difference within a tenth of
+//!   the first value).
+//!
+//! `change` is always the last mean minus the first, `relative_change` that over the first
+//! mean's size. The peak shift is read on the averaged signal (`strain_at_peak_avg`), the one
+//! Fig. 1 draws. An interrupted sweep is not read (`trends.md` says so).
 
 use serde::Serialize;
 
-use super::sweep::{figure_index, mean_and_std, Row};
+use super::statistics::{mean_and_std, paired_t, sign_test};
+use super::sweep::{figure_index, Row};
 
 /// One figure at one value.
 #[derive(Clone, Debug, Serialize)]
@@ -39,8 +48,11 @@ pub struct Point {
 pub struct Trend {
     /// What the paper says.
     pub trend: String,
-    /// Whether it holds.
+    /// Whether it holds on the means.
     pub holds: bool,
+    /// Whether it holds packing by packing, on every figure; `None` where a figure has fewer
+    /// than two packings completed at both ends.
+    pub holds_paired: Option<bool>,
     /// The figures it is read on.
     pub figures: Vec<Reading>,
 }
@@ -50,12 +62,17 @@ pub struct Trend {
 pub struct Reading {
     /// The figure (a column of `sweep.csv`).
     pub figure: String,
-    /// Whether the figure moves the stated way.
+    /// Whether the figure moves the stated way, on the means.
     pub holds: bool,
+    /// Whether every step from one value to the next goes the stated way ("hardly changes":
+    /// every value within a tenth of the first).
+    pub monotonic: bool,
     /// The figure at every value, by falling P_pl.
     pub points: Vec<Point>,
-    /// Last mean minus first (relative to the first, for "hardly changes").
+    /// Last mean minus first.
     pub change: f64,
+    /// `change` over the first mean's size; `None` when the first mean is 0.
+    pub relative_change: Option<f64>,
     /// With several runs at both ends: whether |change| exceeds the spread; `None` when either
     /// end has one run (one seed, or the other runs stopped).
     pub exceeds_spread: Option<bool>,
@@ -79,6 +96,17 @@ pub struct Paired {
     pub mean: f64,
     /// Their sample standard deviation.
     pub std: f64,
+    /// The mean's standard error, `std/√packings`.
+    pub standard_error: f64,
+    /// The paired t statistic, `mean/standard_error`.
+    pub t: f64,
+    /// Its two-sided p-value (Student, `packings − 1` degrees of freedom).
+    pub p_value: f64,
+    /// The two-sided p-value of the sign test on `in_direction` of `packings`.
+    pub sign_p_value: f64,
+    /// Whether the trend holds packing by packing: the mean difference the stated way with
+    /// `p_value` below 0.05 ("hardly changes": |mean| within a tenth of the first value).
+    pub holds: bool,
 }
 
 #[derive(Clone, Copy)]
@@ -142,11 +170,24 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
             })
             .count();
         let (mean, std) = mean_and_std(&differences);
+        let (mean, std) = (mean?, std?);
+        let (t, p_value) = paired_t(&differences)?;
+        let first_mean = ends.iter().map(|(a, _)| a).sum::<f64>() / ends.len() as f64;
+        let holds = match direction {
+            Direction::Grows => mean > 0.0 && p_value < 0.05,
+            Direction::Falls => mean < 0.0 && p_value < 0.05,
+            Direction::Steady => mean.abs() < 0.1 * first_mean.abs(),
+        };
         Some(Paired {
             packings: ends.len(),
             in_direction,
-            mean: mean?,
-            std: std?,
+            mean,
+            std,
+            standard_error: std / (ends.len() as f64).sqrt(),
+            t,
+            p_value,
+            sign_p_value: sign_test(in_direction, ends.len()),
+            holds,
         })
     };
     let judge = |figure: &str, direction: Direction| -> Option<Reading> {
@@ -164,21 +205,30 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
                 .any(|w| sign * (w[0].mean - w[1].mean) > spread(&w[0]) + spread(&w[1]))
         };
         let whole = last.mean - first.mean;
-        let (holds, change) = match direction {
-            Direction::Grows => (whole > 0.0 && !against(1.0), whole),
-            Direction::Falls => (whole < 0.0 && !against(-1.0), whole),
+        let relative_change = (first.mean != 0.0).then(|| whole / first.mean.abs());
+        let steps = |sign: f64| {
+            points
+                .windows(2)
+                .all(|w| sign * (w[1].mean - w[0].mean) > 0.0)
+        };
+        let (holds, monotonic) = match direction {
+            Direction::Grows => (whole > 0.0 && !against(1.0), steps(1.0)),
+            Direction::Falls => (whole < 0.0 && !against(-1.0), steps(-1.0)),
             Direction::Steady => {
-                let change = (last.mean - first.mean) / first.mean;
-                (change.abs() < 0.1, change)
+                let near = |p: &Point| ((p.mean - first.mean) / first.mean).abs() < 0.1;
+                let small = relative_change.is_some_and(|r| r.abs() < 0.1);
+                (small, points.iter().all(near))
             }
         };
         Some(Reading {
             figure: figure.to_string(),
             holds,
+            monotonic,
             exceeds_spread: first.std.zip(last.std).map(|(a, b)| whole.abs() > a + b),
             paired: paired(figure, direction),
             points,
-            change,
+            change: whole,
+            relative_change,
         })
     };
     let trend = |trend: &str, figures: Vec<Option<Reading>>| -> Option<Trend> {
@@ -186,6 +236,11 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
         Some(Trend {
             trend: trend.to_string(),
             holds: figures.iter().all(|f| f.holds),
+            holds_paired: figures
+                .iter()
+                .map(|f| f.paired.as_ref().map(|p| p.holds))
+                .collect::<Option<Vec<bool>>>()
+                .map(|each| each.iter().all(|h| *h)),
             figures,
         })
     };
@@ -196,7 +251,7 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
         ),
         trend(
             "the maximum of P(ε) shifts to larger strain",
-            vec![judge("strain_at_peak", Direction::Grows)],
+            vec![judge("strain_at_peak_avg", Direction::Grows)],
         ),
         trend(
             "E_pl grows and E_d falls",
@@ -215,10 +270,12 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
     .collect()
 }
 
-/// `trends.md`: one line per trend with its numbers.
+/// `trends.md`: one line per trend with its numbers, then what the columns mean.
 pub fn markdown(trends: &[Trend]) -> String {
     let mut text = String::from(
-        "# The paper's trends as P_pl falls\n\n| trend | figure | holds | values (mean ± std) | change | exceeds the seed spread | packing by packing |\n|---|---|---|---|---|---|---|\n",
+        "# The paper's trends as P_pl falls\n\n| trend | figure | on the means | monotonic | \
+         values (mean ± std) | change (relative) | exceeds the seed spread | packing by packing \
+         |\n|---|---|---|---|---|---|---|---|\n",
     );
     for t in trends {
         for f in &t.figures {
@@ -237,30 +294,50 @@ pub fn markdown(trends: &[Trend]) -> String {
             };
             let paired = match &f.paired {
                 Some(p) => format!(
-                    "{} of {} the stated way, Δ {:.4e} ± {:.1e}",
-                    p.in_direction, p.packings, p.mean, p.std
+                    "**{}**: {} of {} the stated way (sign test p = {:.3}); Δ = {:.4e} ± {:.1e} \
+                     (standard error), t = {:.2}, p = {:.2e}",
+                    if p.holds { "holds" } else { "does not hold" },
+                    p.in_direction,
+                    p.packings,
+                    p.sign_p_value,
+                    p.mean,
+                    p.standard_error,
+                    p.t,
+                    p.p_value
                 ),
                 None => "one packing".into(),
             };
             text.push_str(&format!(
-                "| {} | `{}` | {} | {} | {:.4e} | {} | {} |\n",
+                "| {} | `{}` | {} | {} | {} | {:.4e} ({}) | {} | {} |\n",
                 t.trend,
                 f.figure,
                 if f.holds { "holds" } else { "does not hold" },
+                if f.monotonic { "yes" } else { "no" },
                 values.join("; "),
                 f.change,
+                f.relative_change
+                    .map_or("from 0".into(), |r| format!("{:+.1} %", 100.0 * r)),
                 spread,
                 paired
             ));
         }
     }
+    text.push_str(
+        "\n*On the means*: the change goes the stated way and no step between values goes \
+         against it by more than the two values' standard deviations. *Packing by packing*: \
+         each packing runs at every P_pl; Δ is the last value minus the first on each packing, \
+         its mean ± standard error, and the trend holds when Δ goes the stated way with p < 0.05 \
+         by the paired t-test (\"hardly changes\": |Δ| within a tenth of the first value). The \
+         sign test assumes nothing of the differences' distribution but cannot go below 1/8 on \
+         four packings.\n",
+    );
     text
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::studies::sweep::{figures, Measured};
+    use crate::studies::sweep::{figures, Measured, Provenance};
 
     /// A completed row of `value` and `seed` whose figures are all `x`.
     fn row(value: &str, seed: u64, x: f64) -> Row {
@@ -273,6 +350,11 @@ mod tests {
                 wall_seconds: x,
                 particle_steps_per_second: x,
             }),
+            provenance: Provenance {
+                version: "0.1.0".into(),
+                commit: None,
+                scene_hash: String::new(),
+            },
             folder: Some(format!("p_pl={value}-seed{seed}")),
         }
     }
@@ -298,10 +380,24 @@ mod tests {
         assert_eq!((paired.packings, paired.in_direction), (3, 3));
         assert!((paired.mean - 1.5).abs() < 1e-12);
         assert!((paired.std - 0.5).abs() < 1e-12);
+        // t = 1.5/(0.5/√3) = 3√3 on two degrees of freedom: p = 1 − t/√(2 + t²) = 0.0326.
+        let t = 3.0 * 3f64.sqrt();
+        assert!((paired.standard_error - 0.5 / 3f64.sqrt()).abs() < 1e-12);
+        assert!((paired.t - t).abs() < 1e-9);
+        assert!((paired.p_value - (1.0 - t / (2.0 + t * t).sqrt())).abs() < 1e-9);
+        assert_eq!(paired.sign_p_value, 0.25);
+        assert!(paired.holds && residual.holds && residual.monotonic);
+        assert!((residual.relative_change.unwrap() - 1.5 / 20.0).abs() < 1e-12);
+        assert_eq!(trends[0].holds_paired, Some(true));
         // E_d is read as falling: no packing goes that way.
         let dissipation = &trends[2].figures[1];
         assert_eq!(dissipation.figure, "E_d");
-        assert_eq!(dissipation.paired.as_ref().unwrap().in_direction, 0);
+        let falling = dissipation.paired.as_ref().unwrap();
+        assert_eq!(falling.in_direction, 0);
+        assert!(!falling.holds && !dissipation.monotonic);
+        assert_eq!(trends[2].holds_paired, Some(false));
+        // The peak shift is read on the averaged signal.
+        assert_eq!(trends[1].figures[0].figure, "strain_at_peak_avg");
     }
 
     #[test]

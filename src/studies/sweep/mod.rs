@@ -8,7 +8,8 @@
 //!
 //! `KEY, packing.seed, stop_reason, peak_pressure, strain_at_peak, max_strain,
 //! residual_strain, E_k, E_r, E_p, E_pl, E_d, E_visc, E_pis, W_ext, plastic_pair_fraction,
-//! max_energy_error, wall_seconds, particle_steps_per_second, folder`.
+//! max_energy_error, peak_pressure_avg, strain_at_peak_avg, wall_seconds,
+//! particle_steps_per_second, version, commit, scene_hash, folder`.
 //!
 //! A granular run is chaotic, so a single run is one sample: with several seeds
 //! `sweep-mean.csv` gives, per value, the mean and the sample standard deviation of every figure
@@ -39,9 +40,8 @@ use crate::output::folder::default_folder;
 use crate::scene::{setting_key, InputError, Resolved, Scene};
 
 pub use self::merge::{merge, MergeError};
-pub use self::row::{figure_index, figures, header, Figure, Measured, Row, NOT_RUN};
+pub use self::row::{figure_index, figures, header, Figure, Measured, Provenance, Row, NOT_RUN};
 pub use self::run::{resume, sweep, Outcome};
-pub use self::tables::mean_and_std;
 
 /// What a sweep runs: recorded in `sweep.toml`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use super::Member;
 use crate::engine::ledger::{columns, Ledger};
-use crate::run::{RunError, Summary};
+use crate::run::{RunError, Summary, COMMIT, VERSION};
 
 /// A figure of a run, a column of `sweep.csv` and `sweep-mean.csv`: its name and where a
 /// summary holds it.
@@ -36,7 +36,8 @@ impl Figure {
 /// The figures of a row after the key, the seed and the stop reason, in the order of
 /// `sweep.csv`: those of P(ε), the ledger's columns but `E_total` (whose balance
 /// `max_energy_error` reports) with `E_visc` (0 under a law without a dashpot, so that a sweep
-/// over `contact.law` has one table), the share of plastic pairs and the energy error.
+/// over `contact.law` has one table), the share of plastic pairs, the energy error, and the peak
+/// of the averaged signal (the one Fig. 1 draws).
 pub fn figures() -> Vec<Figure> {
     let summary = |name, of| Figure {
         name,
@@ -60,6 +61,8 @@ pub fn figures() -> Vec<Figure> {
     all.extend([
         summary("plastic_pair_fraction", |s| s.plastic_pair_fraction),
         summary("max_energy_error", |s| s.max_energy_error),
+        summary("peak_pressure_avg", |s| s.peak_pressure_avg),
+        summary("strain_at_peak_avg", |s| s.strain_at_peak_avg),
     ]);
     all
 }
@@ -81,8 +84,32 @@ pub struct Row {
     pub stop_reason: String,
     /// What it measured; `None` for a run that could not start or never started.
     pub measured: Option<Measured>,
+    /// What ran it, on what: the program's version and commit, the resolved scene's digest.
+    pub provenance: Provenance,
     /// The run's folder, relative to the sweep folder; `None` for a run never started.
     pub folder: Option<String>,
+}
+
+/// The program and the scene of a run, for a paper to cite it by.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Provenance {
+    /// The program's version.
+    pub version: String,
+    /// The git commit it was built from, if known.
+    pub commit: Option<String>,
+    /// The resolved scene's digest ([`crate::scene::Scene::hash`]).
+    pub scene_hash: String,
+}
+
+impl Provenance {
+    /// This program, on `member`'s scene.
+    fn of(member: &Member) -> Self {
+        Provenance {
+            version: VERSION.into(),
+            commit: COMMIT.map(String::from),
+            scene_hash: member.resolved.scene.hash(),
+        }
+    }
 }
 
 /// What a run of a sweep measured.
@@ -98,7 +125,7 @@ pub struct Measured {
 
 impl Row {
     pub(super) fn of(member: &Member, outcome: &Result<Summary, RunError>) -> Self {
-        let (stop_reason, measured) = match outcome {
+        let (stop_reason, measured, provenance) = match outcome {
             Ok(s) => (
                 s.stop_reason.to_string(),
                 Some(Measured {
@@ -106,14 +133,20 @@ impl Row {
                     wall_seconds: s.wall_seconds,
                     particle_steps_per_second: s.particle_steps_per_second,
                 }),
+                Provenance {
+                    version: s.version.clone(),
+                    commit: s.commit.clone(),
+                    scene_hash: s.scene_hash.clone(),
+                },
             ),
-            Err(e) => (format!("error: {e}"), None),
+            Err(e) => (format!("error: {e}"), None, Provenance::of(member)),
         };
         Row {
             value: member.value.clone(),
             seed: member.seed,
             stop_reason,
             measured,
+            provenance,
             folder: Some(member.folder.clone()),
         }
     }
@@ -125,6 +158,7 @@ impl Row {
             seed: member.seed,
             stop_reason: NOT_RUN.into(),
             measured: None,
+            provenance: Provenance::of(member),
             folder: None,
         }
     }
@@ -155,18 +189,24 @@ impl Row {
             }
             None => fields.extend((0..figures().len() + 2).map(|_| String::new())),
         }
-        fields.push(self.folder.clone().unwrap_or_default());
+        let p = &self.provenance;
+        fields.extend([
+            p.version.clone(),
+            p.commit.clone().unwrap_or_default(),
+            p.scene_hash.clone(),
+            self.folder.clone().unwrap_or_default(),
+        ]);
         fields
     }
 
     /// The row [`Row::fields`] wrote; why not, when `fields` is not such a row.
     pub fn parse(fields: &[&str]) -> Result<Self, String> {
         let count = figures().len();
-        if fields.len() != count + 6 {
+        if fields.len() != count + 9 {
             return Err(format!(
                 "has {} fields where a row of sweep.csv has {}",
                 fields.len(),
-                count + 6
+                count + 9
             ));
         }
         let number = |text: &str| {
@@ -192,7 +232,12 @@ impl Row {
                 .map_err(|_| format!("has the seed {:?}", fields[1]))?,
             stop_reason: fields[2].to_string(),
             measured,
-            folder: (!fields[5 + count].is_empty()).then(|| fields[5 + count].to_string()),
+            provenance: Provenance {
+                version: fields[5 + count].to_string(),
+                commit: (!fields[6 + count].is_empty()).then(|| fields[6 + count].to_string()),
+                scene_hash: fields[7 + count].to_string(),
+            },
+            folder: (!fields[8 + count].is_empty()).then(|| fields[8 + count].to_string()),
         })
     }
 
@@ -224,7 +269,17 @@ pub const NOT_RUN: &str = "not run (interrupted)";
 pub fn header(key: &str) -> Vec<String> {
     let mut header = vec![key.to_string(), "packing.seed".into(), "stop_reason".into()];
     header.extend(figures().iter().map(|f| f.name.to_string()));
-    header.extend(["wall_seconds", "particle_steps_per_second", "folder"].map(String::from));
+    header.extend(
+        [
+            "wall_seconds",
+            "particle_steps_per_second",
+            "version",
+            "commit",
+            "scene_hash",
+            "folder",
+        ]
+        .map(String::from),
+    );
     header
 }
 
@@ -245,6 +300,11 @@ mod tests {
                     wall_seconds: 1.0 / 7.0,
                     particle_steps_per_second: f64::INFINITY,
                 }),
+                provenance: Provenance {
+                    version: "0.1.0".into(),
+                    commit: Some("abc-dirty".into()),
+                    scene_hash: "sha256:00".into(),
+                },
                 folder: Some("p_pl=1e9-seed3".into()),
             },
             Row {
@@ -252,6 +312,11 @@ mod tests {
                 seed: 1,
                 stop_reason: "error: no".into(),
                 measured: None,
+                provenance: Provenance {
+                    version: "0.1.0".into(),
+                    commit: None,
+                    scene_hash: "sha256:01".into(),
+                },
                 folder: Some("p_pl=inf-seed1".into()),
             },
         ];

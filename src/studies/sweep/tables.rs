@@ -4,6 +4,7 @@ use std::path::Path;
 
 use super::{figures, header, Definition, Row};
 use crate::run::OutputError;
+use crate::studies::statistics::mean_and_std;
 use crate::studies::trends::{markdown, trends};
 
 pub(super) fn csv_error(path: &Path) -> impl Fn(csv::Error) -> OutputError + '_ {
@@ -93,19 +94,4 @@ pub(super) fn write_rows(
         .into_inner()
         .map_err(|e| OutputError::new(&path, std::io::Error::other(e.to_string())))?;
     crate::output::folder::write_atomically(&path, bytes)
-}
-
-/// Mean and sample standard deviation (n − 1) of `samples`: no mean of none, and no spread of
-/// fewer than two.
-pub fn mean_and_std(samples: &[f64]) -> (Option<f64>, Option<f64>) {
-    let n = samples.len() as f64;
-    if samples.is_empty() {
-        return (None, None);
-    }
-    let mean = samples.iter().sum::<f64>() / n;
-    if samples.len() == 1 {
-        return (Some(mean), None);
-    }
-    let squares: f64 = samples.iter().map(|x| (x - mean) * (x - mean)).sum();
-    (Some(mean), Some((squares / (n - 1.0)).sqrt()))
 }
