@@ -157,7 +157,7 @@ fn a_sweep_writes_one_row_per_value_and_seed_in_order_and_their_means() {
     for figure in ["fig1-deformation.svg", "fig2-energies.svg"] {
         let svg = std::fs::read_to_string(out.join(figure)).unwrap();
         assert!(
-            svg.contains("contact.p_pl = inf") && svg.contains("contact.p_pl = 1e9"),
+            svg.contains("P_pl → ∞") && svg.contains("P_pl = 10⁹ Pa"),
             "{figure}"
         );
     }

@@ -373,7 +373,7 @@ impl Observer for SvgFigures {
         ];
         for (file, x_label, y_label, series) in figures {
             let path = self.dir.join(file);
-            plots::line_chart(&path, &title, x_label, y_label, series)
+            plots::line_chart(&path, &title, x_label, y_label, series, &[])
                 .map_err(|e| OutputError::new(&path, std::io::Error::other(e.message)))?;
         }
         Ok(())

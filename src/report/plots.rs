@@ -48,6 +48,16 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
+/// A shaded region of a chart: the polygon through `points`, in a light tint of `colour` (the
+/// spread of a mean curve).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Band {
+    /// Red, green, blue of the line it belongs to.
+    pub colour: [u8; 3],
+    /// The outline (x, y), closed back to the first point.
+    pub points: Vec<(f64, f64)>,
+}
+
 /// A palette for series that have no colour of their own, by position.
 pub const PALETTE: [[u8; 3]; 8] = [
     [31, 119, 180],
@@ -80,7 +90,7 @@ struct Axes<'a> {
     y: std::ops::Range<f64>,
 }
 
-fn draw_on(area: &Area, axes: &Axes, lines: &[Series]) -> Result<(), String> {
+fn draw_on(area: &Area, axes: &Axes, lines: &[Series], bands: &[Band]) -> Result<(), String> {
     let text = |e: &dyn std::fmt::Display| e.to_string();
     let mut chart = ChartBuilder::on(area)
         .caption(axes.caption, ("sans-serif", axes.caption_size))
@@ -95,6 +105,13 @@ fn draw_on(area: &Area, axes: &Axes, lines: &[Series]) -> Result<(), String> {
         .y_desc(axes.y_label)
         .draw()
         .map_err(|e| text(&e))?;
+    for band in bands {
+        let [red, green, blue] = band.colour;
+        let fill = RGBColor(red, green, blue).mix(0.22).filled();
+        chart
+            .draw_series(std::iter::once(Polygon::new(band.points.clone(), fill)))
+            .map_err(|e| text(&e))?;
+    }
     for line in lines {
         let [red, green, blue] = line.colour;
         let style = RGBColor(red, green, blue).stroke_width(line.width);
@@ -194,14 +211,15 @@ fn ranges(lines: &[&Series]) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
     (range(xs), range(ys))
 }
 
-/// Draws `lines` on common axes into the SVG file `path`, the legend in the corner they cross
-/// least.
+/// Draws `lines` over `bands` on common axes into the SVG file `path`, the legend in the corner
+/// the lines cross least.
 pub fn line_chart(
     path: &Path,
     title: &str,
     x_label: &str,
     y_label: &str,
     lines: &[Series],
+    bands: &[Band],
 ) -> Result<(), PlotError> {
     let fail = |message: String| PlotError {
         path: path.display().to_string(),
@@ -210,7 +228,16 @@ pub fn line_chart(
     let mut svg = String::new();
     let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-    let (x, y) = ranges(&lines.iter().collect::<Vec<_>>());
+    let outlines: Vec<Series> = bands
+        .iter()
+        .map(|b| Series {
+            label: String::new(),
+            colour: b.colour,
+            width: 0,
+            points: b.points.clone(),
+        })
+        .collect();
+    let (x, y) = ranges(&lines.iter().chain(&outlines).collect::<Vec<_>>());
     let axes = Axes {
         caption: title,
         caption_size: 22,
@@ -219,7 +246,7 @@ pub fn line_chart(
         x,
         y,
     };
-    draw_on(&root, &axes, lines).map_err(fail)?;
+    draw_on(&root, &axes, lines, bands).map_err(fail)?;
     root.present().map_err(|e| fail(e.to_string()))?;
     drop(root);
     save(path, &svg)
@@ -273,7 +300,7 @@ pub fn grid(path: &Path, title: &str, panels: &[Panel], same_axes: bool) -> Resu
             x,
             y,
         };
-        draw_on(area, &axes, &panel.lines).map_err(fail)?;
+        draw_on(area, &axes, &panel.lines, &[]).map_err(fail)?;
     }
     root.present().map_err(|e| fail(e.to_string()))?;
     drop((root, canvas));

@@ -1,4 +1,9 @@
-//! The sweep's figures: the P(ε) of every value overlaid, and its energies, panel by panel.
+//! The sweep's figures: the P(ε) of every value overlaid, the mean over its packings with a band
+//! of ± one standard deviation of the pressure, and its energies, panel by panel.
+//!
+//! The packings of a value record their rows at the same times (one scene but the seed), so
+//! they are averaged row by row: the mean strain and the mean pressure at each time trace the mean curve,
+//! and the band is the mean pressure ± the standard deviation of the pressures at that time.
 
 use std::path::Path;
 
@@ -6,12 +11,14 @@ use super::{Definition, Row};
 use crate::engine::ledger::columns;
 use crate::output::observers::energy_lines;
 use crate::output::record::read_columns_where_present;
-use crate::report::plots::{grid, line_chart, Panel, PlotError, Series, PALETTE};
+use crate::report::plots::{grid, line_chart, Band, Panel, PlotError, Series, PALETTE};
 use crate::run::OutputError;
+use crate::studies::statistics::mean_and_std;
 
-/// `fig1-deformation.svg`: the averaged P(ε) of every value overlaid, with the applied
-/// pressure; `fig2-energies.svg`: one panel per value, on the same axes, with every ledger
-/// column. Each value is drawn from its first packing that ran.
+/// `fig1-deformation.svg`: the averaged P(ε) of every value overlaid, the mean of its completed
+/// packings with its band, and the applied pressure against the first value's mean strain;
+/// `fig2-energies.svg`: one panel per value, on the same axes, with every ledger column, drawn
+/// from the value's first packing that ran.
 pub(super) fn draw_figures(
     definition: &Definition,
     rows: &[Row],
@@ -28,34 +35,57 @@ pub(super) fn draw_figures(
         "applied_pressure",
     ];
     names.extend(columns(true).iter().map(|c| c.name));
+    let mut bands = Vec::new();
+    let mut drawn: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut packings = 0;
     for (k, value) in definition.values.iter().enumerate() {
-        let readable = rows.iter().filter(|r| &r.value == value).find_map(|r| {
-            // A member under a law without a dashpot has no E_visc: an empty column.
+        let of_value: Vec<&Row> = rows.iter().filter(|r| &r.value == value).collect();
+        // A member under a law without a dashpot has no E_visc: an empty column.
+        let read = |r: &&Row| {
             let path = out.join(r.folder()).join("timeseries.csv");
             read_columns_where_present(&path, &names).ok()
-        });
-        let Some(columns) = readable else {
+        };
+        let Some(columns) = of_value.iter().find_map(read) else {
             continue;
         };
-        let pairs = |x: usize, y: usize, scale: f64| -> Vec<(f64, f64)> {
-            columns[x]
-                .iter()
-                .zip(&columns[y])
-                .map(|(&a, &b)| (a * scale, b * 1e-6))
-                .collect()
+        let completed: Vec<Vec<Vec<f64>>> = of_value
+            .iter()
+            .filter(|r| r.completed())
+            .filter_map(read)
+            .collect();
+        let colour = PALETTE[k % PALETTE.len()];
+        let label = value_label(&definition.key, value);
+        let (mean, band) = if completed.is_empty() {
+            (pairs_of(&columns[2], &columns[3]), None)
+        } else {
+            packings = packings.max(completed.len());
+            mean_curve(&completed, 2, 3)
         };
-        let label = format!("{} = {value}", definition.key);
+        let pressures: Vec<f64> = mean.iter().map(|p| p.1).collect();
+        let same = drawn
+            .iter()
+            .find(|(_, earlier)| *earlier == pressures)
+            .map(|(name, _)| name.clone());
         deformation.push(Series {
-            label: label.clone(),
-            colour: PALETTE[k % PALETTE.len()],
+            label: match same {
+                Some(name) => format!("{label} (the same curve as {name})"),
+                None => label.clone(),
+            },
+            colour,
             width: 2,
-            points: pairs(2, 3, 1.0),
+            points: mean.clone(),
         });
+        drawn.push((label.clone(), pressures));
+        bands.extend(band.map(|points| Band { colour, points }));
         applied.get_or_insert_with(|| Series {
-            label: "applied f(t)/(W·2r)".into(),
+            label: format!("applied f(t)/(W·2r), against the strain of {label}"),
             colour: [120, 120, 120],
             width: 1,
-            points: pairs(1, 4, 1.0),
+            points: mean
+                .iter()
+                .zip(&columns[4])
+                .map(|(&(strain, _), &p)| (strain, p * 1e-6))
+                .collect(),
         });
         let lines = energy_lines(&|name| {
             let y = names.iter().position(|n| *n == name)?;
@@ -81,27 +111,143 @@ pub(super) fn draw_figures(
         .file_stem()
         .map_or(String::new(), |n| n.to_string_lossy().into_owned());
     let interrupted = rows.iter().filter(|r| r.interrupted()).count();
-    let title = match interrupted {
-        0 => format!("{name}: sweep of {}", definition.key),
-        n => format!(
-            "{name}: sweep of {} (interrupted: {n} of {} runs unfinished)",
-            definition.key,
-            rows.len()
-        ),
+    // The scene as set: its name and every override, quotes left out.
+    let set: Vec<String> = definition
+        .overrides
+        .iter()
+        .map(|o| o.replace('"', ""))
+        .collect();
+    let scene = match set.len() {
+        0 => name,
+        _ => format!("{name} [{}]", set.join(", ")),
     };
+    let unfinished = match interrupted {
+        0 => String::new(),
+        n => format!(" (interrupted: {n} of {} runs unfinished)", rows.len()),
+    };
+    let title = format!("{scene}: sweep of {}{unfinished}", definition.key);
     let path = out.join("fig1-deformation.svg");
     let fail = |path: &Path| {
         let path = path.to_path_buf();
         move |e: PlotError| OutputError::new(&path, std::io::Error::other(e.message))
     };
+    let spread = match packings {
+        0 | 1 => String::new(),
+        n => format!(", mean of {n} packings ± 1 s.d."),
+    };
     line_chart(
         &path,
-        &format!("{title}, P(ε) averaged over run.pressure_window"),
-        "strain ε (averaged)",
-        "pressure (MPa)",
+        &format!("{scene}: P(ε){spread}{unfinished}"),
+        "strain ε (trailing mean over run.pressure_window)",
+        "pressure (MPa, trailing mean)",
         &deformation,
+        &bands,
     )
     .map_err(fail(&path))?;
     let path = out.join("fig2-energies.svg");
     grid(&path, &title, &energies, true).map_err(fail(&path))
+}
+
+/// A curve's points (x, y).
+type Curve = Vec<(f64, f64)>;
+
+/// The points `(x, y·10⁻⁶)` of two columns (a pressure in MPa against a strain).
+fn pairs_of(x: &[f64], y: &[f64]) -> Curve {
+    x.iter().zip(y).map(|(&a, &b)| (a, b * 1e-6)).collect()
+}
+
+/// The mean curve of the runs' columns `x` and `y` (a pressure, drawn in MPa), row by row over
+/// the rows all runs have, and with two runs or more its band: the outline of the mean ± one
+/// standard deviation of `y`.
+fn mean_curve(runs: &[Vec<Vec<f64>>], x: usize, y: usize) -> (Curve, Option<Curve>) {
+    let length = runs
+        .iter()
+        .map(|r| r[x].len().min(r[y].len()))
+        .min()
+        .unwrap_or(0);
+    let mut mean = Vec::with_capacity(length);
+    let (mut upper, mut lower) = (Vec::new(), Vec::new());
+    for row in 0..length {
+        let xs: Vec<f64> = runs.iter().map(|r| r[x][row]).collect();
+        let ys: Vec<f64> = runs.iter().map(|r| r[y][row] * 1e-6).collect();
+        let (Some(mx), _) = mean_and_std(&xs) else {
+            continue;
+        };
+        let (Some(my), spread) = mean_and_std(&ys) else {
+            continue;
+        };
+        mean.push((mx, my));
+        if let Some(sd) = spread {
+            upper.push((mx, my + sd));
+            lower.push((mx, my - sd));
+        }
+    }
+    let band = (runs.len() > 1).then(|| {
+        lower.reverse();
+        upper.extend(lower);
+        upper
+    });
+    (mean, band)
+}
+
+/// The legend's name of a swept value: `P_pl = 4·10⁹ Pa` and `P_pl → ∞` for the plasticity
+/// limit, `KEY = VALUE` for any other key.
+fn value_label(key: &str, value: &str) -> String {
+    if key != "contact.p_pl" {
+        return format!("{key} = {value}");
+    }
+    let text = value.trim_matches('"');
+    match text.parse::<f64>() {
+        Ok(p) if p.is_infinite() => "P_pl → ∞".into(),
+        Ok(p) if p > 0.0 => format!("P_pl = {} Pa", powers_of_ten(p)),
+        _ => format!("P_pl = {text}"),
+    }
+}
+
+/// `4·10⁹`, `10⁹`, `2.5·10⁸`: a positive number as a mantissa and a power of ten.
+fn powers_of_ten(value: f64) -> String {
+    let exponent = value.log10().floor() as i32;
+    let mantissa = value / 10f64.powi(exponent);
+    let mantissa = (mantissa * 1e6).round() / 1e6;
+    let superscript: String = exponent
+        .to_string()
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹']
+                [d.to_digit(10).unwrap_or(0) as usize],
+        })
+        .collect();
+    if mantissa == 1.0 {
+        format!("10{superscript}")
+    } else {
+        format!("{mantissa}·10{superscript}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_plasticity_limit_reads_as_a_pressure() {
+        assert_eq!(value_label("contact.p_pl", "inf"), "P_pl → ∞");
+        assert_eq!(value_label("contact.p_pl", "4e9"), "P_pl = 4·10⁹ Pa");
+        assert_eq!(value_label("contact.p_pl", "1e9"), "P_pl = 10⁹ Pa");
+        assert_eq!(value_label("contact.p_pl", "2.5e8"), "P_pl = 2.5·10⁸ Pa");
+        assert_eq!(value_label("run.dt", "1e-7"), "run.dt = 1e-7");
+    }
+
+    #[test]
+    fn the_mean_curve_and_its_band() {
+        let run = |p: f64| vec![vec![0.0, 0.1], vec![0.0, p * 1e6]];
+        let (mean, band) = mean_curve(&[run(1.0), run(3.0)], 0, 1);
+        assert_eq!(mean, vec![(0.0, 0.0), (0.1, 2.0)]);
+        let sd = 2f64.sqrt();
+        assert_eq!(
+            band.unwrap(),
+            vec![(0.0, 0.0), (0.1, 2.0 + sd), (0.1, 2.0 - sd), (0.0, 0.0)]
+        );
+        assert_eq!(mean_curve(&[run(1.0)], 0, 1).1, None);
+    }
 }

@@ -1,0 +1,120 @@
+//! Every figure a run, a sweep and a trade-off write is an SVG that parses, with the series it
+//! should hold: Fig. 1 of a sweep of several packings a band per value, and of one packing none;
+//! the legend names each value in the paper's units.
+
+mod common;
+
+use std::path::Path;
+
+use common::dem2d;
+
+/// Every SVG in `folder` (not its subfolders), each parsed: its name and its text.
+fn figures(folder: &Path) -> Vec<(String, String)> {
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir(folder).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "svg") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            roxmltree::Document::parse(&text)
+                .unwrap_or_else(|e| panic!("{} does not parse: {e}", path.display()));
+            found.push((path.file_name().unwrap().to_string_lossy().into(), text));
+        }
+    }
+    found.sort();
+    found
+}
+
+/// How many elements named `tag` the SVG `text` holds.
+fn count(text: &str, tag: &str) -> usize {
+    let document = roxmltree::Document::parse(text).unwrap();
+    document
+        .descendants()
+        .filter(|n| n.tag_name().name() == tag)
+        .count()
+}
+
+/// A short sweep of `small` over two values of P_pl on `seeds` packings.
+fn sweep(out: &Path, seeds: &str) {
+    let done = dem2d(&[
+        "sweep",
+        "small",
+        "--key",
+        "contact.p_pl",
+        "--values",
+        "inf,1e9",
+        "--seeds",
+        seeds,
+        "--engine",
+        "reference",
+        "--set",
+        "run.t_end=6e-4",
+        "--set",
+        "record.pairs=[[0, 1]]",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        done.status.success(),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+}
+
+#[test]
+fn every_figure_of_a_sweep_and_its_runs_parses_with_its_series() {
+    let dir = tempfile::tempdir().unwrap();
+    let (several, one) = (dir.path().join("several"), dir.path().join("one"));
+    sweep(&several, "2");
+    sweep(&one, "1");
+    let of_sweep = figures(&several);
+    let names: Vec<&str> = of_sweep.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["fig1-deformation.svg", "fig2-energies.svg"]);
+    let fig1 = &of_sweep[0].1;
+    // A band per value, behind its mean curve; the legend in the paper's units.
+    assert_eq!(count(fig1, "polygon"), 2);
+    assert!(
+        fig1.contains("P_pl → ∞") && fig1.contains("P_pl = 10⁹ Pa"),
+        "{fig1}"
+    );
+    assert!(fig1.contains("mean of 2 packings"));
+    let single = figures(&one);
+    assert_eq!(count(&single[0].1, "polygon"), 0);
+    assert_ne!(single[0].1, *fig1);
+    // Each run's own figures, and its pair's.
+    for run in ["p_pl=inf-seed1", "p_pl=1e9-seed2"] {
+        let names: Vec<String> = figures(&several.join(run))
+            .into_iter()
+            .map(|(n, _)| n)
+            .collect();
+        for expected in ["deformation.svg", "energies.svg", "pair-0-1.svg"] {
+            assert!(names.iter().any(|n| n == expected), "{run}: {names:?}");
+        }
+    }
+}
+
+#[test]
+fn the_trade_off_figure_parses() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tradeoff");
+    let done = dem2d(&[
+        "tradeoff",
+        "small",
+        "--dt-factors",
+        "1,2",
+        "--engine",
+        "reference",
+        "--set",
+        "run.t_end=3e-4",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        done.status.success(),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+    let names: Vec<String> = figures(&out).into_iter().map(|(n, _)| n).collect();
+    assert_eq!(names, ["tradeoff.svg"]);
+}
