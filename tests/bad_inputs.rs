@@ -208,6 +208,10 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
             &["run.pressure_window", "run.t_end"],
         ),
         ("run.checkpoint_interval=-1", &["run.checkpoint_interval"]),
+        ("run.relax=-1e-3", &["run.relax", "≥ 0"]),
+        ("run.relax=inf", &["run.relax", "finite"]),
+        ("run.rest_energy=0", &["run.rest_energy", "(0, 1)"]),
+        ("run.rest_energy=1", &["run.rest_energy", "(0, 1)"]),
         (
             "run.checkpoint_interval=1e-9",
             &["run.checkpoint_interval", "1e5"],

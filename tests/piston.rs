@@ -429,3 +429,58 @@ fn a_summary_reads_back_to_the_file_it_was_written_as() {
     let refused = Summary::read(&path).unwrap_err().to_string();
     assert!(refused.contains("summary.json"), "{refused}");
 }
+
+/// `run.relax` carries a run past `t_end` with the load over until the medium is at rest or the
+/// relaxation is spent; without it the run is the one it always was.
+#[test]
+fn a_relaxation_runs_on_after_the_load_until_the_medium_is_at_rest_or_its_time_is_spent() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = ["run.engine=\"reference\"", "packing.count=100"];
+    let plain = run_in(&load("small", &base), &dir.path().join("plain"));
+    let mut spent = base.to_vec();
+    spent.push("run.relax=1e-3");
+    let spent = run_in(&load("small", &spent), &dir.path().join("spent"));
+    // Undamped, the medium does not come to rest within a millisecond: the run takes it all.
+    assert!(spent.stop_reason.completed() && !spent.at_rest, "{spent:?}");
+    assert!((spent.time - 4e-3).abs() < 2.0 * spent.dt, "{}", spent.time);
+    // The same run to t_end: the relaxation changes nothing before it.
+    assert_eq!(
+        spent.residual_strain.to_bits(),
+        plain.residual_strain.to_bits()
+    );
+    let rows = |name: &str| {
+        let text = std::fs::read_to_string(dir.path().join(name).join("timeseries.csv")).unwrap();
+        text.lines().map(String::from).collect::<Vec<_>>()
+    };
+    let (plain_rows, spent_rows) = (rows("plain"), rows("spent"));
+    assert!(spent_rows.len() > plain_rows.len());
+    assert_eq!(
+        spent_rows[..plain_rows.len() - 1],
+        plain_rows[..plain_rows.len() - 1]
+    );
+    // A threshold the medium is below at once ends the run at the first row after t_end.
+    let mut rest = base.to_vec();
+    rest.extend(["run.relax=1e-3", "run.rest_energy=0.99"]);
+    let rested = run_in(&load("small", &rest), &dir.path().join("rested"));
+    assert!(
+        rested.stop_reason.completed() && rested.at_rest,
+        "{rested:?}"
+    );
+    assert!(
+        rested.time > 3e-3 && rested.time < 3.2e-3,
+        "{}",
+        rested.time
+    );
+    assert!(rested.rest_kinetic_fraction < 0.99);
+    // The load must be over.
+    let refused = load_err("small", &["run.relax=1e-3", "run.t_end=1e-3"]);
+    assert!(
+        refused.contains("run.relax") && refused.contains("piston.t_max"),
+        "{refused}"
+    );
+}
+
+fn load_err(name: &str, settings: &[&str]) -> String {
+    let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
+    Scene::load(name, &settings).unwrap_err().to_string()
+}

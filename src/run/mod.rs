@@ -261,6 +261,17 @@ pub struct Summary {
     /// `strain_avg` where the averaged pressure first returns to 0 after its peak (the piston
     /// off the packing for a whole window), else at the end (see [`Figures::residual_strain`]).
     pub residual_strain: f64,
+    /// The massif's own strain at the end, of its top layer (the elements within 2r of the
+    /// highest at t = 0): `(h(0) − h)/h(0)`, h the layer's mean height; the strain at rest when
+    /// `at_rest`.
+    #[serde(default)]
+    pub rest_strain: f64,
+    /// The elements' kinetic energy E_k + E_r at the end over the largest W_ext.
+    #[serde(default)]
+    pub rest_kinetic_fraction: f64,
+    /// Whether that is below `run.rest_energy`: the medium at rest.
+    #[serde(default)]
+    pub at_rest: bool,
     /// The ledger at the end, under the names of [`crate::engine::ledger::COLUMNS`].
     #[serde(rename = "energies")]
     pub ledger: Ledger,
@@ -342,6 +353,24 @@ fn read_number_or_inf<'de, D: Deserializer<'de>>(deserializer: D) -> Result<f64,
     }
 }
 
+/// The elements whose centre among `centres` lies within 2r of the highest: the massif's top
+/// layer, whose mean height gives the strain at rest.
+fn top_layer(centres: &[[f64; 2]], radius: f64) -> Vec<usize> {
+    let highest = centres
+        .iter()
+        .map(|c| c[1])
+        .fold(f64::NEG_INFINITY, f64::max);
+    (0..centres.len())
+        .filter(|&k| centres[k][1] >= highest - 2.0 * radius)
+        .collect()
+}
+
+/// The mean height (m) of the tops `y + r` of the elements `layer` among `centres`.
+fn mean_top(centres: &[[f64; 2]], layer: &[usize], radius: f64) -> f64 {
+    let sum: f64 = layer.iter().map(|&k| centres[k][1]).sum();
+    sum / layer.len().max(1) as f64 + radius
+}
+
 /// How many of `heights` (m) lie in each tenth of the depth below `top` (m).
 fn depth_histogram(heights: &[f64], top: f64) -> [usize; 10] {
     let mut bins = [0; 10];
@@ -381,9 +410,26 @@ struct Gauge {
     width: f64,
     radius: f64,
     readings: Readings,
+    /// The massif's top layer: the elements whose centre lay within 2r of the highest at t = 0.
+    top_layer: Vec<usize>,
+    /// Its mean height at t = 0 (m).
+    initial_top: f64,
 }
 
 impl Gauge {
+    /// The mean height (m) of the top layer's tops, `y + r`.
+    fn massif_top(&self, core: &Core) -> f64 {
+        let centres: Vec<[f64; 2]> = self.top_layer.iter().map(|&k| core.position(k)).collect();
+        let all: Vec<usize> = (0..centres.len()).collect();
+        mean_top(&centres, &all, self.radius)
+    }
+
+    /// The massif's own strain, of its top layer: `(h(0) − h)/h(0)`, h the mean height of the
+    /// layer's tops over the floor.
+    fn massif_strain(&self, core: &Core) -> f64 {
+        (self.initial_top - self.massif_top(core)) / self.initial_top
+    }
+
     fn strain(&self, core: &Core) -> f64 {
         strain(self.initial_piston_y, core.piston().0)
     }
@@ -439,6 +485,17 @@ impl Gauge {
     }
 
     /// Largest imbalance over the rows and checks / largest work, 0 before any work.
+    /// The elements' kinetic energy `E_k + E_r` in `ledger` over the largest W_ext so far (0
+    /// before any work).
+    fn kinetic_fraction(&self, ledger: &Ledger) -> f64 {
+        let kinetic = ledger.kinetic + ledger.rotational;
+        if self.readings.max_work > 0.0 {
+            kinetic / self.readings.max_work
+        } else {
+            0.0
+        }
+    }
+
     fn max_energy_error(&self) -> f64 {
         if self.readings.max_work > 0.0 {
             self.readings.max_imbalance / self.readings.max_work
@@ -475,6 +532,10 @@ struct PistonRun<'r, 'o, 'p, 'c> {
     earlier_seconds: f64,
     started: Instant,
     step: (String, bool),
+    /// The step after which the run relaxes, and the kinetic energy (of the largest W_ext)
+    /// below which the relaxation ends the run (`run.relax`, `run.rest_energy`).
+    relax_from: u64,
+    rest_energy: f64,
 }
 
 impl PistonRun<'_, '_, '_, '_> {
@@ -533,10 +594,14 @@ impl PistonRun<'_, '_, '_, '_> {
             }
         }
         let core = engine.core();
+        let mut at_rest = false;
         let balance = if steps % self.record_every == 0 || steps == total_steps || interrupted {
             let row = self.gauge.row(core);
             for observer in self.observers.iter_mut() {
                 observer.row(&row, core)?;
+            }
+            if steps > self.relax_from {
+                at_rest = self.gauge.kinetic_fraction(&row.ledger) < self.rest_energy;
             }
             Some((row.energy_error, row.ledger.total()))
         } else if steps % ENERGY_CHECK_STEPS == 0 {
@@ -561,7 +626,11 @@ impl PistonRun<'_, '_, '_, '_> {
         if let (Some(checkpoint), Some(checkpoints)) = (pending, self.checkpoints.as_deref_mut()) {
             checkpoints.keep(&checkpoint)?;
         }
-        Ok(interrupted.then_some(StopReason::Interrupted))
+        if interrupted {
+            return Ok(Some(StopReason::Interrupted));
+        }
+        // The relaxation ends as planned once the medium is at rest.
+        Ok(at_rest.then_some(StopReason::Completed))
     }
 }
 
@@ -647,6 +716,7 @@ pub fn run_from(
             format!("the initial state is unusable: {fault}"),
         )
     })?;
+    let top_layer = top_layer(&resolved.centres, law.radius());
     let gauge = Gauge {
         drive,
         initial_piston_y: resolved.initial_piston_y(),
@@ -659,6 +729,8 @@ pub fn run_from(
             max_work: 0.0,
             max_imbalance: 0.0,
         },
+        initial_top: mean_top(&resolved.centres, &top_layer, law.radius()),
+        top_layer,
     };
     let mut piston = PistonRun {
         resolved,
@@ -673,6 +745,8 @@ pub fn run_from(
         started: Instant::now(),
         // The step's reason and whether it is automatic, as the run first resolved them.
         step: (resolved.dt_reason.clone(), resolved.dt_automatic),
+        relax_from: resolved.relax_from_step(),
+        rest_energy: scene.run.rest_energy,
     };
     // A resumed run first finishes the step its checkpoint was taken in: its row and checks.
     let resumed = from.is_some();
@@ -757,6 +831,9 @@ pub fn run_from(
         peak_pressure_avg: averaged.peak_pressure,
         strain_at_peak_avg: averaged.strain_at_peak,
         residual_strain: averaged.residual_strain(),
+        rest_strain: gauge.massif_strain(core),
+        rest_kinetic_fraction: gauge.kinetic_fraction(&ledger),
+        at_rest: gauge.kinetic_fraction(&ledger) < scene.run.rest_energy,
         ledger,
         total: ledger.total(),
         max_energy_error: gauge.max_energy_error(),

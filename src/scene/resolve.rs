@@ -313,8 +313,13 @@ impl Resolved {
         top_of(&self.centres) + self.scene.material.radius
     }
 
-    /// Steps to `t_end`.
+    /// Steps to `t_end` and the relaxation after it (`run.relax`), the most a run takes.
     pub fn total_steps(&self) -> u64 {
+        ((self.scene.run.t_end + self.scene.run.relax) / self.dt).round() as u64
+    }
+
+    /// The step at `run.t_end`, after which the run relaxes (`run.relax`).
+    pub fn relax_from_step(&self) -> u64 {
         (self.scene.run.t_end / self.dt).round() as u64
     }
 

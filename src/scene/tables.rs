@@ -260,6 +260,12 @@ pub struct Run {
     pub accuracy: Accuracy,
     /// End time (s); the paper's load lasts 2.2 ms, 3 ms shows the unloading.
     pub t_end: f64,
+    /// Time (s) the run may go on after `t_end`, the load over, to let the medium come to rest
+    /// (`run.rest_energy`): it stops at rest or once this has passed; 0 (default): at `t_end`.
+    pub relax: f64,
+    /// The medium is at rest once its elements' kinetic energy E_k + E_r is below this fraction
+    /// of the largest W_ext, in (0, 1); read at every recorded row of the relaxation.
+    pub rest_energy: f64,
     /// Stop when some δ/r exceeds this (centres nearly crossing beyond it), in (0, 1).
     pub max_approach_over_r: f64,
     /// Stop when |W_ext − E_total|/max W_ext exceeds this, in (0, 1].
@@ -287,6 +293,8 @@ impl Default for Run {
             dt: Setting::Auto,
             accuracy: Accuracy::Default,
             t_end: 3.0e-3,
+            relax: 0.0,
+            rest_energy: 1e-3,
             max_approach_over_r: 0.5,
             max_energy_error: 0.05,
             record_interval: Setting::Auto,

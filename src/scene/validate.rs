@@ -98,6 +98,8 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "record.pairs" => "a list of [i, j] element indices, i ≠ j, or \"auto\"",
         "run.pressure_window" => "\"auto\" or a time in s, at most run.t_end",
         "run.accuracy" => "\"fast\", \"default\" or \"fine\"",
+        "run.relax" => "a time ≥ 0 in s",
+        "run.rest_energy" => "a number in (0, 1)",
         "run.rapier_pipeline" => "\"skin\" or \"every_step\"",
         "run.max_approach_over_r" => "a number in (0, 1)",
         "run.max_energy_error" => "a number in (0, 1]",
@@ -222,6 +224,19 @@ pub fn check(scene: &Scene) -> Check {
     let r = &scene.run;
     positive_or_auto("run.dt", r.dt)?;
     positive("run.t_end", r.t_end)?;
+    non_negative("run.relax", r.relax)?;
+    if r.relax > 0.0 && r.t_end < scene.piston.t_max {
+        return Err((
+            "run.relax",
+            format!(
+                "relaxes the medium once the load is over: it needs run.t_end ≥ piston.t_max = {} \
+                 s, found run.t_end = {} s",
+                short(scene.piston.t_max),
+                short(r.t_end)
+            ),
+        ));
+    }
+    open_interval("run.rest_energy", r.rest_energy, 0.0, 1.0)?;
     open_interval("run.max_approach_over_r", r.max_approach_over_r, 0.0, 1.0)?;
     if !(r.max_energy_error > 0.0 && r.max_energy_error <= 1.0) {
         return Err((
