@@ -27,7 +27,7 @@ use super::statistics::mean_and_std;
 use super::sweep::{figure_index, figures, members, sweep, Definition, Figure, Row, Shard};
 use super::Execution;
 use crate::engine::EngineKind;
-use crate::output::folder::default_folder;
+use crate::output::folder::{default_folder, scene_name};
 use crate::output::record::read_columns;
 use crate::report::plots::{grid, Panel, Series, PALETTE};
 use crate::run::{OutputError, RunError, Summary};
@@ -383,6 +383,8 @@ fn write(
     let path = out.join("tradeoff.json");
     let text = serde_json::to_string_pretty(convergence).expect("convergence serializes");
     std::fs::write(&path, text + "\n").map_err(|e| OutputError::new(&path, e))?;
+    // Against the step, not the wall time: the step is what the user sets, and the wall time
+    // of a run is noisy here (±25 %); its cost is in tradeoff.csv.
     let series = |column: usize, label: &str| -> Vec<Series> {
         plan.engines
             .iter()
@@ -394,31 +396,36 @@ fn write(
                 points: lines
                     .iter()
                     .filter(|l| l.engine == *engine)
-                    .filter_map(|l| Some((l.values[2]?, l.values[column].filter(|v| *v > 0.0)?)))
-                    .map(|(wall, value)| (wall.log10(), value.log10()))
+                    .filter_map(|l| Some((l.values[0]?, l.values[column].filter(|v| *v > 0.0)?)))
+                    .map(|(dt, value)| (dt.log10(), value.log10()))
                     .collect(),
             })
             .collect()
     };
+    let factors: Vec<String> = plan.factors.iter().map(|f| format!("{f}")).collect();
     let curve = 5 + FIGURES.len();
     let panels = [
         Panel {
             caption: "deviation of the averaged pressure curve from the finest run".into(),
-            x_label: "log10 wall time (s)".into(),
-            y_label: "log10 deviation".into(),
+            x_label: "log10 of the step dt (s)".into(),
+            y_label: "log10 of the deviation".into(),
             lines: series(curve, "dev_pressure_curve"),
         },
         Panel {
-            caption: "energy error".into(),
-            x_label: "log10 wall time (s)".into(),
-            y_label: "log10 max_energy_error".into(),
+            caption: "largest energy error".into(),
+            x_label: "log10 of the step dt (s)".into(),
+            y_label: "log10 of max_energy_error".into(),
             lines: series(4, "max_energy_error"),
         },
     ];
     let path = out.join("tradeoff.svg");
     grid(
         &path,
-        &format!("{}: speed against accuracy", plan.scene.display()),
+        &format!(
+            "{}: accuracy against the step, at {} × the automatic step",
+            scene_name(&plan.scene),
+            factors.join(", ")
+        ),
         &panels,
         false,
     )
