@@ -84,6 +84,10 @@ fn save(path: &Path, svg: &str) -> Result<(), PlotError> {
 struct Axes<'a> {
     caption: &'a str,
     caption_size: u32,
+    /// Of the tick labels and the axis descriptions.
+    label_size: u32,
+    /// Whether the chart draws its own legend.
+    legend: bool,
     x_label: &'a str,
     y_label: &'a str,
     x: std::ops::Range<f64>,
@@ -103,6 +107,8 @@ fn draw_on(area: &Area, axes: &Axes, lines: &[Series], bands: &[Band]) -> Result
         .configure_mesh()
         .x_desc(axes.x_label)
         .y_desc(axes.y_label)
+        .label_style(("sans-serif", axes.label_size))
+        .axis_desc_style(("sans-serif", axes.label_size))
         .draw()
         .map_err(|e| text(&e))?;
     for band in bands {
@@ -120,6 +126,9 @@ fn draw_on(area: &Area, axes: &Axes, lines: &[Series], bands: &[Band]) -> Result
             .map_err(|e| text(&e))?
             .label(line.label.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+    }
+    if !axes.legend {
+        return Ok(());
     }
     chart
         .configure_series_labels()
@@ -241,6 +250,8 @@ pub fn line_chart(
     let axes = Axes {
         caption: title,
         caption_size: 22,
+        label_size: 12,
+        legend: true,
         x_label,
         y_label,
         x,
@@ -295,6 +306,8 @@ pub fn grid(path: &Path, title: &str, panels: &[Panel], same_axes: bool) -> Resu
         let axes = Axes {
             caption: &panel.caption,
             caption_size: 18,
+            label_size: 12,
+            legend: true,
             x_label: &panel.x_label,
             y_label: &panel.y_label,
             x,
@@ -304,6 +317,71 @@ pub fn grid(path: &Path, title: &str, panels: &[Panel], same_axes: bool) -> Resu
     }
     root.present().map_err(|e| fail(e.to_string()))?;
     drop((root, canvas));
+    save(path, &svg)
+}
+
+/// Draws the panels in a grid of `columns` under `title`, on the axes of all their lines together,
+/// with one legend under the grid for `legend` (each entry a line of the panels), in fonts that
+/// read at 1200 px wide.
+pub fn grid_with_legend(
+    path: &Path,
+    title: &str,
+    panels: &[Panel],
+    columns: usize,
+    legend: &[Series],
+) -> Result<(), PlotError> {
+    let fail = |message: String| PlotError {
+        path: path.display().to_string(),
+        message,
+    };
+    let columns = columns.clamp(1, panels.len().max(1));
+    let rows = panels.len().div_ceil(columns).max(1);
+    let per_row = legend.len().div_ceil(4).max(1) as u32;
+    let legend_height = 30 * per_row + 20;
+    let size = (600 * columns as u32, 420 * rows as u32 + 50 + legend_height);
+    let mut svg = String::new();
+    let canvas = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+    canvas.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    let root = canvas
+        .titled(title, ("sans-serif", 26))
+        .map_err(|e| fail(e.to_string()))?;
+    let (charts, key) = root.split_vertically(root.dim_in_pixel().1 - legend_height);
+    let all: Vec<&Series> = panels.iter().flat_map(|p| &p.lines).collect();
+    let (x, y) = ranges(&all);
+    for (area, panel) in charts.split_evenly((rows, columns)).iter().zip(panels) {
+        let axes = Axes {
+            caption: &panel.caption,
+            caption_size: 22,
+            label_size: 16,
+            legend: false,
+            x_label: &panel.x_label,
+            y_label: &panel.y_label,
+            x: x.clone(),
+            y: y.clone(),
+        };
+        draw_on(area, &axes, &panel.lines, &[]).map_err(fail)?;
+    }
+    let width = size.0 as i32;
+    let slot = (width - 40) / 4;
+    for (k, line) in legend.iter().enumerate() {
+        let (column, row) = ((k % 4) as i32, (k / 4) as i32);
+        let (left, top) = (20 + column * slot, 10 + row * 30);
+        let [red, green, blue] = line.colour;
+        let style = RGBColor(red, green, blue).stroke_width(line.width.max(2));
+        key.draw(&PathElement::new(
+            vec![(left, top + 10), (left + 36, top + 10)],
+            style,
+        ))
+        .map_err(|e| fail(e.to_string()))?;
+        key.draw(&Text::new(
+            line.label.clone(),
+            (left + 44, top + 2),
+            ("sans-serif", 16),
+        ))
+        .map_err(|e| fail(e.to_string()))?;
+    }
+    root.present().map_err(|e| fail(e.to_string()))?;
+    drop((charts, key, root, canvas));
     save(path, &svg)
 }
 

@@ -11,7 +11,7 @@ use super::{Definition, Row};
 use crate::engine::ledger::columns;
 use crate::output::observers::energy_lines;
 use crate::output::record::read_columns_where_present;
-use crate::report::plots::{grid, line_chart, Band, Panel, PlotError, Series, PALETTE};
+use crate::report::plots::{grid_with_legend, line_chart, Band, Panel, PlotError, Series, PALETTE};
 use crate::run::OutputError;
 use crate::studies::statistics::mean_and_std;
 
@@ -98,12 +98,15 @@ pub(super) fn draw_figures(
                     .collect()
             })
         });
-        energies.push(Panel {
-            caption: label,
-            x_label: "time (ms)".into(),
-            y_label: "energy (J)".into(),
-            lines,
-        });
+        energies.push((
+            value.clone(),
+            Panel {
+                caption: label,
+                x_label: "time (ms)".into(),
+                y_label: "energy (J)".into(),
+                lines,
+            },
+        ));
     }
     deformation.extend(applied);
     let name = definition
@@ -144,8 +147,63 @@ pub(super) fn draw_figures(
         &bands,
     )
     .map_err(fail(&path))?;
+    let (panels, legend) = energy_panels(&definition.key, energies);
+    let columns = if panels.len() <= 4 { 2 } else { 3 };
     let path = out.join("fig2-energies.svg");
-    grid(&path, &title, &energies, true).map_err(fail(&path))
+    grid_with_legend(&path, &title, &panels, columns, &legend).map_err(fail(&path))
+}
+
+/// The panels of Fig. 2 and their one legend. In a sweep of `contact.p_pl` with the elastic law
+/// among other values, as the paper's 2×2 of 4, 3, 2 and 1·10⁹ Pa, the elastic run is no panel
+/// of its own: its E_k and E_d are drawn in grey in every other panel, for reference.
+fn energy_panels(key: &str, energies: Vec<(String, Panel)>) -> (Vec<Panel>, Vec<Series>) {
+    let elastic = |value: &str| {
+        value
+            .trim_matches('"')
+            .parse::<f64>()
+            .is_ok_and(f64::is_infinite)
+    };
+    let reference = (key == "contact.p_pl" && energies.len() > 2)
+        .then(|| energies.iter().position(|(v, _)| elastic(v)))
+        .flatten();
+    let mut legend: Vec<Series> = energies
+        .first()
+        .map(|(_, p)| p.lines.clone())
+        .unwrap_or_default();
+    let Some(reference) = reference else {
+        return (energies.into_iter().map(|(_, p)| p).collect(), legend);
+    };
+    let grey = [150, 150, 150];
+    let shown: Vec<Series> = energies[reference]
+        .1
+        .lines
+        .iter()
+        .filter(|l| l.label.starts_with("E_k ") || l.label.starts_with("E_d "))
+        .map(|l| Series {
+            label: format!("P_pl → ∞: {}", l.label),
+            colour: grey,
+            width: 1,
+            points: l.points.clone(),
+        })
+        .collect();
+    legend.push(Series {
+        label: "P_pl → ∞: E_k and E_d, for reference".into(),
+        colour: grey,
+        width: 1,
+        points: Vec::new(),
+    });
+    let panels = energies
+        .into_iter()
+        .enumerate()
+        .filter(|(k, _)| *k != reference)
+        .map(|(_, (_, mut panel))| {
+            let mut lines = shown.clone();
+            lines.append(&mut panel.lines);
+            panel.lines = lines;
+            panel
+        })
+        .collect();
+    (panels, legend)
 }
 
 /// A curve's points (x, y).
