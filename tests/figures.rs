@@ -1,6 +1,7 @@
 //! Every figure a run, a sweep and a trade-off write is an SVG that parses, with the series it
 //! should hold: Fig. 1 of a sweep of several packings a band per value, and of one packing none;
-//! the legend names each value in the paper's units.
+//! the legend names each value in the paper's units. Each run of the sweep also writes its P(ε),
+//! its ledger, a pair's history and the force chains.
 
 mod common;
 
@@ -33,9 +34,19 @@ fn count(text: &str, tag: &str) -> usize {
         .count()
 }
 
+/// Runs `dem2d` with `args`, which must succeed.
+fn succeed(args: &[&str]) {
+    let done = dem2d(args);
+    assert!(
+        done.status.success(),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+}
+
 /// A short sweep of `small` over two values of P_pl on `seeds` packings.
 fn sweep(out: &Path, seeds: &str) {
-    let done = dem2d(&[
+    succeed(&[
         "sweep",
         "small",
         "--key",
@@ -50,15 +61,12 @@ fn sweep(out: &Path, seeds: &str) {
         "run.t_end=6e-4",
         "--set",
         "record.pairs=[[0, 1]]",
+        "--set",
+        "record.force_chains=true",
         "--quiet",
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(
-        done.status.success(),
-        "{}",
-        String::from_utf8_lossy(&done.stderr)
-    );
 }
 
 #[test]
@@ -87,7 +95,12 @@ fn every_figure_of_a_sweep_and_its_runs_parses_with_its_series() {
             .into_iter()
             .map(|(n, _)| n)
             .collect();
-        for expected in ["deformation.svg", "energies.svg", "pair-0-1.svg"] {
+        for expected in [
+            "deformation.svg",
+            "energies.svg",
+            "pair-0-1.svg",
+            "forces.svg",
+        ] {
             assert!(names.iter().any(|n| n == expected), "{run}: {names:?}");
         }
     }
@@ -97,7 +110,7 @@ fn every_figure_of_a_sweep_and_its_runs_parses_with_its_series() {
 fn the_trade_off_figure_parses() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tradeoff");
-    let done = dem2d(&[
+    succeed(&[
         "tradeoff",
         "small",
         "--dt-factors",
@@ -110,11 +123,6 @@ fn the_trade_off_figure_parses() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(
-        done.status.success(),
-        "{}",
-        String::from_utf8_lossy(&done.stderr)
-    );
     let names: Vec<String> = figures(&out).into_iter().map(|(n, _)| n).collect();
     assert_eq!(names, ["tradeoff.svg"]);
 }
