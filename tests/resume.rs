@@ -22,6 +22,16 @@ fn rerun_of(dir: &Path, settings: &[&str]) -> Resolved {
 
 /// `summary.json` without the fields that measure the machine, without `dt_reason` (a rerun of
 /// a resolved `scene.toml` says its step is given) and without `skip`.
+/// `small` with `settings` (its `run.t_end` 1.5 ms) run whole into `long`, and to 0.61 ms into
+/// `short`, then resumed there to 1.5 ms: the resumed run's summary.
+fn stopped_and_resumed(settings: &[&str], long: &Path, short: &Path) -> dem2d::run::Summary {
+    let cancel = Cancel::new();
+    run_folder(&resolved("small", settings), long, false, &mut [], &cancel).unwrap();
+    let shorter = rerun_of(long, &["run.t_end=6.1e-4"]);
+    run_folder(&shorter, short, false, &mut [], &cancel).unwrap();
+    resume_folder(short, &["run.t_end=1.5e-3".into()], false, &cancel).unwrap()
+}
+
 fn summary_without_timing(dir: &Path, skip: &[&str]) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
     let mut summary: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -97,18 +107,7 @@ fn a_run_extended_by_resume_equals_the_longer_run_on_every_engine_and_pipeline()
             "run.t_end=1.5e-3",
         ];
         settings.extend(records);
-        run_folder(
-            &resolved("small", &settings),
-            &long,
-            false,
-            &mut [],
-            &Cancel::new(),
-        )
-        .unwrap();
-        let shorter = rerun_of(&long, &["run.t_end=6.1e-4"]);
-        run_folder(&shorter, &short, false, &mut [], &Cancel::new()).unwrap();
-        let summary =
-            resume_folder(&short, &["run.t_end=1.5e-3".into()], false, &Cancel::new()).unwrap();
+        let summary = stopped_and_resumed(&settings, &long, &short);
         assert!(summary.stop_reason.completed(), "{engine}/{pipeline}");
         let files = [
             "timeseries.csv",
@@ -136,18 +135,7 @@ fn every_law_resumes_to_the_bits_of_the_run_that_never_stopped() {
             "run.t_end=1.5e-3",
             "run.engine=\"reference\"",
         ];
-        run_folder(
-            &resolved("small", &settings),
-            &long,
-            false,
-            &mut [],
-            &Cancel::new(),
-        )
-        .unwrap();
-        let shorter = rerun_of(&long, &["run.t_end=6.1e-4"]);
-        run_folder(&shorter, &short, false, &mut [], &Cancel::new()).unwrap();
-        let summary =
-            resume_folder(&short, &["run.t_end=1.5e-3".into()], false, &Cancel::new()).unwrap();
+        let summary = stopped_and_resumed(&settings, &long, &short);
         assert!(summary.stop_reason.completed(), "{law}");
         assert_same_outputs(&long, &short, &["timeseries.csv"], &[]);
     }
