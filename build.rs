@@ -1,17 +1,14 @@
 //! The git commit the program is built from, when it is built from a checkout: `DEM2D_COMMIT`,
-//! the commit's hash with `-dirty` when the work tree differs from it, or unset (built from a
-//! packaged source, or without git). Every `summary.json` and `sweep.csv` names it.
+//! the commit's hash with `-dirty` when the sources it is built from differ from it, or unset
+//! (built from a packaged source, or without git). Every `summary.json` and `sweep.csv` names it.
 
 use std::process::Command;
 
+/// What the binary is built from.
+const SOURCES: [&str; 5] = ["src", "experiments", "Cargo.toml", "Cargo.lock", "build.rs"];
+
 fn main() {
-    for watched in [
-        ".git/HEAD",
-        ".git/index",
-        "src",
-        "experiments",
-        "Cargo.toml",
-    ] {
+    for watched in SOURCES {
         println!("cargo:rerun-if-changed={watched}");
     }
     let git = |args: &[&str]| {
@@ -34,9 +31,24 @@ fn main() {
     if !own {
         return;
     }
+    // A new commit moves HEAD, the branch it names, or the packed refs; a change staged or
+    // committed rewrites the index.
+    for state in ["HEAD", "index", "packed-refs"] {
+        if let Some(path) = git(&["rev-parse", "--git-path", state]) {
+            println!("cargo:rerun-if-changed={path}");
+        }
+    }
+    if let Some(branch) = git(&["symbolic-ref", "-q", "HEAD"]) {
+        if let Some(path) = git(&["rev-parse", "--git-path", &branch]) {
+            println!("cargo:rerun-if-changed={path}");
+        }
+    }
     if let Some(commit) = git(&["rev-parse", "HEAD"]) {
-        let dirty = git(&["status", "--porcelain", "--untracked-files=no"])
-            .is_some_and(|changes| !changes.is_empty());
+        // Dirty: the program's own sources differ from the commit (docs and tests do not change
+        // the binary).
+        let mut status = vec!["status", "--porcelain", "--untracked-files=no", "--"];
+        status.extend(SOURCES);
+        let dirty = git(&status).is_some_and(|changes| !changes.is_empty());
         let suffix = if dirty { "-dirty" } else { "" };
         println!("cargo:rustc-env=DEM2D_COMMIT={commit}{suffix}");
     }

@@ -484,18 +484,19 @@ impl Gauge {
         }
     }
 
-    /// Largest imbalance over the rows and checks / largest work, 0 before any work.
     /// The elements' kinetic energy `E_k + E_r` in `ledger` over the largest W_ext so far (0
     /// before any work).
     fn kinetic_fraction(&self, ledger: &Ledger) -> f64 {
         let kinetic = ledger.kinetic + ledger.rotational;
-        if self.readings.max_work > 0.0 {
-            kinetic / self.readings.max_work
+        let work = self.readings.max_work.max(ledger.external_work);
+        if work > 0.0 {
+            kinetic / work
         } else {
             0.0
         }
     }
 
+    /// Largest imbalance over the rows and checks / largest work, 0 before any work.
     fn max_energy_error(&self) -> f64 {
         if self.readings.max_work > 0.0 {
             self.readings.max_imbalance / self.readings.max_work
@@ -564,13 +565,19 @@ impl PistonRun<'_, '_, '_, '_> {
         }
         let (time, steps) = (engine.core().time(), engine.core().steps());
         let total_steps = self.context.total_steps;
+        let recorded = steps % self.record_every == 0 || steps == total_steps || interrupted;
+        // At rest the relaxation ends as planned, with its checkpoint and its row.
+        let at_rest = recorded
+            && steps > self.relax_from
+            && self.gauge.kinetic_fraction(&engine.core().ledger()) < self.rest_energy;
         // A checkpoint is of the state before this step's row, and is kept only once the
         // row's balance holds: an unstable state is never saved to be resumed.
         let mut pending = None;
         if let Some(checkpoints) = &self.checkpoints {
             let due = checkpoints.every().is_some_and(|every| steps % every == 0)
                 || steps == total_steps
-                || interrupted;
+                || interrupted
+                || at_rest;
             if due && stepped {
                 let run = RunState {
                     readings: self.gauge.readings.clone(),
@@ -594,14 +601,10 @@ impl PistonRun<'_, '_, '_, '_> {
             }
         }
         let core = engine.core();
-        let mut at_rest = false;
-        let balance = if steps % self.record_every == 0 || steps == total_steps || interrupted {
+        let balance = if recorded {
             let row = self.gauge.row(core);
             for observer in self.observers.iter_mut() {
                 observer.row(&row, core)?;
-            }
-            if steps > self.relax_from {
-                at_rest = self.gauge.kinetic_fraction(&row.ledger) < self.rest_energy;
             }
             Some((row.energy_error, row.ledger.total()))
         } else if steps % ENERGY_CHECK_STEPS == 0 {
@@ -637,7 +640,7 @@ impl PistonRun<'_, '_, '_, '_> {
 impl Experiment for PistonRun<'_, '_, '_, '_> {
     type End = Result<StopReason, RunError>;
 
-    fn before_step(&mut self, engine: &dyn Engine) -> Option<Self::End> {
+    fn before_step(&mut self, engine: &dyn Engine, _interrupted: bool) -> Option<Self::End> {
         (engine.core().steps() >= self.context.total_steps).then_some(Ok(StopReason::Completed))
     }
 

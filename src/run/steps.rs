@@ -2,9 +2,9 @@
 //! collision of [`crate::studies::collide`] are two [`Experiment`]s of [`step_loop`].
 //!
 //! The loop steps the engine and hands each state to the experiment, which records it, checks
-//! it and says whether to go on; it reads the caller's [`Cancel`] token after every step and
-//! tells the experiment, which decides what an interruption leaves behind (a last row and a
-//! checkpoint, or an error). The engine's faults end the loop through the experiment too, so
+//! it and says whether to go on; it reads the caller's [`Cancel`] token before and after every
+//! step and tells the experiment, which decides when to obey and what an interruption leaves
+//! behind (a last row and a checkpoint, or an error). The engine's faults end the loop through the experiment too, so
 //! that every way a run can end is the experiment's to report.
 
 use std::ops::ControlFlow;
@@ -17,8 +17,9 @@ pub trait Experiment {
     /// How it ends.
     type End;
 
-    /// Before a step: `Some` to end instead of stepping (its last step taken, a budget spent).
-    fn before_step(&mut self, engine: &dyn Engine) -> Option<Self::End>;
+    /// Before a step: `Some` to end instead of stepping (its last step taken, a budget spent, or,
+    /// `interrupted`, the cancel token set).
+    fn before_step(&mut self, engine: &dyn Engine, interrupted: bool) -> Option<Self::End>;
 
     /// After a step (`stepped`), or once before the first when the run resumes the step its
     /// checkpoint was taken in (not `stepped`): what it records and checks. `interrupted` when
@@ -45,7 +46,8 @@ pub fn step_loop<X: Experiment>(
     let mut stepped = !resumed;
     loop {
         if stepped {
-            if let Some(end) = experiment.before_step(engine) {
+            let interrupted = cancel.requested().is_some();
+            if let Some(end) = experiment.before_step(engine, interrupted) {
                 return end;
             }
             if let Err(fault) = engine.step() {

@@ -483,24 +483,22 @@ impl Experiment for Collision<'_> {
     /// The contact time (s).
     type End = Result<f64, CollideError>;
 
-    fn before_step(&mut self, engine: &dyn Engine) -> Option<Self::End> {
-        (engine.core().steps() - self.start_steps >= self.budget).then_some(Err(
-            CollideError::NoSeparation {
+    fn before_step(&mut self, engine: &dyn Engine, interrupted: bool) -> Option<Self::End> {
+        if engine.core().steps() - self.start_steps >= self.budget {
+            return Some(Err(CollideError::NoSeparation {
                 steps: self.budget,
                 dt: self.dt,
-            },
-        ))
+            }));
+        }
+        interrupted.then_some(Err(CollideError::Interrupted))
     }
 
     fn after_step(
         &mut self,
         engine: &dyn Engine,
         _stepped: bool,
-        interrupted: bool,
+        _interrupted: bool,
     ) -> ControlFlow<Self::End> {
-        if interrupted {
-            return ControlFlow::Break(Err(CollideError::Interrupted));
-        }
         let core = engine.core();
         let pair = pair(core);
         self.max_approach = self.max_approach.max(pair.approach);

@@ -185,7 +185,7 @@ mod tests {
             let exact = 1.0 - t / (2.0 + t * t).sqrt();
             assert!((student_two_sided(t, 2.0) - exact).abs() < 1e-12, "{t}");
         }
-        // The tables' 5 % points: 2.776 445 for 3 + 1 packings, 2.364 624 for 7 + 1.
+        // The tables' 5 % points: 2.776 445 for 4 + 1 packings, 2.364 624 for 7 + 1.
         assert!((student_two_sided(2.776_445, 4.0) - 0.05).abs() < 1e-6);
         assert!((student_two_sided(2.364_624, 7.0) - 0.05).abs() < 1e-6);
         assert_eq!(student_two_sided(0.0, 5.0), 1.0);

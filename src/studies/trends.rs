@@ -144,9 +144,9 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
             })
             .collect()
     };
-    let paired = |figure: &str, direction: Direction| -> Option<Paired> {
+    // Between the first and the last value with completed runs, the ends of the means' reading.
+    let paired = |figure: &str, direction: Direction, first: &String, last: &String| {
         let k = figure_index(figure)?;
-        let (first, last) = (order.first()?.1, order.last()?.1);
         let at = |value: &String, seed: u64| {
             rows.iter()
                 .find(|r| &r.value == value && r.seed == seed && r.completed())
@@ -225,7 +225,7 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
             holds,
             monotonic,
             exceeds_spread: first.std.zip(last.std).map(|(a, b)| whole.abs() > a + b),
-            paired: paired(figure, direction),
+            paired: paired(figure, direction, &first.value, &last.value),
             points,
             change: whole,
             relative_change,
@@ -305,7 +305,7 @@ pub fn markdown(trends: &[Trend]) -> String {
                     p.t,
                     p.p_value
                 ),
-                None => "one packing".into(),
+                None => "fewer than two packings completed at both ends".into(),
             };
             text.push_str(&format!(
                 "| {} | `{}` | {} | {} | {} | {:.4e} ({}) | {} | {} |\n",
@@ -380,7 +380,7 @@ mod tests {
         assert_eq!((paired.packings, paired.in_direction), (3, 3));
         assert!((paired.mean - 1.5).abs() < 1e-12);
         assert!((paired.std - 0.5).abs() < 1e-12);
-        // t = 1.5/(0.5/√3) = 3√3 on two degrees of freedom: p = 1 − t/√(2 + t²) = 0.0326.
+        // t = 1.5/(0.5/√3) = 3√3 on two degrees of freedom: p = 1 − t/√(2 + t²) = 0.0351.
         let t = 3.0 * 3f64.sqrt();
         assert!((paired.standard_error - 0.5 / 3f64.sqrt()).abs() < 1e-12);
         assert!((paired.t - t).abs() < 1e-9);

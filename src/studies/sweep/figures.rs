@@ -17,7 +17,8 @@ use crate::studies::statistics::mean_and_std;
 
 /// `fig1-deformation.svg`: the averaged P(ε) of every value overlaid, the mean of its completed
 /// packings with its band, and the applied pressure against the first value's mean strain;
-/// `fig2-energies.svg`: one panel per value, on the same axes, with every ledger column, drawn
+/// `fig2-energies.svg`: a panel per value (but the elastic one in a sweep of P_pl, drawn in
+/// grey in the others: [`energy_panels`]), on the same axes, with every ledger column, drawn
 /// from the value's first packing that ran.
 pub(super) fn draw_figures(
     definition: &Definition,
@@ -166,10 +167,13 @@ fn energy_panels(key: &str, energies: Vec<(String, Panel)>) -> (Vec<Panel>, Vec<
     let reference = (key == "contact.p_pl" && energies.len() > 2)
         .then(|| energies.iter().position(|(v, _)| elastic(v)))
         .flatten();
-    let mut legend: Vec<Series> = energies
-        .first()
-        .map(|(_, p)| p.lines.clone())
-        .unwrap_or_default();
+    // Every line any panel draws, once: a law with a dashpot adds E_visc to its panel only.
+    let mut legend: Vec<Series> = Vec::new();
+    for line in energies.iter().flat_map(|(_, p)| &p.lines) {
+        if !legend.iter().any(|l| l.label == line.label) {
+            legend.push(line.clone());
+        }
+    }
     let Some(reference) = reference else {
         return (energies.into_iter().map(|(_, p)| p).collect(), legend);
     };
