@@ -3,9 +3,10 @@
 //!
 //! `pairs.csv` has a row per step and pair: `t, i, j, approach, normal_force, shear_force,
 //! max_approach, residual_approach, branch` (δ, F_n, F_s, δ_m, δ_k in m and N; the branch of
-//! eq. 2–5: apart, reloading, elastic or plastic). `pair-I-J.svg` draws F_n against t, and F_n
-//! against δ with the law's yield force (the paper's F_pl) as a horizontal line: each contact in which the pair
-//! yields again starts from a larger δ_k.
+//! eq. 2–5: apart, reloading, elastic or plastic). `pair-I-J.svg` draws F_n (kN) against t and
+//! against δ (µm), each contact in its own colour and named with the δ_k it leaves (and a memory
+//! reset by eq. 6 before it), with the law's yield force (the paper's F_pl) on both: each
+//! contact in which the pair yields again starts from a larger δ_k.
 //!
 //! `"auto"` is the pair that entered the plastic branch in the most separate contacts (ties:
 //! the lowest (i, j)), found by a first run of the same scene: runs are deterministic, so the
@@ -20,7 +21,7 @@ use super::record::{read_columns, reopen, written_length};
 use crate::contact::law::Branch;
 use crate::contact::pair::approach;
 use crate::engine::Core;
-use crate::report::plots::{grid, Panel, Series};
+use crate::report::plots::{grid_with_legend, Panel, Series, PALETTE};
 use crate::run::checkpoint::{decode, encode};
 use crate::run::{run, Context, Observer, OutputError, RunError, Summary};
 use crate::scene::{PairSelection, Resolved};
@@ -41,6 +42,8 @@ struct Sample {
     t: f64,
     approach: f64,
     normal_force: f64,
+    /// δ_k, what the pair remembers.
+    residual_approach: f64,
 }
 
 /// Writes the histories of some pairs.
@@ -96,6 +99,7 @@ impl PairRecorder {
                 t: core.time(),
                 approach,
                 normal_force,
+                residual_approach,
             });
         }
         Ok(())
@@ -142,11 +146,18 @@ impl Observer for PairRecorder {
         }
         let path = self.path();
         let file = reopen(&path, decode(saved, &path)?)?;
-        let [t, i, j, approach, normal_force] = <[Vec<f64>; 5]>::try_from(read_columns(
+        let [t, i, j, approach, normal_force, residual] = <[Vec<f64>; 6]>::try_from(read_columns(
             &path,
-            &["t", "i", "j", "approach", "normal_force"],
+            &[
+                "t",
+                "i",
+                "j",
+                "approach",
+                "normal_force",
+                "residual_approach",
+            ],
         )?)
-        .expect("five columns");
+        .expect("six columns");
         for k in 0..t.len() {
             let pair = (i[k] as u32, j[k] as u32);
             if let Some(slot) = self.pairs.iter().position(|&p| p == pair) {
@@ -154,6 +165,7 @@ impl Observer for PairRecorder {
                     t: t[k],
                     approach: approach[k],
                     normal_force: normal_force[k],
+                    residual_approach: residual[k],
                 });
             }
         }
@@ -170,60 +182,111 @@ impl Observer for PairRecorder {
             .map_err(|e| OutputError::new(&self.path(), e))?;
         let yield_force = run.resolved.law().yield_force();
         for (&(i, j), samples) in self.pairs.iter().zip(&self.samples) {
-            let force_time = Series {
-                label: "F_n".into(),
-                colour: [31, 119, 180],
-                width: 2,
-                points: samples
-                    .iter()
-                    .map(|s| (s.t * 1e3, s.normal_force))
-                    .collect(),
-            };
-            let touching: Vec<&Sample> = samples.iter().filter(|s| s.normal_force > 0.0).collect();
-            let mut force_approach = vec![Series {
-                label: "F_n(δ)".into(),
-                colour: [31, 119, 180],
-                width: 2,
-                points: touching
-                    .iter()
-                    .map(|s| (s.approach, s.normal_force))
-                    .collect(),
-            }];
-            if yield_force.is_finite() {
-                let (lo, hi) = touching
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
-                        (lo.min(s.approach), hi.max(s.approach))
-                    });
-                if lo < hi {
-                    force_approach.push(Series {
-                        label: format!("yield force {yield_force:.4e} N"),
-                        colour: [214, 39, 40],
-                        width: 1,
-                        points: vec![(lo, yield_force), (hi, yield_force)],
-                    });
-                }
-            }
-            let panels = [
-                Panel {
-                    caption: "normal force against time".into(),
-                    x_label: "time (ms)".into(),
-                    y_label: "F_n (N)".into(),
-                    lines: vec![force_time],
-                },
-                Panel {
-                    caption: "normal force against approach".into(),
-                    x_label: "approach δ (m)".into(),
-                    y_label: "F_n (N)".into(),
-                    lines: force_approach,
-                },
-            ];
             let path = self.dir.join(format!("pair-{i}-{j}.svg"));
-            grid(&path, &format!("pair ({i}, {j})"), &panels, false)
-                .map_err(|e| OutputError::new(&path, std::io::Error::other(e.message)))?;
+            let (panels, legend) = contact_figure(samples, yield_force);
+            grid_with_legend(
+                &path,
+                &format!("pair ({i}, {j})"),
+                &panels,
+                (2, false),
+                &legend,
+            )
+            .map_err(|e| OutputError::new(&path, std::io::Error::other(e.message)))?;
         }
         Ok(())
     }
+}
+
+/// The two panels of Fig. 3 and their legend: F_n (kN) against time, cropped to the contacts,
+/// and against δ (µm), each contact (a run of samples pressing, reaching a hundredth of the
+/// largest force) in its own colour, named with the δ_k it ends with and whether eq. (6) reset
+/// the memory before it; the yield force on both.
+fn contact_figure(samples: &[Sample], yield_force: f64) -> (Vec<Panel>, Vec<Series>) {
+    let all: Vec<&[Sample]> = samples
+        .split(|s| s.normal_force <= 0.0)
+        .filter(|c| !c.is_empty())
+        .collect();
+    // The touches a deposition leaves (10⁻¹³ N) would stretch the time axis over the whole run:
+    // the contacts drawn are those that reach a hundredth of the largest force.
+    let peak = |c: &[Sample]| c.iter().map(|s| s.normal_force).fold(0.0, f64::max);
+    let largest = all.iter().map(|c| peak(c)).fold(0.0, f64::max);
+    let contacts: Vec<&[Sample]> = all
+        .iter()
+        .copied()
+        .filter(|c| peak(c) >= 0.01 * largest)
+        .collect();
+    let touches = all.len() - contacts.len();
+    let (mut in_time, mut in_approach, mut legend) = (Vec::new(), Vec::new(), Vec::new());
+    let mut remembered = 0.0;
+    for (k, contact) in contacts.iter().enumerate() {
+        let colour = PALETTE[k % PALETTE.len()];
+        let first = contact[0];
+        let last = contact[contact.len() - 1];
+        let reset = remembered > 0.0 && first.residual_approach == 0.0;
+        remembered = last.residual_approach;
+        let label = format!(
+            "contact {}: δ_k → {:.3} µm{}",
+            k + 1,
+            last.residual_approach * 1e6,
+            if reset { " (memory reset, eq. 6)" } else { "" }
+        );
+        let series = |points: Vec<(f64, f64)>| Series {
+            label: label.clone(),
+            colour,
+            width: if reset { 3 } else { 2 },
+            points,
+        };
+        in_time.push(series(
+            contact
+                .iter()
+                .map(|s| (s.t * 1e3, s.normal_force * 1e-3))
+                .collect(),
+        ));
+        in_approach.push(series(
+            contact
+                .iter()
+                .map(|s| (s.approach * 1e6, s.normal_force * 1e-3))
+                .collect(),
+        ));
+        legend.push(series(Vec::new()));
+    }
+    let span = |points: &mut dyn Iterator<Item = f64>| {
+        points.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        })
+    };
+    let level = |lines: &[Series]| {
+        let (lo, hi) = span(&mut lines.iter().flat_map(|l| l.points.iter().map(|p| p.0)));
+        (lo < hi && yield_force.is_finite()).then(|| Series {
+            label: format!("yield force F_pl = {:.4} kN", yield_force * 1e-3),
+            colour: [120, 120, 120],
+            width: 1,
+            points: vec![(lo, yield_force * 1e-3), (hi, yield_force * 1e-3)],
+        })
+    };
+    if let Some(line) = level(&in_time) {
+        in_time.push(line.clone());
+        in_approach.extend(level(&in_approach));
+        legend.push(line);
+    }
+    let panels = vec![
+        Panel {
+            caption: match touches {
+                0 => "normal force against time".into(),
+                n => format!("F_n against time ({n} touches < 1 % of the peak left out)"),
+            },
+            x_label: "time (ms)".into(),
+            y_label: "F_n (kN)".into(),
+            lines: in_time,
+        },
+        Panel {
+            caption: "normal force against approach".into(),
+            x_label: "approach δ (µm)".into(),
+            y_label: "F_n (kN)".into(),
+            lines: in_approach,
+        },
+    ];
+    (panels, legend)
 }
 
 /// Counts, for every pair, the separate contacts in which it entered the plastic branch.

@@ -320,14 +320,14 @@ pub fn grid(path: &Path, title: &str, panels: &[Panel], same_axes: bool) -> Resu
     save(path, &svg)
 }
 
-/// Draws the panels in a grid of `columns` under `title`, on the axes of all their lines together,
-/// with one legend under the grid for `legend` (each entry a line of the panels), in fonts that
-/// read at 1200 px wide.
+/// Draws the panels in a grid of `columns` under `title`, with `same_axes` on the axes of all
+/// their lines together, else each on its own, with one legend under the grid for `legend` (each
+/// entry a line of the panels), in fonts that read at 1200 px wide.
 pub fn grid_with_legend(
     path: &Path,
     title: &str,
     panels: &[Panel],
-    columns: usize,
+    (columns, same_axes): (usize, bool),
     legend: &[Series],
 ) -> Result<(), PlotError> {
     let fail = |message: String| PlotError {
@@ -336,8 +336,16 @@ pub fn grid_with_legend(
     };
     let columns = columns.clamp(1, panels.len().max(1));
     let rows = panels.len().div_ceil(columns).max(1);
-    let per_row = legend.len().div_ceil(4).max(1) as u32;
-    let legend_height = 30 * per_row + 20;
+    // As many entries to a row as their longest label leaves room for.
+    let longest = legend
+        .iter()
+        .map(|l| l.label.chars().count())
+        .max()
+        .unwrap_or(0);
+    let slot = 60 + 9 * longest as i32;
+    let across = ((600 * columns as i32 - 40) / slot).clamp(1, 4) as usize;
+    let legend_rows = legend.len().div_ceil(across).max(1) as u32;
+    let legend_height = 30 * legend_rows + 20;
     let size = (600 * columns as u32, 420 * rows as u32 + 50 + legend_height);
     let mut svg = String::new();
     let canvas = SVGBackend::with_string(&mut svg, size).into_drawing_area();
@@ -347,8 +355,13 @@ pub fn grid_with_legend(
         .map_err(|e| fail(e.to_string()))?;
     let (charts, key) = root.split_vertically(root.dim_in_pixel().1 - legend_height);
     let all: Vec<&Series> = panels.iter().flat_map(|p| &p.lines).collect();
-    let (x, y) = ranges(&all);
+    let shared = ranges(&all);
     for (area, panel) in charts.split_evenly((rows, columns)).iter().zip(panels) {
+        let (x, y) = if same_axes {
+            shared.clone()
+        } else {
+            ranges(&panel.lines.iter().collect::<Vec<_>>())
+        };
         let axes = Axes {
             caption: &panel.caption,
             caption_size: 22,
@@ -356,15 +369,14 @@ pub fn grid_with_legend(
             legend: false,
             x_label: &panel.x_label,
             y_label: &panel.y_label,
-            x: x.clone(),
-            y: y.clone(),
+            x,
+            y,
         };
         draw_on(area, &axes, &panel.lines, &[]).map_err(fail)?;
     }
-    let width = size.0 as i32;
-    let slot = (width - 40) / 4;
+    let slot = (size.0 as i32 - 40) / across as i32;
     for (k, line) in legend.iter().enumerate() {
-        let (column, row) = ((k % 4) as i32, (k / 4) as i32);
+        let (column, row) = ((k % across) as i32, (k / across) as i32);
         let (left, top) = (20 + column * slot, 10 + row * 30);
         let [red, green, blue] = line.colour;
         let style = RGBColor(red, green, blue).stroke_width(line.width.max(2));

@@ -151,7 +151,7 @@ pub(super) fn draw_figures(
     let (panels, legend) = energy_panels(&definition.key, energies);
     let columns = if panels.len() <= 4 { 2 } else { 3 };
     let path = out.join("fig2-energies.svg");
-    grid_with_legend(&path, &title, &panels, columns, &legend).map_err(fail(&path))
+    grid_with_legend(&path, &title, &panels, (columns, true), &legend).map_err(fail(&path))
 }
 
 /// The panels of Fig. 2 and their one legend. In a sweep of `contact.p_pl` with the elastic law
