@@ -21,7 +21,7 @@ use super::record::{read_columns, reopen, written_length};
 use crate::contact::law::Branch;
 use crate::contact::pair::approach;
 use crate::engine::Core;
-use crate::report::plots::{grid_with_legend, Panel, Series, PALETTE};
+use crate::report::plots::{grid, Panel, Series, PALETTE};
 use crate::run::checkpoint::{decode, encode};
 use crate::run::{run, Context, Observer, OutputError, RunError, Summary};
 use crate::scene::{PairSelection, Resolved};
@@ -184,7 +184,7 @@ impl Observer for PairRecorder {
         for (&(i, j), samples) in self.pairs.iter().zip(&self.samples) {
             let path = self.dir.join(format!("pair-{i}-{j}.svg"));
             let (panels, legend) = contact_figure(samples, yield_force);
-            grid_with_legend(
+            grid(
                 &path,
                 &format!("pair ({i}, {j})"),
                 &panels,

@@ -276,54 +276,10 @@ pub struct Panel {
     pub lines: Vec<Series>,
 }
 
-/// Draws the panels in a grid under `title`; with `same_axes` every panel gets the ranges of all
-/// their lines together, else each its own.
-pub fn grid(path: &Path, title: &str, panels: &[Panel], same_axes: bool) -> Result<(), PlotError> {
-    let fail = |message: String| PlotError {
-        path: path.display().to_string(),
-        message,
-    };
-    let columns = (panels.len() as f64).sqrt().ceil().max(1.0) as usize;
-    let rows = panels.len().div_ceil(columns).max(1);
-    let size = (
-        SIZE.0 * columns as u32 * 3 / 4,
-        SIZE.1 * rows as u32 * 3 / 4 + 40,
-    );
-    let mut svg = String::new();
-    let canvas = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-    canvas.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-    let root = canvas
-        .titled(title, ("sans-serif", 24))
-        .map_err(|e| fail(e.to_string()))?;
-    let all: Vec<&Series> = panels.iter().flat_map(|p| &p.lines).collect();
-    let shared = ranges(&all);
-    for (area, panel) in root.split_evenly((rows, columns)).iter().zip(panels) {
-        let (x, y) = if same_axes {
-            shared.clone()
-        } else {
-            ranges(&panel.lines.iter().collect::<Vec<_>>())
-        };
-        let axes = Axes {
-            caption: &panel.caption,
-            caption_size: 18,
-            label_size: 12,
-            legend: true,
-            x_label: &panel.x_label,
-            y_label: &panel.y_label,
-            x,
-            y,
-        };
-        draw_on(area, &axes, &panel.lines, &[]).map_err(fail)?;
-    }
-    root.present().map_err(|e| fail(e.to_string()))?;
-    drop((root, canvas));
-    save(path, &svg)
-}
-
 /// Draws the panels in a grid of `columns` under `title`, with `same_axes` on the axes of all
 /// their lines together, else each on its own, with one legend under the grid for `legend` (each
 /// entry a line of the panels), in fonts that read at 1200 px wide.
-pub fn grid_with_legend(
+pub fn grid(
     path: &Path,
     title: &str,
     panels: &[Panel],

@@ -385,12 +385,12 @@ fn write(
     std::fs::write(&path, text + "\n").map_err(|e| OutputError::new(&path, e))?;
     // Against the step, not the wall time: the step is what the user sets, and the wall time
     // of a run is noisy here (±25 %); its cost is in tradeoff.csv.
-    let series = |column: usize, label: &str| -> Vec<Series> {
+    let series = |column: usize| -> Vec<Series> {
         plan.engines
             .iter()
             .enumerate()
             .map(|(k, engine)| Series {
-                label: format!("{engine}: {label}"),
+                label: engine.to_string(),
                 colour: PALETTE[k % PALETTE.len()],
                 width: 2,
                 points: lines
@@ -409,15 +409,27 @@ fn write(
             caption: "deviation of the averaged pressure curve from the finest run".into(),
             x_label: "log10 of the step dt (s)".into(),
             y_label: "log10 of the deviation".into(),
-            lines: series(curve, "dev_pressure_curve"),
+            lines: series(curve),
         },
         Panel {
             caption: "largest energy error".into(),
             x_label: "log10 of the step dt (s)".into(),
             y_label: "log10 of max_energy_error".into(),
-            lines: series(4, "max_energy_error"),
+            lines: series(4),
         },
     ];
+    // One legend for both panels: an engine's colour.
+    let legend: Vec<Series> = plan
+        .engines
+        .iter()
+        .enumerate()
+        .map(|(k, engine)| Series {
+            label: engine.to_string(),
+            colour: PALETTE[k % PALETTE.len()],
+            width: 2,
+            points: Vec::new(),
+        })
+        .collect();
     let path = out.join("tradeoff.svg");
     grid(
         &path,
@@ -427,7 +439,8 @@ fn write(
             factors.join(", ")
         ),
         &panels,
-        false,
+        (2, false),
+        &legend,
     )
     .map_err(|e| OutputError::new(&path, std::io::Error::other(e.message)))
 }

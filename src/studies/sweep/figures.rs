@@ -11,7 +11,7 @@ use super::{Definition, Row};
 use crate::engine::ledger::columns;
 use crate::output::observers::energy_lines;
 use crate::output::record::read_columns_where_present;
-use crate::report::plots::{grid_with_legend, line_chart, Band, Panel, PlotError, Series, PALETTE};
+use crate::report::plots::{grid, line_chart, Band, Panel, PlotError, Series, PALETTE};
 use crate::run::OutputError;
 use crate::studies::statistics::mean_and_std;
 
@@ -151,7 +151,7 @@ pub(super) fn draw_figures(
     let (panels, legend) = energy_panels(&definition.key, energies);
     let columns = if panels.len() <= 4 { 2 } else { 3 };
     let path = out.join("fig2-energies.svg");
-    grid_with_legend(&path, &title, &panels, (columns, true), &legend).map_err(fail(&path))
+    grid(&path, &title, &panels, (columns, true), &legend).map_err(fail(&path))
 }
 
 /// The panels of Fig. 2 and their one legend. In a sweep of `contact.p_pl` with the elastic law
