@@ -123,6 +123,60 @@ fn the_trade_off_figure_parses() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    let names: Vec<String> = figures(&out).into_iter().map(|(n, _)| n).collect();
+    let found = figures(&out);
+    let names: Vec<&str> = found.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(names, ["tradeoff.svg"]);
+    // A dot per run on each panel, named by its factor (the finest, the reference, has no
+    // deviation); the title names the scene as set.
+    let svg = &found[0].1;
+    assert_eq!(count(svg, "circle"), 3, "{svg}");
+    assert!(svg.contains("×1") && svg.contains("×2"), "{svg}");
+    assert!(svg.contains("small [run.t_end=3e-4]"), "{svg}");
+}
+
+/// The width and height a PNG file's header gives.
+fn png_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{}", path.display());
+    let word = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap());
+    (word(16), word(20))
+}
+
+#[test]
+fn a_run_asked_for_png_writes_one_beside_each_figure_at_twice_its_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    succeed(&[
+        "run",
+        "small",
+        "--engine",
+        "reference",
+        "--set",
+        "run.t_end=3e-4",
+        "--set",
+        "contact.p_pl=1e9",
+        "--set",
+        "record.png=true",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let found = figures(&out);
+    assert_eq!(found.len(), 2);
+    for (name, svg) in &found {
+        // The title names the scene and its overrides that change what is computed.
+        assert!(
+            svg.contains("small [run.t_end=3e-4, contact.p_pl=1e9, run.engine=reference]: "),
+            "{name}"
+        );
+        let document = roxmltree::Document::parse(svg).unwrap();
+        let root = document.root_element();
+        let size = |key: &str| root.attribute(key).unwrap().parse::<u32>().unwrap();
+        let png = out.join(name.replace(".svg", ".png"));
+        assert_eq!(
+            png_size(&png),
+            (2 * size("width"), 2 * size("height")),
+            "{name}"
+        );
+    }
 }

@@ -143,8 +143,9 @@ impl Observer for ForceChains {
         lines.extend(drawn.iter().filter(|c| !c.3).map(segment));
         lines.extend(drawn.iter().filter(|c| c.3).map(segment));
         let title = format!(
-            "force chains at t = {:.3} ms, averaged pressure {:.3} MPa; contacts with F_n ≥ {} % \
+            "{}: force chains at t = {:.3} ms, averaged pressure {:.3} MPa; contacts with F_n ≥ {} % \
              of the largest ({:.3e} N)",
+            run.resolved.scene.label(),
             peak.time * 1e3,
             peak.pressure_avg * 1e-6,
             CUT_OFF * 100.0,

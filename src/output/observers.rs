@@ -10,6 +10,7 @@
 //! | [`VtkFrames`] | `vtk/frame_NNNNN.vtp`, `run.pvd` with `record.vtk_interval` | every interval |
 //! | [`SvgFigures`] | `deformation.svg`, `energies.svg` | at the end, stopped or not |
 //! | [`SummaryFile`] | `summary.json` | at the end |
+//! | [`PngCopies`] | `NAME.png` beside each `NAME.svg` with `record.png` | at the end |
 //!
 //! Beside them the loop writes `checkpoint.bin` ([`crate::run::checkpoint`]) at the end, on
 //! interruption and every `run.checkpoint_interval`; [`resume_folder`] continues from it.
@@ -130,6 +131,10 @@ fn in_folder(
         observers.push(&mut vtk);
     }
     observers.extend([&mut figures as &mut dyn Observer, &mut summary]);
+    let mut png = PngCopies::new(out);
+    if resolved.scene.record.png {
+        observers.push(&mut png);
+    }
     observers.extend(extra.iter_mut().map(|o| &mut **o as &mut dyn Observer));
     let mut checkpoints = CheckpointFile::new(out, resolved.checkpoint_every());
     run_from(
@@ -238,6 +243,28 @@ impl Observer for Progress {
     }
 }
 
+/// Renders the folder's SVG figures to PNG ([`crate::report::png`]) once they are all drawn.
+pub struct PngCopies {
+    dir: PathBuf,
+}
+
+impl PngCopies {
+    /// The PNG copies of folder `dir`'s figures.
+    pub fn new(dir: &Path) -> Self {
+        PngCopies {
+            dir: dir.to_path_buf(),
+        }
+    }
+}
+
+impl Observer for PngCopies {
+    fn finish(&mut self, _run: &Context, _summary: &Summary) -> Result<(), OutputError> {
+        crate::report::png::render_folder(&self.dir)
+            .map(drop)
+            .map_err(|e| OutputError::new(Path::new(&e.path), std::io::Error::other(e.message)))
+    }
+}
+
 /// Draws `deformation.svg` (the paper's Fig. 1) and `energies.svg` (Fig. 2) from the rows.
 pub struct SvgFigures {
     dir: PathBuf,
@@ -321,8 +348,11 @@ impl Observer for SvgFigures {
             format!("law {name}")
         };
         let title = format!(
-            "{} elements, E = {:e} Pa, {law}, {} engine",
-            summary.elements, scene.material.youngs_modulus, summary.engine
+            "{}: {} elements, E = {:e} Pa, {law}, {} engine",
+            scene.label(),
+            summary.elements,
+            scene.material.youngs_modulus,
+            summary.engine
         );
         let rows = &self.rows;
         let mpa = |f: fn(&Row) -> (f64, f64)| {

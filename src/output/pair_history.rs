@@ -186,7 +186,7 @@ impl Observer for PairRecorder {
             let (panels, legend) = contact_figure(samples, yield_force);
             grid(
                 &path,
-                &format!("pair ({i}, {j})"),
+                &format!("{}: pair ({i}, {j})", run.resolved.scene.label()),
                 &panels,
                 (2, false),
                 &legend,
@@ -278,12 +278,14 @@ fn contact_figure(samples: &[Sample], yield_force: f64) -> (Vec<Panel>, Vec<Seri
             x_label: "time (ms)".into(),
             y_label: "F_n (kN)".into(),
             lines: in_time,
+            marks: Vec::new(),
         },
         Panel {
             caption: "normal force against approach".into(),
             x_label: "approach δ (µm)".into(),
             y_label: "F_n (kN)".into(),
             lines: in_approach,
+            marks: Vec::new(),
         },
     ];
     (panels, legend)

@@ -2,4 +2,5 @@
 //! whole.
 
 pub mod plots;
+pub mod png;
 pub mod whole;

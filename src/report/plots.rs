@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// A figure could not be drawn or written.
 #[derive(Debug, thiserror::Error)]
@@ -80,6 +81,13 @@ fn save(path: &Path, svg: &str) -> Result<(), PlotError> {
     })
 }
 
+/// The font size (px) of a title in `width` pixels: `largest`, or smaller for a long one, so
+/// that it fits (a sans-serif letter is about 0.55 of its size wide).
+fn title_size(title: &str, width: u32, largest: u32) -> u32 {
+    let letters = title.chars().count().max(1) as u32;
+    (width * 9 / (5 * letters)).clamp(12, largest)
+}
+
 /// The axes and labels of one chart.
 struct Axes<'a> {
     caption: &'a str,
@@ -94,7 +102,13 @@ struct Axes<'a> {
     y: std::ops::Range<f64>,
 }
 
-fn draw_on(area: &Area, axes: &Axes, lines: &[Series], bands: &[Band]) -> Result<(), String> {
+fn draw_on(
+    area: &Area,
+    axes: &Axes,
+    lines: &[Series],
+    bands: &[Band],
+    marks: &[Mark],
+) -> Result<(), String> {
     let text = |e: &dyn std::fmt::Display| e.to_string();
     let mut chart = ChartBuilder::on(area)
         .caption(axes.caption, ("sans-serif", axes.caption_size))
@@ -126,6 +140,23 @@ fn draw_on(area: &Area, axes: &Axes, lines: &[Series], bands: &[Band]) -> Result
             .map_err(|e| text(&e))?
             .label(line.label.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+    }
+    for mark in marks {
+        let [red, green, blue] = mark.colour;
+        let colour = RGBColor(red, green, blue);
+        chart
+            .draw_series(std::iter::once(Circle::new(mark.at, 5, colour.filled())))
+            .map_err(|e| text(&e))?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                mark.text.clone(),
+                mark.at,
+                ("sans-serif", axes.label_size)
+                    .into_font()
+                    .color(&colour)
+                    .pos(Pos::new(HPos::Left, VPos::Bottom)),
+            )))
+            .map_err(|e| text(&e))?;
     }
     if !axes.legend {
         return Ok(());
@@ -249,7 +280,7 @@ pub fn line_chart(
     let (x, y) = ranges(&lines.iter().chain(&outlines).collect::<Vec<_>>());
     let axes = Axes {
         caption: title,
-        caption_size: 22,
+        caption_size: title_size(title, SIZE.0, 22),
         label_size: 12,
         legend: true,
         x_label,
@@ -257,7 +288,7 @@ pub fn line_chart(
         x,
         y,
     };
-    draw_on(&root, &axes, lines, bands).map_err(fail)?;
+    draw_on(&root, &axes, lines, bands, &[]).map_err(fail)?;
     root.present().map_err(|e| fail(e.to_string()))?;
     drop(root);
     save(path, &svg)
@@ -274,6 +305,20 @@ pub struct Panel {
     pub y_label: String,
     /// The lines.
     pub lines: Vec<Series>,
+    /// Labelled points over the lines.
+    pub marks: Vec<Mark>,
+}
+
+/// A point of a chart drawn as a dot with a label to its upper right (a trade-off run's dt
+/// factor).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mark {
+    /// The point (x, y).
+    pub at: (f64, f64),
+    /// Red, green, blue of the dot and its label.
+    pub colour: [u8; 3],
+    /// The label.
+    pub text: String,
 }
 
 /// Draws the panels in a grid of `columns` under `title`, with `same_axes` on the axes of all
@@ -307,7 +352,7 @@ pub fn grid(
     let canvas = SVGBackend::with_string(&mut svg, size).into_drawing_area();
     canvas.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
     let root = canvas
-        .titled(title, ("sans-serif", 26))
+        .titled(title, ("sans-serif", title_size(title, size.0, 26)))
         .map_err(|e| fail(e.to_string()))?;
     let (charts, key) = root.split_vertically(root.dim_in_pixel().1 - legend_height);
     let all: Vec<&Series> = panels.iter().flat_map(|p| &p.lines).collect();
@@ -320,7 +365,7 @@ pub fn grid(
         };
         let axes = Axes {
             caption: &panel.caption,
-            caption_size: 22,
+            caption_size: title_size(&panel.caption, 600, 22),
             label_size: 16,
             legend: false,
             x_label: &panel.x_label,
@@ -328,7 +373,7 @@ pub fn grid(
             x,
             y,
         };
-        draw_on(area, &axes, &panel.lines, &[]).map_err(fail)?;
+        draw_on(area, &axes, &panel.lines, &[], &panel.marks).map_err(fail)?;
     }
     let slot = (size.0 as i32 - 40) / across as i32;
     for (k, line) in legend.iter().enumerate() {

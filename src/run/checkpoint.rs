@@ -146,6 +146,9 @@ pub fn from_bytes(bytes: &[u8], origin: &str, scene: &Scene) -> Result<Checkpoin
     saved.run.t_end = scene.run.t_end;
     saved.run.checkpoint_interval = scene.run.checkpoint_interval;
     saved.run.threads = scene.run.threads;
+    // Where the scene came from names it and changes nothing computed (a resume's overrides
+    // add to it).
+    saved.derived_from = scene.derived_from.clone();
     let (theirs, ours) = (settings(&saved), settings(scene));
     let keys: BTreeSet<&String> = theirs.keys().chain(ours.keys()).collect();
     let none = String::from("nothing");

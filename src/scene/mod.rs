@@ -36,8 +36,8 @@ pub use self::error::InputError;
 pub use self::experiments::{experiment_dirs, experiments};
 use self::experiments::{experiment_path, one_line};
 pub use self::tables::{
-    Material, Packing, PackingKind, PairSelection, Piston, Record, Run, Setting, Shape, SweepSpec,
-    Top, Walls,
+    DerivedFrom, Material, Packing, PackingKind, PairSelection, Piston, Record, Run, Setting,
+    Shape, SweepSpec, Top, Walls,
 };
 
 use crate::contact::laws::{Builtin, Elements};
@@ -78,6 +78,9 @@ pub struct Scene {
     /// The sweep `dem2d sweep` runs when no `--key` is given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepSpec>,
+    /// What the scene was made from; [`Scene::load`] fills it in.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub derived_from: Option<DerivedFrom>,
 }
 
 impl Default for Scene {
@@ -93,6 +96,7 @@ impl Default for Scene {
             run: Run::default(),
             record: Record::default(),
             sweep: None,
+            derived_from: None,
         }
     }
 }
@@ -195,15 +199,35 @@ impl Scene {
         validate::check(self).map_err(|(key, range)| InputError::new(source, key, range))
     }
 
-    /// Loads a named experiment (`experiments/NAME.toml`) or a path to a TOML file.
+    /// Loads a named experiment (`experiments/NAME.toml`) or a path to a TOML file, and records
+    /// in `derived_from` where from and with which overrides (added to those of a scene that
+    /// was itself derived, a run folder's; a key set twice once, with its last value).
     pub fn load(name_or_path: &str, overrides: &[String]) -> Result<(Self, PathBuf), InputError> {
         let path = experiment_path(name_or_path);
         let text = std::fs::read_to_string(&path).map_err(|e| InputError {
             origin: path.display().to_string(),
             message: format!("cannot read the scene: {e}"),
         })?;
-        let scene = Self::from_toml(&text, &path.display().to_string(), overrides)?;
+        let mut scene = Self::from_toml(&text, &path.display().to_string(), overrides)?;
+        let derived = scene.derived_from.get_or_insert_with(|| DerivedFrom {
+            scene: name_or_path.to_string(),
+            set: Vec::new(),
+        });
+        for setting in overrides {
+            // A key set again keeps its last value, in the place it was last set.
+            let key = setting_key(setting);
+            derived.set.retain(|earlier| setting_key(earlier) != key);
+            derived.set.push(setting.clone());
+        }
         Ok((scene, path))
+    }
+
+    /// The scene's name and overrides for a figure's title ([`DerivedFrom::label`]), or
+    /// `(in memory)` for a scene built in code.
+    pub fn label(&self) -> String {
+        self.derived_from
+            .as_ref()
+            .map_or_else(|| "(in memory)".to_string(), DerivedFrom::label)
     }
 
     /// The contact law this scene's constants define, compiled for the engines.
@@ -294,8 +318,10 @@ impl Scene {
     }
 
     /// The keys [`Scene::hash`] leaves out: how many threads step a run and how often it is
-    /// checkpointed, which change no bit of its results (tests/threads.rs, tests/resume.rs).
-    pub const UNHASHED: [&'static str; 2] = ["run.threads", "run.checkpoint_interval"];
+    /// checkpointed, which change no bit of its results (tests/threads.rs, tests/resume.rs), and
+    /// what the scene was made from, which names it and changes nothing it computes.
+    pub const UNHASHED: [&'static str; 3] =
+        ["run.threads", "run.checkpoint_interval", "derived_from"];
 
     /// `sha256:` and the SHA-256 digest (hexadecimal) of the scene as TOML without the keys
     /// that change no bit of a run's results, [`Scene::UNHASHED`]: two runs of one hash are
@@ -304,9 +330,15 @@ impl Scene {
         use sha2::{Digest, Sha256};
         let mut table = toml::Table::try_from(self).expect("a scene serializes to a table");
         for key in Self::UNHASHED {
-            let (section, name) = key.split_once('.').expect("a dotted key");
-            if let Some(toml::Value::Table(section)) = table.get_mut(section) {
-                section.remove(name);
+            match key.split_once('.') {
+                Some((section, name)) => {
+                    if let Some(toml::Value::Table(section)) = table.get_mut(section) {
+                        section.remove(name);
+                    }
+                }
+                None => {
+                    table.remove(key);
+                }
             }
         }
         let text = toml::to_string(&table).expect("a table serializes to TOML");
@@ -326,6 +358,39 @@ mod tests {
         let again = Scene::from_toml(&scene.to_toml(), "test", &[]).unwrap();
         assert_eq!(scene, again);
         assert!(scene.to_toml().contains("p_pl = inf"));
+    }
+
+    #[test]
+    fn a_loaded_scene_is_named_by_where_it_came_from() {
+        let set = ["contact.p_pl=1e9".to_string(), "record.png=true".into()];
+        let (scene, _) = Scene::load("small", &set).unwrap();
+        let derived = scene.derived_from.clone().unwrap();
+        assert_eq!(derived.scene, "small");
+        assert_eq!(derived.set, set);
+        // The title leaves out what changes nothing computed; the hash leaves out the origin.
+        assert_eq!(scene.label(), "small [contact.p_pl=1e9]");
+        let mut elsewhere = scene.clone();
+        elsewhere.derived_from = None;
+        assert_eq!(scene.hash(), elsewhere.hash());
+        assert_eq!(elsewhere.label(), "(in memory)");
+        let path = DerivedFrom {
+            scene: "/data/my-scene.toml".into(),
+            set: vec![
+                "run.threads=2".into(),
+                "material.youngs_modulus=\"2e10\"".into(),
+            ],
+        };
+        assert_eq!(path.label(), "my-scene [material.youngs_modulus=2e10]");
+        let twice = [
+            "contact.p_pl=1e9".into(),
+            "run.t_end=1e-3".into(),
+            "contact.p_pl=2e9".into(),
+        ];
+        let (scene, _) = Scene::load("small", &twice).unwrap();
+        assert_eq!(
+            scene.derived_from.unwrap().set,
+            ["run.t_end=1e-3", "contact.p_pl=2e9"]
+        );
     }
 
     #[test]

@@ -20,6 +20,8 @@ pub struct Record {
     pub pairs: PairSelection,
     /// Time between VTK frames (`vtk/frame_NNNNN.vtp`, indexed by `run.pvd`) in s; 0: none.
     pub vtk_interval: f64,
+    /// A PNG beside each SVG figure (`NAME.png`, twice the SVG's size), for slides and papers.
+    pub png: bool,
 }
 
 /// `record.pairs`.
@@ -60,6 +62,47 @@ impl<'de> Deserialize<'de> for PairSelection {
             Text::Word(w) => Err(serde::de::Error::custom(format!(
                 "expected a list of [i, j] or \"auto\", found \"{w}\""
             ))),
+        }
+    }
+}
+
+/// `derived_from`: the scene a run's resolved `scene.toml` was made from, as the command gave
+/// it, and the `--set` overrides applied to it. It names a run in its figures' titles and
+/// changes nothing it computes ([`super::Scene::UNHASHED`]).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DerivedFrom {
+    /// The named experiment (`paper-steel`) or the scene file's path.
+    pub scene: String,
+    /// The overrides, in the order applied, each `KEY=VALUE`.
+    #[serde(default)]
+    pub set: Vec<String>,
+}
+
+impl DerivedFrom {
+    /// The scene's name (a path's file stem) and its overrides in brackets, quotes left out,
+    /// but those of keys that change nothing a run computes (`record.*` and
+    /// [`super::Scene::UNHASHED`]): `paper-steel [contact.p_pl=1e9]`.
+    pub fn label(&self) -> String {
+        let path = std::path::Path::new(&self.scene);
+        let name = match path.extension() {
+            Some(e) if e == "toml" => path
+                .file_stem()
+                .map_or(self.scene.clone(), |n| n.to_string_lossy().into_owned()),
+            _ => self.scene.clone(),
+        };
+        let set: Vec<String> = self
+            .set
+            .iter()
+            .filter(|o| {
+                let key = super::setting_key(o);
+                !key.starts_with("record.") && !super::Scene::UNHASHED.contains(&key)
+            })
+            .map(|o| o.replace('"', ""))
+            .collect();
+        match set.len() {
+            0 => name,
+            _ => format!("{name} [{}]", set.join(", ")),
         }
     }
 }

@@ -27,11 +27,11 @@ use super::statistics::mean_and_std;
 use super::sweep::{figure_index, figures, members, sweep, Definition, Figure, Row, Shard};
 use super::Execution;
 use crate::engine::EngineKind;
-use crate::output::folder::{default_folder, scene_name};
+use crate::output::folder::default_folder;
 use crate::output::record::read_columns;
-use crate::report::plots::{grid, Panel, Series, PALETTE};
+use crate::report::plots::{grid, Mark, Panel, Series, PALETTE};
 use crate::run::{OutputError, RunError, Summary};
-use crate::scene::{engine_setting, setting_key, InputError, Resolved, Scene};
+use crate::scene::{engine_setting, setting_key, DerivedFrom, InputError, Resolved, Scene};
 
 /// The figures compared with the reference run, among the sweep's ([`figures`]).
 const FIGURES: [&str; 6] = [
@@ -258,7 +258,7 @@ pub fn tradeoff(
         });
         lines.extend(engine_lines);
     }
-    write(plan, &lines, &convergence, out)?;
+    write(plan, &lines, &convergence, out, scene.record.png)?;
     Ok((lines, convergence, failed))
 }
 
@@ -360,6 +360,7 @@ fn write(
     lines: &[Line],
     convergence: &[Convergence],
     out: &Path,
+    png: bool,
 ) -> Result<(), OutputError> {
     let path = out.join("tradeoff.csv");
     let fail = |path: &Path| {
@@ -385,6 +386,16 @@ fn write(
     std::fs::write(&path, text + "\n").map_err(|e| OutputError::new(&path, e))?;
     // Against the step, not the wall time: the step is what the user sets, and the wall time
     // of a run is noisy here (±25 %); its cost is in tradeoff.csv.
+    let points = |engine: EngineKind, column: usize| -> Vec<(f64, f64, f64)> {
+        lines
+            .iter()
+            .filter(|l| l.engine == engine)
+            .filter_map(|l| {
+                let (dt, value) = (l.values[0]?, l.values[column].filter(|v| *v > 0.0)?);
+                Some((dt.log10(), value.log10(), l.factor))
+            })
+            .collect()
+    };
     let series = |column: usize| -> Vec<Series> {
         plan.engines
             .iter()
@@ -393,29 +404,66 @@ fn write(
                 label: engine.to_string(),
                 colour: PALETTE[k % PALETTE.len()],
                 width: 2,
-                points: lines
-                    .iter()
-                    .filter(|l| l.engine == *engine)
-                    .filter_map(|l| Some((l.values[0]?, l.values[column].filter(|v| *v > 0.0)?)))
-                    .map(|(dt, value)| (dt.log10(), value.log10()))
+                points: points(*engine, column)
+                    .into_iter()
+                    .map(|(x, y, _)| (x, y))
                     .collect(),
+            })
+            .collect()
+    };
+    // Every run a dot; the first engine's named by its factor of the automatic step (the
+    // engines' runs share their steps).
+    let marks = |column: usize| -> Vec<Mark> {
+        plan.engines
+            .iter()
+            .enumerate()
+            .flat_map(|(k, engine)| {
+                points(*engine, column)
+                    .into_iter()
+                    .map(move |(x, y, factor)| Mark {
+                        at: (x, y),
+                        colour: PALETTE[k % PALETTE.len()],
+                        text: if k == 0 {
+                            format!(" ×{factor}")
+                        } else {
+                            String::new()
+                        },
+                    })
             })
             .collect()
     };
     let factors: Vec<String> = plan.factors.iter().map(|f| format!("{f}")).collect();
     let curve = 5 + FIGURES.len();
+    // Both engines give the same bits: their lines lie on each other, which the caption says.
+    let caption = |what: &str, column: usize| {
+        let first = plan.engines.first().map(|e| points(*e, column));
+        let alike = plan.engines.len() > 1
+            && plan
+                .engines
+                .iter()
+                .all(|e| Some(points(*e, column)) == first);
+        match alike {
+            true => format!("{what} (the engines' points coincide)"),
+            false => what.to_string(),
+        }
+    };
     let panels = [
         Panel {
-            caption: "deviation of the averaged pressure curve from the finest run".into(),
+            caption: caption(
+                "deviation of the averaged pressure curve from the finest run",
+                curve,
+            ),
             x_label: "log10 of the step dt (s)".into(),
             y_label: "log10 of the deviation".into(),
             lines: series(curve),
+            marks: marks(curve),
         },
         Panel {
-            caption: "largest energy error".into(),
+            caption: caption("largest energy error", 4),
             x_label: "log10 of the step dt (s)".into(),
             y_label: "log10 of max_energy_error".into(),
             lines: series(4),
+            marks: marks(4),
         },
     ];
     // One legend for both panels: an engine's colour.
@@ -435,12 +483,21 @@ fn write(
         &path,
         &format!(
             "{}: accuracy against the step, at {} × the automatic step",
-            scene_name(&plan.scene),
+            DerivedFrom {
+                scene: plan.scene.display().to_string(),
+                set: plan.overrides.clone(),
+            }
+            .label(),
             factors.join(", ")
         ),
         &panels,
         (2, false),
         &legend,
     )
-    .map_err(|e| OutputError::new(&path, std::io::Error::other(e.message)))
+    .map_err(|e| OutputError::new(&path, std::io::Error::other(e.message)))?;
+    if png {
+        crate::report::png::render_folder(out)
+            .map_err(|e| OutputError::new(out, std::io::Error::other(e.message)))?;
+    }
+    Ok(())
 }

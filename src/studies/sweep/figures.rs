@@ -13,17 +13,20 @@ use crate::output::observers::energy_lines;
 use crate::output::record::read_columns_where_present;
 use crate::report::plots::{grid, line_chart, Band, Panel, PlotError, Series, PALETTE};
 use crate::run::OutputError;
+use crate::scene::DerivedFrom;
 use crate::studies::statistics::mean_and_std;
 
 /// `fig1-deformation.svg`: the averaged P(ε) of every value overlaid, the mean of its completed
 /// packings with its band, and the applied pressure against the first value's mean strain;
 /// `fig2-energies.svg`: a panel per value (but the elastic one in a sweep of P_pl, drawn in
 /// grey in the others: [`energy_panels`]), on the same axes, with every ledger column, drawn
-/// from the value's first packing that ran.
+/// from the value's first packing that ran. With `png`, a PNG beside each
+/// ([`crate::report::png`]).
 pub(super) fn draw_figures(
     definition: &Definition,
     rows: &[Row],
     out: &Path,
+    png: bool,
 ) -> Result<(), OutputError> {
     let mut deformation = Vec::new();
     let mut applied = None;
@@ -106,25 +109,17 @@ pub(super) fn draw_figures(
                 x_label: "time (ms)".into(),
                 y_label: "energy (J)".into(),
                 lines,
+                marks: Vec::new(),
             },
         ));
     }
     deformation.extend(applied);
-    let name = definition
-        .scene
-        .file_stem()
-        .map_or(String::new(), |n| n.to_string_lossy().into_owned());
     let interrupted = rows.iter().filter(|r| r.interrupted()).count();
-    // The scene as set: its name and every override, quotes left out.
-    let set: Vec<String> = definition
-        .overrides
-        .iter()
-        .map(|o| o.replace('"', ""))
-        .collect();
-    let scene = match set.len() {
-        0 => name,
-        _ => format!("{name} [{}]", set.join(", ")),
-    };
+    let scene = DerivedFrom {
+        scene: definition.scene.display().to_string(),
+        set: definition.overrides.clone(),
+    }
+    .label();
     let unfinished = match interrupted {
         0 => String::new(),
         n => format!(" (interrupted: {n} of {} runs unfinished)", rows.len()),
@@ -151,7 +146,11 @@ pub(super) fn draw_figures(
     let (panels, legend) = energy_panels(&definition.key, energies);
     let columns = if panels.len() <= 4 { 2 } else { 3 };
     let path = out.join("fig2-energies.svg");
-    grid(&path, &title, &panels, (columns, true), &legend).map_err(fail(&path))
+    grid(&path, &title, &panels, (columns, true), &legend).map_err(fail(&path))?;
+    if png {
+        crate::report::png::render_folder(out).map_err(fail(out))?;
+    }
+    Ok(())
 }
 
 /// The panels of Fig. 2 and their one legend. In a sweep of `contact.p_pl` with the elastic law

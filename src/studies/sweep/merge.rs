@@ -124,7 +124,11 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
     }
     write_definition(&definition, out)?;
     write_tables(&definition, &rows, out)?;
-    draw_figures(&definition, &rows, out)?;
+    // The members drew PNG copies of their figures (record.png): the sweep's get them too.
+    let png = rows
+        .iter()
+        .any(|r| !r.folder().is_empty() && out.join(r.folder()).join("deformation.png").is_file());
+    draw_figures(&definition, &rows, out, png)?;
     let failed = rows.iter().filter(|r| !r.completed()).count();
     Ok(Outcome { rows, failed })
 }

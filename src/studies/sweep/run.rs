@@ -152,7 +152,8 @@ pub fn sweep(
         .map(|(member, row)| row.unwrap_or_else(|| Row::not_run(member)))
         .collect();
     write_tables(definition, &rows, out)?;
-    draw_figures(definition, &rows, out)?;
+    let png = mine.first().is_some_and(|m| m.resolved.scene.record.png);
+    draw_figures(definition, &rows, out, png)?;
     if let Some(e) = finished.failure {
         return Err(RunError::Output(e));
     }
