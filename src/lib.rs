@@ -22,6 +22,8 @@
 //! is the cell list the packings and the reference engine share. The physics, equation by
 //! equation, is docs/model.md.
 
+pub mod prelude;
+
 pub mod cells;
 pub mod contact;
 pub mod engine;

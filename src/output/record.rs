@@ -171,9 +171,46 @@ pub fn read_rows(path: &Path, count: usize) -> Result<Vec<Row>, OutputError> {
         .collect())
 }
 
-/// Keeps the rows in memory.
+/// The recorder in memory: every row the run records, in order, as `timeseries.csv` would
+/// hold them, for a program that runs a scene without a folder.
+///
+/// ```
+/// use dem2d::prelude::*;
+///
+/// let (scene, path) = Scene::load("small", &["run.t_end=1e-4".into()])?;
+/// let resolved = Resolved::new(&scene, &path)?;
+/// let mut rows = Rows::default();
+/// let summary = run(&resolved, &mut [&mut rows])?;
+/// assert!(summary.stop_reason.completed());
+/// // The columns of timeseries.csv, by name.
+/// let columns = rows.columns();
+/// let (name, times) = &columns[0];
+/// assert_eq!(*name, "t");
+/// assert_eq!(times.len(), rows.0.len());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Default)]
 pub struct Rows(pub Vec<Row>);
+
+impl Rows {
+    /// The rows as columns: each column's name (`timeseries.csv`'s header) and its values.
+    pub fn columns(&self) -> Vec<(&'static str, Vec<f64>)> {
+        let Some(first) = self.0.first() else {
+            return Vec::new();
+        };
+        let mut columns: Vec<(&'static str, Vec<f64>)> = first
+            .columns()
+            .into_iter()
+            .map(|(name, _)| (name, Vec::with_capacity(self.0.len())))
+            .collect();
+        for row in &self.0 {
+            for ((_, values), (_, value)) in columns.iter_mut().zip(row.columns()) {
+                values.push(value);
+            }
+        }
+        columns
+    }
+}
 
 impl Observer for Rows {
     fn row(&mut self, row: &Row, _core: &Core) -> Result<(), OutputError> {

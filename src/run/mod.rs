@@ -99,6 +99,12 @@ pub trait Observer {
     fn row(&mut self, _row: &Row, _core: &Core) -> Result<(), OutputError> {
         Ok(())
     }
+    /// After every row has been told to every observer: why this observer asks the run to
+    /// stop there, if it does (a target reached, a user's callback said so). The run then ends
+    /// as [`StopReason::Requested`], its files finished as for any other end.
+    fn stop(&mut self) -> Option<String> {
+        None
+    }
     /// When the run ends, completed or stopped.
     fn finish(&mut self, _run: &Context, _summary: &Summary) -> Result<(), OutputError> {
         Ok(())
@@ -155,6 +161,8 @@ pub enum StopReason {
     Fault(Fault),
     /// SIGINT or SIGTERM asked the run to stop ([`self::interrupt`]).
     Interrupted,
+    /// An observer asked the run to stop ([`Observer::stop`]), for this reason.
+    Requested(String),
     /// An instability as `summary.json` records it, read back ([`Summary::read`]): the sentence
     /// after `unstable: `.
     Unstable(String),
@@ -181,6 +189,7 @@ impl std::fmt::Display for StopReason {
         match self {
             StopReason::Completed => f.write_str("completed"),
             StopReason::Interrupted => f.write_str("interrupted"),
+            StopReason::Requested(why) => write!(f, "stopped: {why}"),
             StopReason::Fault(fault) => write!(f, "unstable: {fault}"),
             StopReason::Unstable(sentence) => write!(f, "unstable: {sentence}"),
             StopReason::EnergyError { error, limit, time } => write!(
@@ -205,10 +214,15 @@ impl<'de> Deserialize<'de> for StopReason {
         match sentence.as_str() {
             "completed" => Ok(StopReason::Completed),
             "interrupted" => Ok(StopReason::Interrupted),
-            other => match other.strip_prefix("unstable: ") {
-                Some(why) => Ok(StopReason::Unstable(why.to_string())),
-                None => Err(serde::de::Error::custom(format!(
-                    "not a stop reason: {other:?} (completed, interrupted, or unstable: …)"
+            other => match (
+                other.strip_prefix("unstable: "),
+                other.strip_prefix("stopped: "),
+            ) {
+                (Some(why), _) => Ok(StopReason::Unstable(why.to_string())),
+                (_, Some(why)) => Ok(StopReason::Requested(why.to_string())),
+                _ => Err(serde::de::Error::custom(format!(
+                    "not a stop reason: {other:?} (completed, interrupted, stopped: …, or \
+                     unstable: …)"
                 ))),
             },
         }
@@ -601,11 +615,13 @@ impl PistonRun<'_, '_, '_, '_> {
             }
         }
         let core = engine.core();
+        let mut requested = None;
         let balance = if recorded {
             let row = self.gauge.row(core);
             for observer in self.observers.iter_mut() {
                 observer.row(&row, core)?;
             }
+            requested = self.observers.iter_mut().find_map(|o| o.stop());
             Some((row.energy_error, row.ledger.total()))
         } else if steps % ENERGY_CHECK_STEPS == 0 {
             let ledger = core.ledger();
@@ -631,6 +647,9 @@ impl PistonRun<'_, '_, '_, '_> {
         }
         if interrupted {
             return Ok(Some(StopReason::Interrupted));
+        }
+        if let Some(why) = requested {
+            return Ok(Some(StopReason::Requested(why)));
         }
         // The relaxation ends as planned once the medium is at rest.
         Ok(at_rest.then_some(StopReason::Completed))

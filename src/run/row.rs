@@ -57,11 +57,14 @@ pub const LAST: [&str; 4] = [
     "max_approach_over_r",
 ];
 
-impl Serialize for Row {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+/// The columns that count pairs, written as whole numbers.
+pub const COUNTS: [&str; 2] = ["contacts", "plastic_contacts"];
+
+impl Row {
+    /// The row as `timeseries.csv` has it: each column's name and value, in the file's order
+    /// ([`FIRST`], the ledger's columns, [`LAST`]); the [`COUNTS`] are whole numbers.
+    pub fn columns(&self) -> Vec<(&'static str, f64)> {
         let ledger = columns(self.ledger.viscous.is_some());
-        let mut row =
-            serializer.serialize_struct("Row", FIRST.len() + ledger.len() + LAST.len())?;
         let first = [
             self.t,
             self.strain,
@@ -72,17 +75,32 @@ impl Serialize for Row {
             self.piston_y,
             self.piston_velocity,
         ];
-        for (name, value) in FIRST.iter().zip(first) {
-            row.serialize_field(name, &value)?;
+        let last = [
+            self.energy_error,
+            self.contacts as f64,
+            self.plastic_contacts as f64,
+            self.max_approach_over_r,
+        ];
+        FIRST
+            .into_iter()
+            .zip(first)
+            .chain(ledger.iter().map(|c| (c.name, (c.value)(&self.ledger))))
+            .chain(LAST.into_iter().zip(last))
+            .collect()
+    }
+}
+
+impl Serialize for Row {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let columns = self.columns();
+        let mut row = serializer.serialize_struct("Row", columns.len())?;
+        for (name, value) in columns {
+            if COUNTS.contains(&name) {
+                row.serialize_field(name, &(value as u64))?;
+            } else {
+                row.serialize_field(name, &value)?;
+            }
         }
-        for column in &ledger {
-            row.serialize_field(column.name, &(column.value)(&self.ledger))?;
-        }
-        let [error, contacts, plastic, approach] = LAST;
-        row.serialize_field(error, &self.energy_error)?;
-        row.serialize_field(contacts, &self.contacts)?;
-        row.serialize_field(plastic, &self.plastic_contacts)?;
-        row.serialize_field(approach, &self.max_approach_over_r)?;
         row.end()
     }
 }
