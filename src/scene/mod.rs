@@ -201,7 +201,7 @@ impl Scene {
 
     /// Loads a named experiment (`experiments/NAME.toml`) or a path to a TOML file, and records
     /// in `derived_from` where from and with which overrides (added to those of a scene that
-    /// was itself derived, a run folder's; a key set twice once, with its last value).
+    /// was itself derived, a run folder's: [`DerivedFrom::record`]).
     pub fn load(name_or_path: &str, overrides: &[String]) -> Result<(Self, PathBuf), InputError> {
         let path = experiment_path(name_or_path);
         let text = std::fs::read_to_string(&path).map_err(|e| InputError {
@@ -209,17 +209,24 @@ impl Scene {
             message: format!("cannot read the scene: {e}"),
         })?;
         let mut scene = Self::from_toml(&text, &path.display().to_string(), overrides)?;
-        let derived = scene.derived_from.get_or_insert_with(|| DerivedFrom {
-            scene: name_or_path.to_string(),
-            set: Vec::new(),
-        });
-        for setting in overrides {
-            // A key set again keeps its last value, in the place it was last set.
-            let key = setting_key(setting);
-            derived.set.retain(|earlier| setting_key(earlier) != key);
-            derived.set.push(setting.clone());
-        }
+        scene
+            .derived_from
+            .get_or_insert_with(|| DerivedFrom {
+                scene: name_or_path.to_string(),
+                set: Vec::new(),
+            })
+            .record(overrides);
         Ok((scene, path))
+    }
+
+    /// This scene with `overrides` applied and validated as `--set` applies them (errors
+    /// name `--set`), recorded in `derived_from` when the scene has one.
+    pub fn with_settings(&self, overrides: &[String]) -> Result<Self, InputError> {
+        let mut scene = Self::from_toml(&self.to_toml(), "--set", overrides)?;
+        if let Some(derived) = &mut scene.derived_from {
+            derived.record(overrides);
+        }
+        Ok(scene)
     }
 
     /// The scene's name and overrides for a figure's title ([`DerivedFrom::label`]), or

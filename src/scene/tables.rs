@@ -80,6 +80,17 @@ pub struct DerivedFrom {
 }
 
 impl DerivedFrom {
+    /// Adds `overrides` to those recorded; a key set again keeps its last value, in the place
+    /// it was last set.
+    pub fn record(&mut self, overrides: &[String]) {
+        for setting in overrides {
+            let key = super::setting_key(setting);
+            self.set
+                .retain(|earlier| super::setting_key(earlier) != key);
+            self.set.push(setting.clone());
+        }
+    }
+
     /// The scene's name (a path's file stem) and its overrides in brackets, quotes left out,
     /// but those of keys that change nothing a run computes (`record.*` and
     /// [`super::Scene::UNHASHED`]): `paper-steel [contact.p_pl=1e9]`.
