@@ -3,21 +3,22 @@
 //! run computes is the crate's, called as `dem2d run` and `dem2d sweep` call it; this file
 //! only converts.
 //!
-//! While a run steps, the GIL is released; Python is entered again only for an `on_row`
-//! callback. SIGINT and SIGTERM set the run's token while it steps (the interpreter's own
-//! handler still runs), so that Ctrl-C stops the run cleanly, as it stops `dem2d run`, and
-//! raises `KeyboardInterrupt` once the run has returned.
+//! A run steps on a thread of its own with the GIL released; Python is entered again for an
+//! `on_row` callback, and by the waiting interpreter thread to run its signal handlers
+//! ([`stepping`]), so that Ctrl-C stops the run cleanly, as it stops `dem2d run`, and raises
+//! `KeyboardInterrupt` once the run has returned.
 
 use std::path::PathBuf;
+use std::sync::mpsc::{self, RecvTimeoutError};
 use std::sync::{Arc, Mutex};
+use std::time::Duration;
 
 use dem2d::prelude::{
     members, resume_folder, run_folder, run_from, Cancel, Core, Definition, Execution, InputError,
     Observer, OutputError, Resolved, Row, Rows, RunError, Scene,
 };
-use dem2d::run::interrupt::SignalWatch;
 use dem2d::studies::sweep::Shard;
-use pyo3::exceptions::{PyKeyError, PyKeyboardInterrupt, PyOSError, PyValueError};
+use pyo3::exceptions::{PyKeyError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -199,24 +200,60 @@ impl Observer for Callback {
 /// What a run gave: its columns, its summary (the text of `summary.json`) and its folder.
 type Ran = (Vec<(&'static str, Vec<f64>)>, String, Option<PathBuf>);
 
-/// Runs `body` with the GIL released and SIGINT/SIGTERM setting `cancel`; then raises what
-/// the callback raised, or `KeyboardInterrupt` for a signal, after the run has stopped.
+/// SIGINT's number, the reason a Ctrl-C gives the run's token (as the command line's).
+const SIGINT: i32 = 2;
+
+/// How often the waiting interpreter looks for a signal while a run steps.
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+/// Runs `body` on a thread of its own while this one, the interpreter's, waits with the GIL
+/// released and every [`SIGNAL_POLL`] takes it back to run the interpreter's signal handlers:
+/// Ctrl-C's `KeyboardInterrupt` sets `cancel`, the run stops cleanly at its next step, and the
+/// exception is raised once it has returned. No signal handler of the process is touched. Then
+/// raises what the callback raised, if it did.
 fn stepping<T: Send>(
     py: Python<'_>,
     cancel: &Cancel,
     raised: &Arc<Mutex<Option<PyErr>>>,
     body: impl FnOnce() -> Result<T, RunError> + Send,
 ) -> PyResult<T> {
-    let watch = SignalWatch::new(cancel).map_err(|e| PyOSError::new_err(e.to_string()))?;
-    let outcome = py.detach(body);
-    drop(watch);
-    if let Some(e) = raised.lock().expect("one writer").take() {
+    let (outcome, interrupt) = std::thread::scope(|scope| {
+        let (done, finished) = mpsc::channel::<()>();
+        let worker = scope.spawn(move || {
+            let outcome = body();
+            drop(done);
+            outcome
+        });
+        let mut interrupt = None;
+        let mut finished = finished;
+        loop {
+            // The channel disconnects when the run's thread is done. (The receiver goes into
+            // the GIL-free wait and back: it may be sent, not shared.)
+            let (receiver, waited) = py.detach(move || {
+                let waited = finished.recv_timeout(SIGNAL_POLL);
+                (finished, waited)
+            });
+            finished = receiver;
+            if waited == Err(RecvTimeoutError::Disconnected) {
+                break;
+            }
+            if interrupt.is_none() {
+                if let Err(e) = py.check_signals() {
+                    cancel.request(SIGINT);
+                    interrupt = Some(e);
+                }
+            }
+        }
+        let outcome = worker
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (outcome, interrupt)
+    });
+    if let Some(e) = interrupt {
         return Err(e);
     }
-    // A signal's own handler (the interpreter's) has run: its exception is raised here.
-    py.check_signals()?;
-    if cancel.requested().is_some() {
-        return Err(PyKeyboardInterrupt::new_err("the run was interrupted"));
+    if let Some(e) = raised.lock().expect("one writer").take() {
+        return Err(e);
     }
     outcome.map_err(run_error)
 }
@@ -251,7 +288,6 @@ fn run(
             )));
         }
     }
-    let resolved = Resolved::new(&scene.scene, &scene.path).map_err(input_error)?;
     let raised = Arc::new(Mutex::new(None));
     let mut callback = on_row.map(|function| Callback {
         function,
@@ -260,6 +296,9 @@ fn run(
     });
     let cancel = Cancel::new();
     let (rows, summary) = stepping(py, &cancel, &raised, || {
+        // The packing too is made with the GIL released and Ctrl-C watched: a signal during
+        // it stops the run at its first step.
+        let resolved = Resolved::new(&scene.scene, &scene.path)?;
         let mut rows = Rows::default();
         let mut observers: Vec<&mut dyn Observer> = vec![&mut rows];
         if let Some(callback) = callback.as_mut() {
@@ -344,7 +383,6 @@ fn sweep(
     };
     let definition = Definition::asked(&file, &loaded, overrides, key, values, seeds, Shard::WHOLE)
         .map_err(input_error)?;
-    let members = members(&definition).map_err(input_error)?;
     let cancel = Cancel::new();
     let execution = Execution {
         jobs: jobs.unwrap_or_else(|| {
@@ -355,6 +393,7 @@ fn sweep(
     };
     let raised = Arc::new(Mutex::new(None));
     let outcome = stepping(py, &cancel, &raised, || {
+        let members = members(&definition)?;
         dem2d::prelude::sweep(
             &definition,
             &members,

@@ -261,6 +261,22 @@ def test_ctrl_c_stops_the_run_cleanly_and_raises_keyboard_interrupt(tmp_path):
     assert (out / "checkpoint.bin").is_file()
 
 
+def test_ctrl_c_stops_a_sweep_and_its_runs(tmp_path):
+    scene = short(t_end="3e-2")
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        dem2d.sweep(scene, "contact.p_pl", ["inf", "1e9", "2e9"], jobs=2, out=tmp_path / "s")
+    timer.join()
+    reasons = [
+        json.loads((tmp_path / "s" / run / "summary.json").read_text())["stop_reason"]
+        for run in ("p_pl=inf-seed1", "p_pl=1e9-seed1")
+    ]
+    assert reasons == ["interrupted", "interrupted"]
+    # The interpreter's own handler is left as it was: a second Ctrl-C is Python's to catch.
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
 def test_a_resumed_run_equals_the_run_that_never_stopped(tmp_path):
     long = dem2d.run(short(t_end="6e-4"), out=tmp_path / "long")
     dem2d.run(short(t_end=SHORT), out=tmp_path / "short")

@@ -46,39 +46,6 @@ pub fn on_signals() -> std::io::Result<Cancel> {
     Ok(cancel)
 }
 
-/// While it lives, SIGINT and SIGTERM set a token, as [`on_signals`] does for the command line;
-/// the handlers that were there before (an embedding interpreter's, which raises its own
-/// `KeyboardInterrupt` once the run has returned) still run after it. Dropped, it takes its
-/// actions back.
-pub struct SignalWatch(Vec<signal_hook::SigId>);
-
-impl SignalWatch {
-    /// Watches for SIGINT and SIGTERM on behalf of `cancel`.
-    pub fn new(cancel: &Cancel) -> std::io::Result<Self> {
-        let mut ids = Vec::new();
-        for signal in [SIGINT, SIGTERM] {
-            let id =
-                signal_hook::flag::register_usize(signal, Arc::clone(&cancel.0), signal as usize);
-            match id {
-                Ok(id) => ids.push(id),
-                Err(e) => {
-                    drop(SignalWatch(ids));
-                    return Err(e);
-                }
-            }
-        }
-        Ok(SignalWatch(ids))
-    }
-}
-
-impl Drop for SignalWatch {
-    fn drop(&mut self) {
-        for id in self.0.drain(..) {
-            signal_hook::low_level::unregister(id);
-        }
-    }
-}
-
 /// The exit code of a process stopped by `signal`: 128 + its number (130 for SIGINT, 143 for
 /// SIGTERM).
 pub fn exit_code(signal: i32) -> u8 {
