@@ -45,8 +45,8 @@ __version__, __commit__ = _native.version()
 
 PathLike = Union[str, "os.PathLike[str]"]
 
-# Columns of timeseries.csv that count pairs: whole numbers.
-_COUNTS = ("contacts", "plastic_contacts")
+# Columns of timeseries.csv that count pairs or elements: whole numbers.
+_COUNTS = ("contacts", "plastic_contacts", "rattlers")
 
 
 def _setting_text(value: Any) -> str:

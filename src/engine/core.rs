@@ -15,10 +15,11 @@ use super::fault::Fault;
 use super::law::Law;
 use super::ledger::{Accounts, Ledger};
 use super::medium::Medium;
+use super::micro::{micromechanics, Micromechanics};
 use super::pairs::{Pair, PairStore};
 use super::parallel::{on_runs, Parallel};
 use super::phases::{lap, Phases};
-use super::planes::WALLS;
+use super::planes::{Virial, WALLS};
 use super::setup::{Boundaries, Inertia, Placement, Settings};
 use super::skin::Skin;
 use super::state::{Drifted, Elements, Piston, Rotation};
@@ -36,6 +37,7 @@ pub struct CoreState {
     pairs: PairStore,
     accounts: Accounts,
     wall_shear: Vec<[f64; WALLS]>,
+    wall_virial: Virial,
     phases: Phases,
 }
 
@@ -81,6 +83,7 @@ impl Core {
             } else {
                 Vec::new()
             },
+            wall_virial: Virial::default(),
             phases: Phases::default(),
             parallel: (settings.threads > 1).then(|| Parallel::new(settings.threads)),
         };
@@ -101,6 +104,7 @@ impl Core {
             pairs: self.medium.pairs.clone(),
             accounts: self.medium.accounts,
             wall_shear: self.medium.wall_shear.clone(),
+            wall_virial: self.medium.wall_virial,
             phases: self.medium.phases,
         }
     }
@@ -133,6 +137,7 @@ impl Core {
         self.medium.pairs = state.pairs;
         self.medium.accounts = state.accounts;
         self.medium.wall_shear = state.wall_shear;
+        self.medium.wall_virial = state.wall_virial;
         self.medium.phases = state.phases;
         self.spinning = self.medium.elements.spins();
         self.candidates_changed();
@@ -235,6 +240,12 @@ impl Core {
     /// Pairs pressing now, and those of them on the plastic branch.
     pub fn contacts(&self) -> (usize, usize) {
         self.medium.pairs.contacts()
+    }
+
+    /// The coordination, Love–Weber stress and fabric of the massif now ([`super::micro`]);
+    /// `None` without a box.
+    pub fn micromechanics(&self) -> Option<Micromechanics> {
+        micromechanics(&self.medium, self.law.radius())
     }
 
     /// Largest approach δ (m) of any pair so far.

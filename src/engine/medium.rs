@@ -9,7 +9,7 @@ use super::ledger::Accounts;
 use super::pairs::PairStore;
 use super::parallel::Parallel;
 use super::phases::Phases;
-use super::planes::{wall_distances, WALLS};
+use super::planes::{wall_distances, Virial, WALLS};
 use super::setup::{Boundaries, Settings};
 use super::state::{Elements, Piston};
 
@@ -24,6 +24,8 @@ pub(crate) struct Medium {
     pub(super) accounts: Accounts,
     /// Tangential springs of the element–plane contacts, only when the walls have friction.
     pub(super) wall_shear: Vec<[f64; WALLS]>,
+    /// The element–plane contacts' virial of the last force pass, for the stress.
+    pub(super) wall_virial: Virial,
     /// Where the time went.
     pub(super) phases: Phases,
     /// The threads of the force pass, with `settings.threads` above 1.

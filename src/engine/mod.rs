@@ -16,6 +16,7 @@ pub mod forces;
 pub mod law;
 pub mod ledger;
 pub mod medium;
+pub mod micro;
 pub mod pairs;
 pub mod parallel;
 pub mod phases;

@@ -1,5 +1,8 @@
 //! The planes of the box: the left wall (x = 0), the right wall (x = W), the floor (y = 0)
-//! and the piston's face (y = Y), each touched by the mirror law (docs/model.md §5).
+//! and the piston's face (y = Y), each touched by the mirror law (docs/model.md §5), and the
+//! virial of their contacts.
+
+use serde::{Deserialize, Serialize};
 
 /// The planes of the box, in the order the force pass takes them.
 pub const WALLS: usize = 4;
@@ -15,4 +18,45 @@ pub const PISTON: usize = 3;
 #[inline(always)]
 pub fn wall_distances(x: f64, y: f64, width: f64, piston_y: f64) -> [f64; WALLS] {
     [x, width - x, y, piston_y - y]
+}
+
+/// `Σ d_w N ⊗ f` of the element–plane contacts of one force pass, `d_w` an element's distance
+/// from a plane, `N` the plane's inward normal and `f` the plane's force on the element:
+/// `[xx, xy, yx, yy]` (N·m), for the Love–Weber stress ([`super::micro`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Virial(pub [f64; 4]);
+
+impl Virial {
+    /// Adds the contact of an element at `distance` from plane `wall` with `force`.
+    #[inline(always)]
+    pub fn add_plane(&mut self, wall: usize, distance: f64, force: [f64; 2]) {
+        let [x, y] = INWARD[wall];
+        self.add([x * distance, y * distance], force);
+    }
+
+    /// Adds `branch ⊗ force`.
+    #[inline(always)]
+    pub fn add(&mut self, branch: [f64; 2], force: [f64; 2]) {
+        let [xx, xy, yx, yy] = &mut self.0;
+        *xx += branch[0] * force[0];
+        *xy += branch[0] * force[1];
+        *yx += branch[1] * force[0];
+        *yy += branch[1] * force[1];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_virial_is_the_outer_product() {
+        let mut virial = Virial::default();
+        virial.add([1.0, 2.0], [3.0, 5.0]);
+        assert_eq!(virial.0, [3.0, 5.0, 6.0, 10.0]);
+        // The piston pressing an element down at 0.01 m: σ_yy's share F·d.
+        let mut piston = Virial::default();
+        piston.add_plane(PISTON, 0.01, [0.0, -100.0]);
+        assert_eq!(piston.0, [0.0, 0.0, 0.0, 1.0]);
+    }
 }

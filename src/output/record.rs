@@ -1,7 +1,7 @@
 //! The rows of a run and `timeseries.csv`, one row per recording interval, flushed as it is
 //! written so that a run stopped early leaves every row so far intact.
 //!
-//! Columns (SI units), in [`FIRST`], then the ledger's [`COLUMNS`], then [`LAST`]: `t` (s);
+//! Columns (SI units), in [`FIRST`], then the ledger's [`COLUMNS`], then [`LAST`] and [`MICRO`]: `t` (s);
 //! `strain` ε = (y_p(0) − y_p)/y_p(0); `pressure` (Pa), the force of the elements on the piston
 //! over W·2r; `applied_pressure` (Pa), f(t)/(W·2r); `pressure_avg` (Pa) and `strain_avg`, the
 //! trailing means of the pressure and the strain over the steps of `run.pressure_window`;
@@ -10,16 +10,20 @@
 //! `E_pis`, `E_total`, `W_ext` (J);
 //! `energy_error` = (E_0 + W_ext − E_total)/max W_ext so far (0 before any work); `contacts`,
 //! pairs pressing on each other; `plastic_contacts`, those on the plastic branch (eq. 3) at
-//! this step; `max_approach_over_r`, the largest δ/r so far.
+//! this step; `max_approach_over_r`, the largest δ/r so far; then [`MICRO`], the massif's
+//! micromechanics (docs/model.md §14): `coordination` and `rattlers`, the Love–Weber stress
+//! `stress_xx`, `stress_yy`, `stress_xy` (Pa, compression positive) and the fabric
+//! `fabric_xx`, `fabric_yy`, `fabric_xy`.
 
 use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::engine::ledger::{columns, Ledger};
+use crate::engine::micro::Micromechanics;
 use crate::engine::Core;
 use crate::run::checkpoint::{decode, encode};
-pub use crate::run::row::{Row, FIRST, LAST};
+pub use crate::run::row::{Row, FIRST, LAST, MICRO};
 use crate::run::{Context, Observer, OutputError, Summary};
 
 /// Writes the rows to `timeseries.csv` in a folder. A row is written whole or not at all: it is
@@ -123,6 +127,7 @@ pub fn read_rows(path: &Path, count: usize) -> Result<Vec<Row>, OutputError> {
     let mut names: Vec<&str> = FIRST.to_vec();
     names.extend(ledger.iter().map(|c| c.name));
     names.extend(LAST);
+    names.extend(MICRO);
     let columns = read_columns(path, &names)?;
     let available = columns[0].len();
     if available < count {
@@ -166,6 +171,15 @@ pub fn read_rows(path: &Path, count: usize) -> Result<Vec<Row>, OutputError> {
                 contacts: value(last_at + 1) as usize,
                 plastic_contacts: value(last_at + 2) as usize,
                 max_approach_over_r: value(last_at + 3),
+                micro: {
+                    let at = last_at + LAST.len();
+                    Micromechanics {
+                        coordination: value(at),
+                        rattlers: value(at + 1) as usize,
+                        stress: [value(at + 2), value(at + 3), value(at + 4)],
+                        fabric: [value(at + 5), value(at + 6), value(at + 7)],
+                    }
+                },
             }
         })
         .collect())

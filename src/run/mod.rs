@@ -495,6 +495,7 @@ impl Gauge {
             contacts,
             plastic_contacts,
             max_approach_over_r: core.max_approach() / self.radius,
+            micro: core.micromechanics().unwrap_or_default(),
         }
     }
 

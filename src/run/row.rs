@@ -1,10 +1,11 @@
 //! One recorded row of a run: the time, the strain and pressures of eq. (10), the ledger and
-//! the contacts; `timeseries.csv` has one per recording interval
+//! the contacts, the micromechanics; `timeseries.csv` has one per recording interval
 //! ([`crate::output::record`], which names the columns).
 
 use serde::ser::{Serialize, SerializeStruct, Serializer};
 
 use crate::engine::ledger::{columns, Ledger};
+use crate::engine::micro::Micromechanics;
 
 /// One row of the time series.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -35,6 +36,8 @@ pub struct Row {
     pub plastic_contacts: usize,
     /// Largest δ/r so far.
     pub max_approach_over_r: f64,
+    /// Coordination, Love–Weber stress and fabric ([`crate::engine::micro`]).
+    pub micro: Micromechanics,
 }
 
 /// The columns before the ledger's.
@@ -57,12 +60,25 @@ pub const LAST: [&str; 4] = [
     "max_approach_over_r",
 ];
 
-/// The columns that count pairs, written as whole numbers.
-pub const COUNTS: [&str; 2] = ["contacts", "plastic_contacts"];
+/// The micromechanics' columns, after [`LAST`].
+pub const MICRO: [&str; 8] = [
+    "coordination",
+    "rattlers",
+    "stress_xx",
+    "stress_yy",
+    "stress_xy",
+    "fabric_xx",
+    "fabric_yy",
+    "fabric_xy",
+];
+
+/// The columns that count pairs or elements, written as whole numbers.
+pub const COUNTS: [&str; 3] = ["contacts", "plastic_contacts", "rattlers"];
 
 impl Row {
     /// The row as `timeseries.csv` has it: each column's name and value, in the file's order
-    /// ([`FIRST`], the ledger's columns, [`LAST`]); the [`COUNTS`] are whole numbers.
+    /// ([`FIRST`], the ledger's columns, [`LAST`], [`MICRO`]); the [`COUNTS`] are whole
+    /// numbers.
     pub fn columns(&self) -> Vec<(&'static str, f64)> {
         let ledger = columns(self.ledger.viscous.is_some());
         let first = [
@@ -81,11 +97,23 @@ impl Row {
             self.plastic_contacts as f64,
             self.max_approach_over_r,
         ];
+        let m = &self.micro;
+        let micro = [
+            m.coordination,
+            m.rattlers as f64,
+            m.stress[0],
+            m.stress[1],
+            m.stress[2],
+            m.fabric[0],
+            m.fabric[1],
+            m.fabric[2],
+        ];
         FIRST
             .into_iter()
             .zip(first)
             .chain(ledger.iter().map(|c| (c.name, (c.value)(&self.ledger))))
             .chain(LAST.into_iter().zip(last))
+            .chain(MICRO.into_iter().zip(micro))
             .collect()
     }
 }

@@ -23,6 +23,7 @@ use std::time::Instant;
 use super::fault::Fault;
 use super::medium::Medium;
 use super::phases::lap;
+use super::planes::Virial;
 use crate::contact::model::ContactModel;
 
 use self::blocks::{limits, parallel_pairs, serial_pairs};
@@ -59,6 +60,7 @@ pub(crate) fn force_pass<M: ContactModel>(
         return Ok(());
     };
     medium.piston.reaction = 0.0;
+    medium.wall_virial = Virial::default();
     let outcome = wall_pass(
         medium,
         model,

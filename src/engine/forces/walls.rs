@@ -74,6 +74,9 @@ fn wall_force<M: ContactModel>(
         }
     });
     let out = model.wall(inward, distance, shear, slip);
+    medium
+        .wall_virial
+        .add_plane(wall, distance, [out.force.x, out.force.y]);
     if M::WALL_FRICTION {
         medium.wall_shear[k][wall] = out.shear_force;
         medium.accounts.friction += out.friction_dissipation;
