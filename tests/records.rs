@@ -1,5 +1,6 @@
 //! What a run records on request: pair histories (the paper's Fig. 3) and force chains.
 
+use std::path::Path;
 use std::process::Command;
 
 #[test]
@@ -56,10 +57,8 @@ fn the_auto_pair_yields_in_several_contacts_and_its_flat_grows_between_them() {
     assert!(flats[0] > 0.0 && flats[1] > flats[0], "{flats:?}");
 }
 
-#[test]
-fn vtk_frames_hold_every_element_and_contact_and_the_collection_their_times() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("run");
+/// Runs `small` for 6e-4 s with a VTK frame every 2e-4 s in `format` into `out`.
+fn frames(out: &Path, format: &str) {
     let ran = Command::new(env!("CARGO_BIN_EXE_dem2d"))
         .args(["run", "small", "--engine", "reference", "--quiet"])
         .args([
@@ -67,6 +66,8 @@ fn vtk_frames_hold_every_element_and_contact_and_the_collection_their_times() {
             "run.t_end=6e-4",
             "--set",
             "record.vtk_interval=2e-4",
+            "--set",
+            &format!("record.vtk_format={format}"),
         ])
         .args(["--out", out.to_str().unwrap()])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
@@ -77,27 +78,160 @@ fn vtk_frames_hold_every_element_and_contact_and_the_collection_their_times() {
         "{}",
         String::from_utf8_lossy(&ran.stderr)
     );
+}
+
+/// The value of `attribute` in the first tag of `xml` that has it.
+fn attribute<'a>(xml: &'a str, attribute: &str) -> &'a str {
+    let start = xml.find(&format!(" {attribute}=\"")).unwrap() + attribute.len() + 3;
+    xml[start..].split('"').next().unwrap()
+}
+
+/// The arrays of a VTK XML file, ASCII or appended zlib-compressed binary, each by its name
+/// (the points' and cells' unnamed ones by their section) as f64: a reader of our own.
+fn arrays(bytes: &[u8]) -> Vec<(String, Vec<f64>)> {
+    use std::io::Read;
+    let marker = b"<AppendedData encoding=\"raw\">\n_";
+    let (head, appended) = match bytes.windows(marker.len()).position(|w| w == marker) {
+        Some(at) => (&bytes[..at], Some(&bytes[at + marker.len()..])),
+        None => (bytes, None),
+    };
+    let xml = std::str::from_utf8(head).unwrap();
+    let mut found = Vec::new();
+    let mut section = "";
+    for line in xml.lines() {
+        for tag in ["Points", "Verts", "Lines"] {
+            if line.starts_with(&format!("<{tag}>")) {
+                section = tag;
+            }
+        }
+        let Some(start) = line.find("<DataArray") else {
+            continue;
+        };
+        let tag = &line[start..];
+        let name = match tag.find(" Name=\"") {
+            Some(_) => attribute(tag, "Name").to_string(),
+            None => section.to_string(),
+        };
+        let kind = attribute(tag, "type");
+        let values: Vec<f64> = match attribute(tag, "format") {
+            "ascii" => {
+                let body = &tag[tag.find('>').unwrap() + 1..tag.find("</DataArray>").unwrap()];
+                body.split_whitespace()
+                    .map(|v| v.parse().unwrap())
+                    .collect()
+            }
+            "appended" => {
+                assert!(xml.contains("compressor=\"vtkZLibDataCompressor\""));
+                assert!(xml.contains("header_type=\"UInt64\""));
+                let data = &appended.unwrap()[attribute(tag, "offset").parse::<usize>().unwrap()..];
+                let word =
+                    |k: usize| u64::from_le_bytes(data[8 * k..8 * k + 8].try_into().unwrap());
+                let mut raw = Vec::new();
+                if word(0) == 1 {
+                    let compressed = &data[32..32 + word(3) as usize];
+                    flate2::read::ZlibDecoder::new(compressed)
+                        .read_to_end(&mut raw)
+                        .unwrap();
+                    assert_eq!(raw.len() as u64, word(1));
+                } else {
+                    assert_eq!(word(0), 0);
+                }
+                let size = if kind == "Int32" { 4 } else { 8 };
+                raw.chunks(size)
+                    .map(|c| match kind {
+                        "Float64" => f64::from_le_bytes(c.try_into().unwrap()),
+                        "Int64" => i64::from_le_bytes(c.try_into().unwrap()) as f64,
+                        _ => i32::from_le_bytes(c.try_into().unwrap()) as f64,
+                    })
+                    .collect()
+            }
+            other => panic!("format {other}"),
+        };
+        found.push((name, values));
+    }
+    found
+}
+
+#[test]
+fn vtk_frames_hold_every_element_and_contact_and_the_collection_their_times() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, text) = (dir.path().join("run"), dir.path().join("text"));
+    frames(&out, "binary");
+    frames(&text, "ascii");
     let pvd = std::fs::read_to_string(out.join("run.pvd")).unwrap();
-    let frames: Vec<&str> = pvd.lines().filter(|l| l.starts_with("<DataSet")).collect();
-    assert_eq!(frames.len(), 4, "{pvd}");
-    assert!(frames[0].contains("timestep=\"0\"") && frames[3].contains("frame_00003.vtp"));
-    let last = std::fs::read_to_string(out.join("vtk/frame_00003.vtp")).unwrap();
-    let count = |attribute: &str| -> usize {
-        let start = last.find(&format!("{attribute}=\"")).unwrap() + attribute.len() + 2;
-        last[start..].split('"').next().unwrap().parse().unwrap()
+    let sets: Vec<&str> = pvd.lines().filter(|l| l.starts_with("<DataSet")).collect();
+    // Four frames of three parts each.
+    assert_eq!(sets.len(), 12, "{pvd}");
+    assert!(sets[0].contains("timestep=\"0\"") && sets[0].contains("elements_00000.vtp"));
+    assert!(sets[10].contains("part=\"1\"") && sets[10].contains("contacts_00003.vtp"));
+    for part in ["elements", "contacts", "box"] {
+        let name = format!("vtk/{part}_00003.vtp");
+        let binary = std::fs::read(out.join(&name)).unwrap();
+        let ascii = std::fs::read(text.join(&name)).unwrap();
+        // The compressed file holds the same numbers to the bit, and is the smaller where
+        // there are many (the box's four lines are not worth a compressed block).
+        if part != "box" {
+            assert!(
+                binary.len() < ascii.len(),
+                "{part}: {} {}",
+                binary.len(),
+                ascii.len()
+            );
+        }
+        assert_eq!(arrays(&binary), arrays(&ascii), "{part}");
+    }
+    let read =
+        |part: &str| arrays(&std::fs::read(out.join(format!("vtk/{part}_00003.vtp"))).unwrap());
+    let array = |arrays: &[(String, Vec<f64>)], name: &str| -> Vec<f64> {
+        let names: Vec<&String> = arrays.iter().map(|(n, _)| n).collect();
+        let found = arrays.iter().find(|(n, _)| n == name);
+        found
+            .unwrap_or_else(|| panic!("no {name} in {names:?}"))
+            .1
+            .clone()
     };
-    let (points, lines) = (count("NumberOfPoints"), count("NumberOfLines"));
-    assert_eq!(points, 500);
-    assert!(lines > 100, "{lines}");
-    let array = |name: &str| -> usize {
-        let start = last.find(&format!("Name=\"{name}\"")).unwrap();
-        let body = &last[start..];
-        let open = body.find('>').unwrap() + 1;
-        let close = body.find("</DataArray>").unwrap();
-        body[open..close].split_whitespace().count()
-    };
-    assert_eq!(array("velocity"), 3 * points);
-    assert_eq!(array("normal_force"), points + lines);
+    let elements = read("elements");
+    assert_eq!(array(&elements, "Points").len(), 3 * 500);
+    assert_eq!(
+        array(&elements, "id"),
+        (0..500).map(f64::from).collect::<Vec<_>>()
+    );
+    for (name, per) in [
+        ("radius", 1),
+        ("velocity", 3),
+        ("angle", 1),
+        ("spin", 1),
+        ("force", 3),
+    ] {
+        assert_eq!(array(&elements, name).len(), per * 500, "{name}");
+    }
+    let contacts = read("contacts");
+    let forces = array(&contacts, "normal_force");
+    assert!(forces.len() > 100 && forces.iter().all(|f| *f > 0.0));
+    for name in [
+        "i",
+        "j",
+        "shear_force",
+        "approach",
+        "max_approach",
+        "residual_approach",
+        "branch",
+    ] {
+        assert_eq!(array(&contacts, name).len(), forces.len(), "{name}");
+    }
+    assert_eq!(array(&contacts, "connectivity").len(), 2 * forces.len());
+    let planes = read("box");
+    assert_eq!(array(&planes, "plane"), [0.0, 1.0, 2.0, 3.0]);
+    let corners = array(&planes, "Points");
+    assert_eq!(
+        corners[10], corners[7],
+        "the piston's face at the top corners"
+    );
+    let last = std::fs::read_to_string(text.join("vtk/elements_00003.vtp")).unwrap();
+    assert!(
+        !last.contains("normal_force"),
+        "no contact array among the elements"
+    );
     // A later run without frames leaves none of these behind.
     let again = Command::new(env!("CARGO_BIN_EXE_dem2d"))
         .args([

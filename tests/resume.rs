@@ -116,7 +116,9 @@ fn a_run_extended_by_resume_equals_the_longer_run_on_every_engine_and_pipeline()
             "forces.svg",
             "deformation.svg",
             "pair-3-4.svg",
-            "vtk/frame_00010.vtp",
+            "vtk/elements_00010.vtp",
+            "vtk/contacts_00010.vtp",
+            "vtk/box_00010.vtp",
         ];
         assert_same_outputs(&long, &short, &files, skip);
     }

@@ -22,7 +22,7 @@ import math
 import os
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
-from typing import Any, Callable, Dict, Iterable, List, Optional, Tuple, Union
+from typing import Any, Callable, Dict, Iterable, List, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 
@@ -32,6 +32,7 @@ __all__ = [
     "Scene",
     "Run",
     "Sweep",
+    "Frame",
     "experiments",
     "run",
     "sweep",
@@ -194,6 +195,15 @@ def _to_pandas(columns: Dict[str, np.ndarray]):
     return pandas.DataFrame(columns)
 
 
+class Frame(NamedTuple):
+    """One VTK frame: its time (s) and its three files (``record.vtk_interval``)."""
+
+    time: float
+    elements: Path
+    contacts: Path
+    box: Path
+
+
 class Run:
     """What a run gave.
 
@@ -202,8 +212,8 @@ class Run:
       (``"completed"``, ``"interrupted"``, ``"stopped: …"``, ``"unstable: …"``);
     * ``folder``: the run folder, or None for a run in memory;
     * ``pairs``: ``pairs.csv`` as arrays when the scene recorded pairs (``record.pairs``);
-    * ``frames``: the VTK frames as ``(time, path)`` when it recorded them
-      (``record.vtk_interval``).
+    * ``frames``: the VTK frames when it recorded them (``record.vtk_interval``), each a
+      :class:`Frame` of its time and its elements', contacts' and box's files.
     """
 
     def __init__(
@@ -231,14 +241,15 @@ class Run:
         return _read_csv(self.folder / "pairs.csv", whole=("i", "j"))
 
     @property
-    def frames(self) -> List[Tuple[float, Path]]:
+    def frames(self) -> List[Frame]:
         if self.folder is None or not (self.folder / "run.pvd").is_file():
             return []
         tree = ElementTree.parse(self.folder / "run.pvd")
-        return [
-            (float(d.get("timestep")), self.folder / d.get("file"))
-            for d in tree.iter("DataSet")
-        ]
+        parts: Dict[float, Dict[str, Path]] = {}
+        for d in tree.iter("DataSet"):
+            files = parts.setdefault(float(d.get("timestep")), {})
+            files[d.get("part")] = self.folder / d.get("file")
+        return [Frame(t, f["0"], f["1"], f["2"]) for t, f in parts.items()]
 
     def to_pandas(self):
         """The time series as a pandas DataFrame (needs pandas)."""

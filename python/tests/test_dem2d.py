@@ -210,7 +210,8 @@ def test_a_scene_that_records_files_needs_a_folder(tmp_path):
         dem2d.run(scene)
     ran = dem2d.run(scene, out=tmp_path / "frames")
     assert len(ran.frames) == 4
-    assert all(path.is_file() for _, path in ran.frames)
+    assert all(f.elements.is_file() and f.contacts.is_file() and f.box.is_file() for f in ran.frames)
+    assert ran.frames[0].time == 0.0
 
 
 def test_pairs_are_read_when_recorded(tmp_path):
@@ -331,3 +332,19 @@ def test_a_sweep_of_a_bad_key_raises():
 def test_load_refuses_a_folder_of_neither(tmp_path):
     with pytest.raises(ValueError, match="neither a run"):
         dem2d.load(tmp_path)
+
+
+def test_the_frames_read_in_a_real_vtk_reader(tmp_path):
+    pyvista = pytest.importorskip("pyvista")
+    scene = short()
+    scene["record.vtk_interval"] = 1e-4
+    ran = dem2d.run(scene, out=tmp_path / "frames")
+    last = ran.frames[-1]
+    elements, contacts, box = (pyvista.read(p) for p in last[1:])
+    assert elements.n_points == 500 and elements.n_cells == 500
+    assert set(elements.point_data.keys()) == {"id", "radius", "velocity", "angle", "spin", "force"}
+    assert contacts.n_lines > 100
+    assert (contacts.cell_data["normal_force"] > 0).all()
+    assert list(box.cell_data["plane"]) == [0, 1, 2, 3]
+    times = pyvista.PVDReader(ran.folder / "run.pvd").time_values
+    assert times == pytest.approx([f.time for f in ran.frames])

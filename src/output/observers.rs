@@ -7,7 +7,7 @@
 //! | [`Progress`] | a progress bar on a terminal | every 64 steps |
 //! | [`PairRecorder`] | `pairs.csv`, `pair-I-J.svg` for `record.pairs` | every step, figures at the end |
 //! | [`ForceChains`] | `forces.svg` with `record.force_chains` | at the end |
-//! | [`VtkFrames`] | `vtk/frame_NNNNN.vtp`, `run.pvd` with `record.vtk_interval` | every interval |
+//! | [`VtkFrames`] | `vtk/{elements,contacts,box}_NNNNN.vtp`, `run.pvd` with `record.vtk_interval` | every interval |
 //! | [`SvgFigures`] | `deformation.svg`, `energies.svg` | at the end, stopped or not |
 //! | [`SummaryFile`] | `summary.json` | at the end |
 //! | [`PngCopies`] | `NAME.png` beside each `NAME.svg` with `record.png` | at the end |
@@ -126,7 +126,14 @@ fn in_folder(
     if resolved.scene.record.force_chains {
         observers.push(&mut chains);
     }
-    let mut vtk = VtkFrames::new(out, resolved.scene.record.vtk_interval, resolved.dt);
+    let record = &resolved.scene.record;
+    let mut vtk = VtkFrames::new(
+        out,
+        record.vtk_interval,
+        resolved.dt,
+        resolved.scene.packing.width,
+        record.vtk_format,
+    );
     if resolved.scene.record.vtk_interval > 0.0 {
         observers.push(&mut vtk);
     }

@@ -37,7 +37,7 @@ pub use self::experiments::{experiment_dirs, experiments};
 use self::experiments::{experiment_path, one_line};
 pub use self::tables::{
     DerivedFrom, Material, Packing, PackingKind, PairSelection, Piston, Record, Run, Setting,
-    Shape, SweepSpec, Top, Walls,
+    Shape, SweepSpec, Top, VtkFormat, Walls,
 };
 
 use crate::contact::laws::{Builtin, Elements};

@@ -18,10 +18,24 @@ pub struct Record {
     /// Pairs whose history goes to `pairs.csv` and `pair-I-J.svg`: a list of `[i, j]`, or
     /// `"auto"`: the pair that went plastic in the most separate contacts, found by a first run.
     pub pairs: PairSelection,
-    /// Time between VTK frames (`vtk/frame_NNNNN.vtp`, indexed by `run.pvd`) in s; 0: none.
+    /// Time between VTK frames (`vtk/elements_NNNNN.vtp`, `contacts_…`, `box_…`, indexed by
+    /// `run.pvd`) in s; 0: none.
     pub vtk_interval: f64,
+    /// How the frames' arrays are written: zlib-compressed binary, or text.
+    pub vtk_format: VtkFormat,
     /// A PNG beside each SVG figure (`NAME.png`, twice the SVG's size), for slides and papers.
     pub png: bool,
+}
+
+/// `record.vtk_format`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum VtkFormat {
+    /// Appended raw binary, each array zlib-compressed: a third of the text's size.
+    #[default]
+    Binary,
+    /// Text, as a person reads it.
+    Ascii,
 }
 
 /// `record.pairs`.

@@ -95,6 +95,7 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "run.rapier_response" => "\"sensors\", \"solver_groups\" or \"hook\"",
         "record.force_chains" => "true or false",
         "record.png" => "true or false",
+        "record.vtk_format" => "\"binary\" (zlib-compressed) or \"ascii\"",
         "record.vtk_interval" => "0 (no frames) or a time in s, at most 10⁵ frames over run.t_end",
         "record.pairs" => "a list of [i, j] element indices, i ≠ j, or \"auto\"",
         "run.pressure_window" => "\"auto\" or a time in s, at most run.t_end",
