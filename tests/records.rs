@@ -3,27 +3,31 @@
 use std::path::Path;
 use std::process::Command;
 
-#[test]
-fn the_auto_pair_yields_in_several_contacts_and_its_flat_grows_between_them() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("run");
-    let status = Command::new(env!("CARGO_BIN_EXE_dem2d"))
-        .args(["run", "small", "--engine", "reference", "--quiet"])
-        .args([
-            "--set",
-            "record.pairs=\"auto\"",
-            "--set",
-            "record.force_chains=true",
-        ])
+/// Runs `small` on the reference engine into `out` with `settings` (`KEY=VALUE`), which must
+/// succeed.
+fn run_small(out: &Path, settings: &[&str]) {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_dem2d"));
+    command.args(["run", "small", "--engine", "reference", "--quiet"]);
+    for setting in settings {
+        command.args(["--set", setting]);
+    }
+    let ran = command
         .args(["--out", out.to_str().unwrap()])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .unwrap();
     assert!(
-        status.status.success(),
+        ran.status.success(),
         "{}",
-        String::from_utf8_lossy(&status.stderr)
+        String::from_utf8_lossy(&ran.stderr)
     );
+}
+
+#[test]
+fn the_auto_pair_yields_in_several_contacts_and_its_flat_grows_between_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    run_small(&out, &["record.pairs=\"auto\"", "record.force_chains=true"]);
     // The resolved scene names the pair the first run chose.
     let scene: toml::Table =
         toml::from_str(&std::fs::read_to_string(out.join("scene.toml")).unwrap()).unwrap();
@@ -59,24 +63,10 @@ fn the_auto_pair_yields_in_several_contacts_and_its_flat_grows_between_them() {
 
 /// Runs `small` for 6e-4 s with a VTK frame every 2e-4 s in `format` into `out`.
 fn frames(out: &Path, format: &str) {
-    let ran = Command::new(env!("CARGO_BIN_EXE_dem2d"))
-        .args(["run", "small", "--engine", "reference", "--quiet"])
-        .args([
-            "--set",
-            "run.t_end=6e-4",
-            "--set",
-            "record.vtk_interval=2e-4",
-            "--set",
-            &format!("record.vtk_format={format}"),
-        ])
-        .args(["--out", out.to_str().unwrap()])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    assert!(
-        ran.status.success(),
-        "{}",
-        String::from_utf8_lossy(&ran.stderr)
+    let format = format!("record.vtk_format={format}");
+    run_small(
+        out,
+        &["run.t_end=6e-4", "record.vtk_interval=2e-4", &format],
     );
 }
 
@@ -233,19 +223,53 @@ fn vtk_frames_hold_every_element_and_contact_and_the_collection_their_times() {
         "no contact array among the elements"
     );
     // A later run without frames leaves none of these behind.
-    let again = Command::new(env!("CARGO_BIN_EXE_dem2d"))
-        .args([
-            "run",
-            "small",
-            "--quiet",
-            "--set",
-            "run.t_end=1e-4",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    assert!(again.status.success());
+    run_small(&out, &["run.t_end=1e-4"]);
     assert!(!out.join("vtk").exists() && !out.join("run.pvd").exists());
+}
+
+#[test]
+fn dumps_hold_every_element_and_pressing_pair_as_the_frames_do() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    run_small(
+        &out,
+        &[
+            "run.t_end=6e-4",
+            "record.dump_interval=2e-4",
+            "record.vtk_interval=2e-4",
+            "record.vtk_format=ascii",
+        ],
+    );
+    let read = |name: &str| -> (Vec<String>, Vec<Vec<String>>) {
+        let mut reader = csv::Reader::from_path(out.join("dumps").join(name)).unwrap();
+        let header = reader.headers().unwrap().iter().map(String::from).collect();
+        let rows = reader
+            .records()
+            .map(|r| r.unwrap().iter().map(String::from).collect())
+            .collect();
+        (header, rows)
+    };
+    let (_, index) = read("index.csv");
+    assert_eq!(index.len(), 4);
+    assert_eq!(index[3][2], "elements_00003.csv");
+    let (header, elements) = read("elements_00003.csv");
+    assert_eq!(
+        header,
+        ["id", "x", "y", "radius", "vx", "vy", "angle", "spin", "fx", "fy", "torque"]
+    );
+    assert_eq!(elements.len(), 500);
+    let (header, contacts) = read("contacts_00003.csv");
+    assert_eq!(header[..3], ["i", "j", "normal_force"]);
+    assert!(contacts.len() > 100);
+    assert!(contacts.iter().all(|c| c[2].parse::<f64>().unwrap() > 0.0));
+    // The same state as the VTK frame of that time: its elements' centres, its pairs.
+    let frame = arrays(&std::fs::read(out.join("vtk/elements_00003.vtp")).unwrap());
+    let points = &frame.iter().find(|(n, _)| n == "Points").unwrap().1;
+    for (k, row) in elements.iter().enumerate() {
+        assert_eq!(row[1].parse::<f64>().unwrap(), points[3 * k]);
+        assert_eq!(row[2].parse::<f64>().unwrap(), points[3 * k + 1]);
+    }
+    let lines = arrays(&std::fs::read(out.join("vtk/contacts_00003.vtp")).unwrap());
+    let forces = &lines.iter().find(|(n, _)| n == "normal_force").unwrap().1;
+    assert_eq!(forces.len(), contacts.len());
 }

@@ -279,6 +279,7 @@ fn run(
         let files = [
             ("record.pairs", record.pairs != Default::default()),
             ("record.vtk_interval", record.vtk_interval > 0.0),
+            ("record.dump_interval", record.dump_interval > 0.0),
             ("record.force_chains", record.force_chains),
             ("record.png", record.png),
         ];

@@ -8,6 +8,7 @@
 //! | [`PairRecorder`] | `pairs.csv`, `pair-I-J.svg` for `record.pairs` | every step, figures at the end |
 //! | [`ForceChains`] | `forces.svg` with `record.force_chains` | at the end |
 //! | [`VtkFrames`] | `vtk/{elements,contacts,box}_NNNNN.vtp`, `run.pvd` with `record.vtk_interval` | every interval |
+//! | [`Dumps`] | `dumps/{elements,contacts}_NNNNN.csv`, `dumps/index.csv` with `record.dump_interval` | every interval |
 //! | [`SvgFigures`] | `deformation.svg`, `energies.svg` | at the end, stopped or not |
 //! | [`SummaryFile`] | `summary.json` | at the end |
 //! | [`PngCopies`] | `NAME.png` beside each `NAME.svg` with `record.png` | at the end |
@@ -25,10 +26,11 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::chains::ForceChains;
 use super::checkpoints::{self, CheckpointFile};
+use super::dumps::{Csv, Dumps};
 use super::folder;
 use super::pair_history::{choose_pairs, PairRecorder};
 use super::record::{read_rows, CsvRecorder, Row};
-use super::vtk::VtkFrames;
+use super::vtk::{Vtk, VtkFrames};
 use crate::contact::laws::LawName;
 use crate::engine::ledger::columns;
 use crate::engine::Core;
@@ -127,13 +129,15 @@ fn in_folder(
         observers.push(&mut chains);
     }
     let record = &resolved.scene.record;
-    let mut vtk = VtkFrames::new(
-        out,
-        record.vtk_interval,
-        resolved.dt,
-        resolved.scene.packing.width,
-        record.vtk_format,
-    );
+    let vtk_format = Vtk {
+        width: resolved.scene.packing.width,
+        format: record.vtk_format,
+    };
+    let mut vtk = VtkFrames::new(out, "vtk", record.vtk_interval, resolved.dt, vtk_format);
+    let mut dumps = Dumps::new(out, "dumps", record.dump_interval, resolved.dt, Csv);
+    if record.dump_interval > 0.0 {
+        observers.push(&mut dumps);
+    }
     if resolved.scene.record.vtk_interval > 0.0 {
         observers.push(&mut vtk);
     }

@@ -27,7 +27,7 @@ use crate::run::{run, Context, Observer, OutputError, RunError, Summary};
 use crate::scene::{PairSelection, Resolved};
 
 /// The branch's name in `pairs.csv`.
-fn branch_name(branch: Branch) -> &'static str {
+pub(super) fn branch_name(branch: Branch) -> &'static str {
     match branch {
         Branch::Apart => "apart",
         Branch::Reloading => "reloading",

@@ -18,66 +18,58 @@
 
 use std::fmt::Write as _;
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use flate2::write::ZlibEncoder;
 use flate2::Compression;
 
+use super::snapshots::{file_name, Snapshot, Snapshots};
 use crate::contact::law::Branch;
 use crate::engine::Core;
-use crate::run::checkpoint::{decode, encode};
-use crate::run::{Context, Observer, OutputError, Summary};
+use crate::run::OutputError;
 use crate::scene::VtkFormat;
 
-/// The three files of a frame, in the order of their parts.
-pub const PARTS: [&str; 3] = ["elements", "contacts", "box"];
-
-/// Writes a frame every `interval` of simulated time, and the collection at the end.
-pub struct VtkFrames {
-    dir: PathBuf,
-    every: u64,
-    width: f64,
-    format: VtkFormat,
-    /// The time of each frame written.
-    frames: Vec<f64>,
+/// The VTK format of the frames, for a box of `width` (m).
+pub struct Vtk {
+    /// The box's width (m).
+    pub width: f64,
+    /// Binary or text.
+    pub format: VtkFormat,
 }
 
-impl VtkFrames {
-    /// Frames into `dir/vtk/` every `interval` (s) at time step `dt`, at least every step, of
-    /// a box of `width`, in `format`.
-    pub fn new(dir: &Path, interval: f64, dt: f64, width: f64, format: VtkFormat) -> Self {
-        VtkFrames {
-            dir: dir.to_path_buf(),
-            every: ((interval / dt).round() as u64).max(1),
-            width,
-            format,
-            frames: Vec::new(),
-        }
-    }
+/// The VTK frames: [`Vtk`] under the frames' cadence.
+pub type VtkFrames = Snapshots<Vtk>;
 
-    fn write_frame(&mut self, core: &Core) -> Result<(), OutputError> {
-        let folder = self.dir.join("vtk");
-        if self.frames.is_empty() {
-            std::fs::create_dir_all(&folder).map_err(|e| OutputError::new(&folder, e))?;
-        }
-        let index = self.frames.len();
-        let files = [
+impl Snapshot for Vtk {
+    const PARTS: &'static [&'static str] = &["elements", "contacts", "box"];
+    const EXTENSION: &'static str = "vtp";
+
+    fn files(&self, core: &Core) -> Vec<Vec<u8>> {
+        vec![
             elements(core, self.format),
             contacts(core, self.format),
             planes(core, self.width, self.format),
-        ];
-        for (part, bytes) in PARTS.iter().zip(files) {
-            let path = folder.join(file_name(part, index));
-            std::fs::write(&path, bytes).map_err(|e| OutputError::new(&path, e))?;
-        }
-        self.frames.push(core.time());
-        Ok(())
+        ]
     }
-}
 
-/// `PART_NNNNN.vtp`.
-fn file_name(part: &str, index: usize) -> String {
-    format!("{part}_{index:05}.vtp")
+    /// `run.pvd`: each frame's time and each of its files' part.
+    fn index(&self, run_dir: &Path, times: &[f64]) -> Result<(), OutputError> {
+        let mut pvd = String::from(
+            "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n",
+        );
+        for (index, time) in times.iter().enumerate() {
+            for (part, name) in Self::PARTS.iter().enumerate() {
+                let _ = writeln!(
+                    pvd,
+                    "<DataSet timestep=\"{time}\" part=\"{part}\" file=\"vtk/{}\"/>",
+                    file_name::<Self>(name, index)
+                );
+            }
+        }
+        pvd.push_str("</Collection>\n</VTKFile>\n");
+        let path = run_dir.join("run.pvd");
+        std::fs::write(&path, pvd).map_err(|e| OutputError::new(&path, e))
+    }
 }
 
 /// One PolyData file: its piece's XML, and the appended block of its binary arrays.
@@ -341,68 +333,4 @@ fn planes(core: &Core, width: f64, format: VtkFormat) -> Vec<u8> {
     file.tag("/CellData");
     cells(&mut file, "Lines", &[0, 3, 1, 2, 0, 1, 3, 2], 2);
     file.finish()
-}
-
-impl Observer for VtkFrames {
-    fn row(&mut self, row: &super::record::Row, core: &Core) -> Result<(), OutputError> {
-        // The first row is the initial state: frame 0.
-        if self.frames.is_empty() && row.t == 0.0 {
-            self.write_frame(core)?;
-        }
-        Ok(())
-    }
-
-    fn step(&mut self, core: &Core) -> Result<(), OutputError> {
-        if core.steps().is_multiple_of(self.every) {
-            self.write_frame(core)?;
-        }
-        Ok(())
-    }
-
-    fn save(&mut self) -> Result<Vec<u8>, OutputError> {
-        Ok(encode(&self.frames))
-    }
-
-    /// Takes back the frames written before the checkpoint and removes those written after.
-    fn resume(&mut self, _run: &Context, saved: &[u8]) -> Result<(), OutputError> {
-        let folder = self.dir.join("vtk");
-        self.frames = decode(saved, &folder)?;
-        let Ok(entries) = std::fs::read_dir(&folder) else {
-            return Ok(());
-        };
-        for entry in entries.flatten() {
-            let later = entry
-                .file_name()
-                .to_str()
-                .and_then(|name| {
-                    let (part, rest) = name.split_once('_')?;
-                    let index: usize = rest.strip_suffix(".vtp")?.parse().ok()?;
-                    PARTS.contains(&part).then_some(index)
-                })
-                .is_some_and(|index| index >= self.frames.len());
-            if later {
-                std::fs::remove_file(entry.path())
-                    .map_err(|e| OutputError::new(&entry.path(), e))?;
-            }
-        }
-        Ok(())
-    }
-
-    fn finish(&mut self, _run: &Context, _summary: &Summary) -> Result<(), OutputError> {
-        let mut pvd = String::from(
-            "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n",
-        );
-        for (index, time) in self.frames.iter().enumerate() {
-            for (part, name) in PARTS.iter().enumerate() {
-                let _ = writeln!(
-                    pvd,
-                    "<DataSet timestep=\"{time}\" part=\"{part}\" file=\"vtk/{}\"/>",
-                    file_name(name, index)
-                );
-            }
-        }
-        pvd.push_str("</Collection>\n</VTKFile>\n");
-        let path = self.dir.join("run.pvd");
-        std::fs::write(&path, pvd).map_err(|e| OutputError::new(&path, e))
-    }
 }

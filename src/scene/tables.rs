@@ -23,6 +23,8 @@ pub struct Record {
     pub vtk_interval: f64,
     /// How the frames' arrays are written: zlib-compressed binary, or text.
     pub vtk_format: VtkFormat,
+    /// Time between CSV dumps of every element and pressing pair (`dumps/`) in s; 0: none.
+    pub dump_interval: f64,
     /// A PNG beside each SVG figure (`NAME.png`, twice the SVG's size), for slides and papers.
     pub png: bool,
 }

@@ -95,6 +95,7 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "run.rapier_response" => "\"sensors\", \"solver_groups\" or \"hook\"",
         "record.force_chains" => "true or false",
         "record.png" => "true or false",
+        "record.dump_interval" => "0 (no dumps) or a time in s, at most 10⁵ dumps over run.t_end",
         "record.vtk_format" => "\"binary\" (zlib-compressed) or \"ascii\"",
         "record.vtk_interval" => "0 (no frames) or a time in s, at most 10⁵ frames over run.t_end",
         "record.pairs" => "a list of [i, j] element indices, i ≠ j, or \"auto\"",
@@ -281,15 +282,21 @@ pub fn check(scene: &Scene) -> Check {
             ),
         ));
     }
-    let vtk = scene.record.vtk_interval;
-    if !(vtk == 0.0 || (vtk > 0.0 && vtk.is_finite() && r.t_end / vtk <= 1e5)) {
-        return Err((
-            "record.vtk_interval",
-            format!(
-                "must be 0 or a time in s giving at most 1e5 frames over run.t_end, found {}",
-                short(vtk)
-            ),
-        ));
+    for (key, interval, what) in [
+        ("record.vtk_interval", scene.record.vtk_interval, "frames"),
+        ("record.dump_interval", scene.record.dump_interval, "dumps"),
+    ] {
+        if !(interval == 0.0
+            || (interval > 0.0 && interval.is_finite() && r.t_end / interval <= 1e5))
+        {
+            return Err((
+                key,
+                format!(
+                    "must be 0 or a time in s giving at most 1e5 {what} over run.t_end, found {}",
+                    short(interval)
+                ),
+            ));
+        }
     }
 
     Ok(())
