@@ -467,15 +467,11 @@ fn write(
         },
     ];
     // One legend for both panels: an engine's colour.
-    let legend: Vec<Series> = plan
-        .engines
-        .iter()
-        .enumerate()
-        .map(|(k, engine)| Series {
-            label: engine.to_string(),
-            colour: PALETTE[k % PALETTE.len()],
-            width: 2,
+    let legend: Vec<Series> = series(4)
+        .into_iter()
+        .map(|line| Series {
             points: Vec::new(),
+            ..line
         })
         .collect();
     let path = out.join("tradeoff.svg");
