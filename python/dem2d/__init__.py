@@ -47,7 +47,7 @@ __version__, __commit__ = _native.version()
 PathLike = Union[str, "os.PathLike[str]"]
 
 # Columns of timeseries.csv that count pairs or elements: whole numbers.
-_COUNTS = ("contacts", "plastic_contacts", "rattlers")
+_COUNTS = tuple(_native.COUNTS)
 
 
 def _setting_text(value: Any) -> str:

@@ -2,6 +2,8 @@
 
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
+COUNTS: List[str]
+
 class Scene:
     @staticmethod
     def load(name_or_path: str) -> "Scene": ...

@@ -10,7 +10,6 @@
 
 use std::path::PathBuf;
 use std::sync::mpsc::{self, RecvTimeoutError};
-use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use dem2d::prelude::{
@@ -156,7 +155,7 @@ fn to_python<'py>(py: Python<'py>, value: &toml::Value) -> PyResult<Bound<'py, P
 struct Callback {
     function: Py<PyAny>,
     /// What the callback raised.
-    raised: Arc<Mutex<Option<PyErr>>>,
+    raised: Option<PyErr>,
     /// Why the run is to stop.
     stop: Option<String>,
 }
@@ -186,7 +185,7 @@ impl Observer for Callback {
             Ok(false) => self.stop = Some("on_row returned False".into()),
             Err(e) => {
                 self.stop = Some("on_row raised an exception".into());
-                *self.raised.lock().expect("one writer") = Some(e);
+                self.raised = Some(e);
             }
         }
         Ok(())
@@ -209,12 +208,10 @@ const SIGNAL_POLL: Duration = Duration::from_millis(50);
 /// Runs `body` on a thread of its own while this one, the interpreter's, waits with the GIL
 /// released and every [`SIGNAL_POLL`] takes it back to run the interpreter's signal handlers:
 /// Ctrl-C's `KeyboardInterrupt` sets `cancel`, the run stops cleanly at its next step, and the
-/// exception is raised once it has returned. No signal handler of the process is touched. Then
-/// raises what the callback raised, if it did.
+/// exception is raised once it has returned. No signal handler of the process is touched.
 fn stepping<T: Send>(
     py: Python<'_>,
     cancel: &Cancel,
-    raised: &Arc<Mutex<Option<PyErr>>>,
     body: impl FnOnce() -> Result<T, RunError> + Send,
 ) -> PyResult<T> {
     let (outcome, interrupt) = std::thread::scope(|scope| {
@@ -252,9 +249,6 @@ fn stepping<T: Send>(
     if let Some(e) = interrupt {
         return Err(e);
     }
-    if let Some(e) = raised.lock().expect("one writer").take() {
-        return Err(e);
-    }
     outcome.map_err(run_error)
 }
 
@@ -289,14 +283,13 @@ fn run(
             )));
         }
     }
-    let raised = Arc::new(Mutex::new(None));
     let mut callback = on_row.map(|function| Callback {
         function,
-        raised: Arc::clone(&raised),
+        raised: None,
         stop: None,
     });
     let cancel = Cancel::new();
-    let (rows, summary) = stepping(py, &cancel, &raised, || {
+    let (rows, summary) = stepping(py, &cancel, || {
         // The packing too is made with the GIL released and Ctrl-C watched: a signal during
         // it stops the run at its first step.
         let resolved = Resolved::new(&scene.scene, &scene.path)?;
@@ -311,6 +304,10 @@ fn run(
         }?;
         Ok((rows, summary))
     })?;
+    // The run stopped at the callback's exception: it is raised now.
+    if let Some(e) = callback.and_then(|c| c.raised) {
+        return Err(e);
+    }
     let summary = serde_json::to_string(&summary).expect("a summary serializes");
     Ok((rows.columns(), summary, out))
 }
@@ -321,8 +318,7 @@ fn run(
 #[pyo3(signature = (path, overrides=Vec::new()))]
 fn resume(py: Python<'_>, path: PathBuf, overrides: Vec<String>) -> PyResult<String> {
     let cancel = Cancel::new();
-    let raised = Arc::new(Mutex::new(None));
-    let summary = stepping(py, &cancel, &raised, || {
+    let summary = stepping(py, &cancel, || {
         resume_folder(&path, &overrides, false, &cancel)
     })?;
     Ok(serde_json::to_string(&summary).expect("a summary serializes"))
@@ -392,8 +388,7 @@ fn sweep(
         show_progress: false,
         cancel: cancel.clone(),
     };
-    let raised = Arc::new(Mutex::new(None));
-    let outcome = stepping(py, &cancel, &raised, || {
+    let outcome = stepping(py, &cancel, || {
         let members = members(&definition)?;
         dem2d::prelude::sweep(
             &definition,
@@ -442,5 +437,7 @@ fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(sweep, module)?)?;
     module.add_function(wrap_pyfunction!(experiments, module)?)?;
     module.add_function(wrap_pyfunction!(version, module)?)?;
+    // The columns of timeseries.csv that are whole numbers, from the crate's one table.
+    module.add("COUNTS", dem2d::run::row::COUNTS.to_vec())?;
     Ok(())
 }
