@@ -245,6 +245,45 @@ fn a_written_packing_reruns_the_generated_one_to_the_last_bit() {
 }
 
 #[test]
+fn a_runs_resolved_scene_reruns_it_to_the_last_bit() {
+    // A run shorter than its automatic pressure window (t_max/20 = 110 µs for small): the
+    // resolved scene.toml states that window, which must load again.
+    let dir = tempfile::tempdir().unwrap();
+    let (first, again) = (dir.path().join("a"), dir.path().join("b"));
+    let ran = dem2d(&[
+        "run",
+        "small",
+        "--quiet",
+        "--set",
+        "run.t_end=1e-4",
+        "--out",
+        first.to_str().unwrap(),
+    ]);
+    assert!(
+        ran.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ran.stderr)
+    );
+    let scene = first.join("scene.toml");
+    let ran = dem2d(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert!(
+        ran.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ran.stderr)
+    );
+    assert_eq!(
+        std::fs::read(first.join("timeseries.csv")).unwrap(),
+        std::fs::read(again.join("timeseries.csv")).unwrap()
+    );
+}
+
+#[test]
 fn degenerate_time_steps_are_refused_naming_the_key_instead_of_hanging() {
     let cases: [&[&str]; 6] = [
         &["run.dt=1e-300"],

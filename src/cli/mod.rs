@@ -27,6 +27,7 @@ mod compare;
 mod list;
 mod merge;
 mod packing;
+mod report;
 mod resume;
 mod run;
 mod sweep;
@@ -71,6 +72,9 @@ enum Command {
     /// Writes a scene's initial packing as a CSV of centres (x, y in m), the format of
     /// packing.kind = "file".
     Packing(packing::Packing),
+    /// Writes report.html in a run, sweep, trade-off or comparison folder: its scene, summary,
+    /// tables and figures on one self-contained page.
+    Report(report::Report),
     /// The speed of an engine on the elastic frictional piston scene, phase by phase (JSON).
     Bench(bench::Bench),
     /// A binary collision of two identical elements; one JSON object per collision on stdout.
@@ -158,6 +162,7 @@ pub fn main() -> ExitCode {
         Command::Tradeoff(command) => command.execute(&cancel),
         Command::Merge(command) => command.execute(),
         Command::Packing(command) => command.execute(),
+        Command::Report(command) => command.execute(),
         Command::Bench(command) => command.execute(),
         Command::Collide(command) => command.execute(&cancel),
     };

@@ -35,7 +35,7 @@ pub fn default_folder(scene: &Path, suffix: &str) -> PathBuf {
 }
 
 /// The files a run writes into its folder (and `pair-I-J.svg`).
-pub const OUTPUTS: [&str; 9] = [
+pub const OUTPUTS: [&str; 10] = [
     "scene.toml",
     "checkpoint.bin",
     "timeseries.csv",
@@ -45,6 +45,7 @@ pub const OUTPUTS: [&str; 9] = [
     "forces.svg",
     "pairs.csv",
     "run.pvd",
+    "report.html",
 ];
 
 /// The lock file of a folder in use.
@@ -153,10 +154,15 @@ pub fn is_empty(dir: &Path) -> bool {
     })
 }
 
-/// True when `name` is a file a run writes.
+/// True when `name` is a file a run writes (a figure's PNG copy too).
 fn is_output(name: &str) -> bool {
-    OUTPUTS.contains(&name)
-        || (name.starts_with("pair-") && name.ends_with(".svg"))
+    let figure = |name: &str| {
+        OUTPUTS.contains(&name) || (name.starts_with("pair-") && name.ends_with(".svg"))
+    };
+    figure(name)
+        || name
+            .strip_suffix(".png")
+            .is_some_and(|stem| figure(&format!("{stem}.svg")))
         || name.ends_with(".partial")
 }
 
@@ -207,12 +213,14 @@ pub fn check(resolved: &Resolved, out: &Path) -> Result<(), InputError> {
     Ok(())
 }
 
-/// Creates `out` and removes an earlier run's outputs from it (its files and its `vtk/` frames).
+/// Creates `out` and removes an earlier run's outputs from it (its files, its `vtk/` frames
+/// and its `dumps/`).
 pub fn prepare(out: &Path) -> Result<(), OutputError> {
     std::fs::create_dir_all(out).map_err(|e| OutputError::new(out, e))?;
-    let frames = out.join("vtk");
-    if frames.is_dir() {
-        std::fs::remove_dir_all(&frames).map_err(|e| OutputError::new(&frames, e))?;
+    for frames in ["vtk", "dumps"].map(|name| out.join(name)) {
+        if frames.is_dir() {
+            std::fs::remove_dir_all(&frames).map_err(|e| OutputError::new(&frames, e))?;
+        }
     }
     let entries = std::fs::read_dir(out).map_err(|e| OutputError::new(out, e))?;
     for entry in entries.flatten() {

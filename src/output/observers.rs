@@ -146,6 +146,10 @@ fn in_folder(
     if resolved.scene.record.png {
         observers.push(&mut png);
     }
+    let mut report = ReportPage::new(out);
+    if resolved.scene.record.report {
+        observers.push(&mut report);
+    }
     observers.extend(extra.iter_mut().map(|o| &mut **o as &mut dyn Observer));
     let mut checkpoints = CheckpointFile::new(out, resolved.checkpoint_every());
     run_from(
@@ -273,6 +277,26 @@ impl Observer for PngCopies {
         crate::report::png::render_folder(&self.dir)
             .map(drop)
             .map_err(|e| OutputError::new(Path::new(&e.path), std::io::Error::other(e.message)))
+    }
+}
+
+/// Writes `report.html` ([`crate::report::page`]) once the summary and figures are written.
+pub struct ReportPage {
+    dir: PathBuf,
+}
+
+impl ReportPage {
+    /// The report of folder `dir`.
+    pub fn new(dir: &Path) -> Self {
+        ReportPage {
+            dir: dir.to_path_buf(),
+        }
+    }
+}
+
+impl Observer for ReportPage {
+    fn finish(&mut self, _run: &Context, _summary: &Summary) -> Result<(), OutputError> {
+        crate::report::page::write_output(&self.dir).map(drop)
     }
 }
 

@@ -27,6 +27,9 @@ pub struct Record {
     pub dump_interval: f64,
     /// A PNG beside each SVG figure (`NAME.png`, twice the SVG's size), for slides and papers.
     pub png: bool,
+    /// `report.html`: the run on one page (its scene, summary, figures and how it ended),
+    /// written at its end; a sweep's and a trade-off's page too.
+    pub report: bool,
 }
 
 /// `record.vtk_format`.

@@ -95,11 +95,14 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "run.rapier_response" => "\"sensors\", \"solver_groups\" or \"hook\"",
         "record.force_chains" => "true or false",
         "record.png" => "true or false",
+        "record.report" => "true or false",
         "record.dump_interval" => "0 (no dumps) or a time in s, at most 10⁵ dumps over run.t_end",
         "record.vtk_format" => "\"binary\" (zlib-compressed) or \"ascii\"",
         "record.vtk_interval" => "0 (no frames) or a time in s, at most 10⁵ frames over run.t_end",
         "record.pairs" => "a list of [i, j] element indices, i ≠ j, or \"auto\"",
-        "run.pressure_window" => "\"auto\" or a time in s, at most run.t_end",
+        "run.pressure_window" => {
+            "\"auto\" or a time in s, at most the larger of run.t_end and piston.t_max/20"
+        }
         "run.accuracy" => "\"fast\", \"default\" or \"fine\"",
         "run.relax" => "a time ≥ 0 in s",
         "run.rest_energy" => "a number in (0, 1)",
@@ -250,12 +253,16 @@ pub fn check(scene: &Scene) -> Check {
     positive_or_auto("run.record_interval", r.record_interval)?;
     positive_or_auto("run.pressure_window", r.pressure_window)?;
     if let Setting::Value(window) = r.pressure_window {
-        if window > r.t_end {
+        // The automatic window, t_max/20, is allowed past a short run's end: a resolved
+        // scene.toml states it, and must load again.
+        let longest = r.t_end.max(scene.piston.t_max / 20.0);
+        if window > longest {
             return Err((
                 "run.pressure_window",
                 format!(
-                    "must be \"auto\" or at most run.t_end = {} s, found {}",
-                    short(r.t_end),
+                    "must be \"auto\" or at most the larger of run.t_end and piston.t_max/20 \
+                     = {} s, found {}",
+                    short(longest),
                     short(window)
                 ),
             ));

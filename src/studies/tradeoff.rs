@@ -199,6 +199,10 @@ pub fn tradeoff(
         )
         .into());
     }
+    let report = out.join(crate::report::page::FILE);
+    if report.is_file() {
+        std::fs::remove_file(&report).map_err(|e| OutputError::new(&report, e))?;
+    }
     let text = plan.scene.display().to_string();
     let (scene, path) = Scene::load(&text, &plan.overrides)?;
     if scene.piston.f0 == 0.0 {
@@ -259,6 +263,9 @@ pub fn tradeoff(
         lines.extend(engine_lines);
     }
     write(plan, &lines, &convergence, out, scene.record.png)?;
+    if scene.record.report {
+        crate::report::page::write_output(out)?;
+    }
     Ok((lines, convergence, failed))
 }
 

@@ -25,13 +25,13 @@
 //! mean's size. The peak shift is read on the averaged signal (`strain_at_peak_avg`), the one
 //! Fig. 1 draws. An interrupted sweep is not read (`trends.md` says so).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::statistics::{mean_and_std, paired_t, sign_test};
 use super::sweep::{figure_index, Row};
 
 /// One figure at one value.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Point {
     /// The value of P_pl, as given.
     pub value: String,
@@ -44,7 +44,7 @@ pub struct Point {
 }
 
 /// One trend and its verdict: it holds when it holds on each of its figures.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Trend {
     /// What the paper says.
     pub trend: String,
@@ -58,7 +58,7 @@ pub struct Trend {
 }
 
 /// One figure of a trend.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Reading {
     /// The figure (a column of `sweep.csv`).
     pub figure: String,
@@ -85,7 +85,7 @@ pub struct Reading {
 /// runs on the same packings, so each difference is free of the spread between packings that
 /// [`Reading::exceeds_spread`] compares the change with: the evidence of a trend is how many
 /// packings move the stated way, and the mean difference against its own spread.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Paired {
     /// Packings completed at both ends.
     pub packings: usize,
@@ -270,13 +270,47 @@ pub fn trends(values: &[String], rows: &[Row]) -> Option<Vec<Trend>> {
     .collect()
 }
 
-/// `trends.md`: one line per trend with its numbers, then what the columns mean.
-pub fn markdown(trends: &[Trend]) -> String {
-    let mut text = String::from(
-        "# The paper's trends as P_pl falls\n\n| trend | figure | on the means | monotonic | \
-         values (mean ± std) | change (relative) | exceeds the seed spread | packing by packing \
-         |\n|---|---|---|---|---|---|---|---|\n",
-    );
+/// The columns of the trends' table (`trends.md`, and a sweep's report).
+pub const COLUMNS: [&str; 8] = [
+    "trend",
+    "figure",
+    "on the means",
+    "monotonic",
+    "values (mean ± std)",
+    "change (relative)",
+    "exceeds the seed spread",
+    "packing by packing",
+];
+
+/// What the table's readings mean: each a term and its definition.
+pub const READINGS: [(&str, &str); 2] = [
+    (
+        "On the means",
+        "the change goes the stated way and no step between values goes against it by more \
+         than the two values' standard deviations.",
+    ),
+    (
+        "Packing by packing",
+        "each packing runs at every P_pl; Δ is the last value minus the first on each packing, \
+         its mean ± standard error, and the trend holds when Δ goes the stated way with p < 0.05 \
+         by the paired t-test (\"hardly changes\": |Δ| within a tenth of the first value). The \
+         sign test assumes nothing of the differences' distribution but cannot go below \
+         2/2ⁿ on n packings (1/8 on four).",
+    ),
+];
+
+/// One line of the table: a trend read on one of its figures, cell by cell under [`COLUMNS`].
+pub struct Line {
+    /// The cells, as text.
+    pub cells: [String; 8],
+    /// The verdict packing by packing that the last cell opens with, when there is one.
+    pub paired_verdict: Option<&'static str>,
+}
+
+/// The table's lines: one per trend and figure.
+pub fn lines(trends: &[Trend]) -> Vec<Line> {
+    let verdict = |holds: bool| if holds { "holds" } else { "does not hold" };
+    let mut lines = Vec::new();
     for t in trends {
         for f in &t.figures {
             let values: Vec<String> = f
@@ -294,9 +328,9 @@ pub fn markdown(trends: &[Trend]) -> String {
             };
             let paired = match &f.paired {
                 Some(p) => format!(
-                    "**{}**: {} of {} the stated way (sign test p = {:.3}); Δ = {:.4e} ± {:.1e} \
+                    "{}: {} of {} the stated way (sign test p = {:.3}); Δ = {:.4e} ± {:.1e} \
                      (standard error), t = {:.2}, p = {:.2e}",
-                    if p.holds { "holds" } else { "does not hold" },
+                    verdict(p.holds),
                     p.in_direction,
                     p.packings,
                     p.sign_p_value,
@@ -307,30 +341,47 @@ pub fn markdown(trends: &[Trend]) -> String {
                 ),
                 None => "fewer than two packings completed at both ends".into(),
             };
-            text.push_str(&format!(
-                "| {} | `{}` | {} | {} | {} | {:.4e} ({}) | {} | {} |\n",
-                t.trend,
-                f.figure,
-                if f.holds { "holds" } else { "does not hold" },
-                if f.monotonic { "yes" } else { "no" },
-                values.join("; "),
-                f.change,
-                f.relative_change
-                    .map_or("from 0".into(), |r| format!("{:+.1} %", 100.0 * r)),
-                spread,
-                paired
-            ));
+            let relative = f
+                .relative_change
+                .map_or("from 0".into(), |r| format!("{:+.1} %", 100.0 * r));
+            lines.push(Line {
+                cells: [
+                    t.trend.clone(),
+                    f.figure.clone(),
+                    verdict(f.holds).into(),
+                    if f.monotonic { "yes" } else { "no" }.into(),
+                    values.join("; "),
+                    format!("{:.4e} ({relative})", f.change),
+                    spread.into(),
+                    paired,
+                ],
+                paired_verdict: f.paired.as_ref().map(|p| verdict(p.holds)),
+            });
         }
     }
-    text.push_str(
-        "\n*On the means*: the change goes the stated way and no step between values goes \
-         against it by more than the two values' standard deviations. *Packing by packing*: \
-         each packing runs at every P_pl; Δ is the last value minus the first on each packing, \
-         its mean ± standard error, and the trend holds when Δ goes the stated way with p < 0.05 \
-         by the paired t-test (\"hardly changes\": |Δ| within a tenth of the first value). The \
-         sign test assumes nothing of the differences' distribution but cannot go below 1/8 on \
-         four packings.\n",
+    lines
+}
+
+/// `trends.md`: the table of [`lines`], then what its readings mean.
+pub fn markdown(trends: &[Trend]) -> String {
+    let mut text = format!(
+        "# The paper's trends as P_pl falls\n\n| {} |\n|{}\n",
+        COLUMNS.join(" | "),
+        "---|".repeat(COLUMNS.len())
     );
+    for line in lines(trends) {
+        let mut cells = line.cells;
+        cells[1] = format!("`{}`", cells[1]);
+        if let Some(verdict) = line.paired_verdict {
+            cells[7] = format!("**{verdict}**{}", &cells[7][verdict.len()..]);
+        }
+        text.push_str(&format!("| {} |\n", cells.join(" | ")));
+    }
+    let readings: Vec<String> = READINGS
+        .iter()
+        .map(|(term, meaning)| format!("*{term}*: {meaning}"))
+        .collect();
+    text.push_str(&format!("\n{}\n", readings.join(" ")));
     text
 }
 

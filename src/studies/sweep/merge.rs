@@ -129,6 +129,16 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Outcome, MergeError> {
         .iter()
         .any(|r| !r.folder().is_empty() && out.join(r.folder()).join("deformation.png").is_file());
     draw_figures(&definition, &rows, out, png)?;
+    // And their reports (record.report): the sweep's page too.
+    if rows.iter().any(|r| {
+        !r.folder().is_empty()
+            && out
+                .join(r.folder())
+                .join(crate::report::page::FILE)
+                .is_file()
+    }) {
+        crate::report::page::write_output(out)?;
+    }
     let failed = rows.iter().filter(|r| !r.completed()).count();
     Ok(Outcome { rows, failed })
 }

@@ -154,6 +154,9 @@ pub fn sweep(
     write_tables(definition, &rows, out)?;
     let png = mine.first().is_some_and(|m| m.resolved.scene.record.png);
     draw_figures(definition, &rows, out, png)?;
+    if mine.first().is_some_and(|m| m.resolved.scene.record.report) {
+        crate::report::page::write_output(out)?;
+    }
     if let Some(e) = finished.failure {
         return Err(RunError::Output(e));
     }
@@ -210,7 +213,7 @@ pub(super) fn clear_earlier_sweep(out: &Path) -> Result<(), RunError> {
         )
         .into());
     }
-    for stale in ["trends.json", "trends.md"] {
+    for stale in ["trends.json", "trends.md", crate::report::page::FILE] {
         let path = out.join(stale);
         if path.is_file() {
             std::fs::remove_file(&path).map_err(|e| OutputError::new(&path, e))?;
