@@ -3,6 +3,8 @@
 //! * the Love–Weber `σ_yy` of every row is the piston's pressure plus the elements' unbalanced
 //!   moment, `σ_yy V = Y R + Σ_p y_p F_p,y` with frictionless side walls (the pairs' forces
 //!   cancel in the sum), so that at rest it is the pressure;
+//! * the elements' own stresses, weighted by their volumes `V_p = 2π r³`, sum to the massif's
+//!   `σ V` (each pair's virial halved between its elements, each plane's to its element);
 //! * the fabric's trace is 1 whenever a pair presses;
 //! * the coordination counts only what holds: every element is a rattler or has two
 //!   contacts, and the time series and the two engines agree to the bit.
@@ -19,6 +21,7 @@ struct Invariants {
     rows: usize,
     worst_balance: f64,
     worst_trace: f64,
+    worst_sum: f64,
     seen: Vec<Row>,
 }
 
@@ -41,6 +44,18 @@ impl Observer for Invariants {
         // The piston's share is the pressure of the row.
         let pressure = reaction / (self.width * 2.0 * self.radius);
         assert_eq!(pressure, row.pressure);
+        // The elements' stresses sum to the massif's.
+        let element_volume = 2.0 * std::f64::consts::PI * self.radius.powi(3);
+        let stresses = core.element_stresses();
+        assert_eq!(stresses.len(), core.len());
+        for c in 0..3 {
+            let sum: f64 = stresses.iter().map(|s| s[c] * element_volume).sum();
+            let size: f64 = stresses.iter().map(|s| (s[c] * element_volume).abs()).sum();
+            let error = (sum - row.micro.stress[c] * volume).abs();
+            if size > 0.0 {
+                self.worst_sum = self.worst_sum.max(error / size);
+            }
+        }
         let fabric = row.micro.fabric;
         if row.contacts > 0 {
             self.worst_trace = self.worst_trace.max((fabric[0] + fabric[1] - 1.0).abs());
@@ -71,6 +86,7 @@ fn checked(engine: &str) -> Invariants {
         rows: 0,
         worst_balance: 0.0,
         worst_trace: 0.0,
+        worst_sum: 0.0,
         seen: Vec::new(),
     };
     let summary = run(&resolved, &mut [&mut invariants]).unwrap();
@@ -90,6 +106,11 @@ fn the_stress_is_the_pressure_and_the_unbalanced_moment_and_the_fabric_has_trace
         reference.worst_balance
     );
     assert!(reference.worst_trace < 1e-14, "{:e}", reference.worst_trace);
+    assert!(
+        reference.worst_sum < 1e-12,
+        "Σ V_p σ_p − V σ up to {:e} of its terms",
+        reference.worst_sum
+    );
     // The load reaches the massif: its stress and its contacts grow.
     let first = reference.seen[0].micro;
     let peak = reference

@@ -255,9 +255,30 @@ fn dumps_hold_every_element_and_pressing_pair_as_the_frames_do() {
     let (header, elements) = read("elements_00003.csv");
     assert_eq!(
         header,
-        ["id", "x", "y", "radius", "vx", "vy", "angle", "spin", "fx", "fy", "torque"]
+        [
+            "id",
+            "x",
+            "y",
+            "radius",
+            "vx",
+            "vy",
+            "angle",
+            "spin",
+            "fx",
+            "fy",
+            "torque",
+            "stress_xx",
+            "stress_yy",
+            "stress_xy"
+        ]
     );
     assert_eq!(elements.len(), 500);
+    // Under the piston's load most elements are pressed: σ_yy > 0 (compression positive).
+    let pressed = elements
+        .iter()
+        .filter(|row| row[12].parse::<f64>().unwrap() > 0.0)
+        .count();
+    assert!(pressed > 250, "{pressed} of 500 elements pressed");
     let (header, contacts) = read("contacts_00003.csv");
     assert_eq!(header[..3], ["i", "j", "normal_force"]);
     assert!(contacts.len() > 100);

@@ -15,11 +15,11 @@ use super::fault::Fault;
 use super::law::Law;
 use super::ledger::{Accounts, Ledger};
 use super::medium::Medium;
-use super::micro::{micromechanics, Micromechanics};
+use super::micro::{element_stresses, micromechanics, Micromechanics, Symmetric};
 use super::pairs::{Pair, PairStore};
 use super::parallel::{on_runs, Parallel};
 use super::phases::{lap, Phases};
-use super::planes::{Virial, WALLS};
+use super::planes::{PlaneContact, WALLS};
 use super::setup::{Boundaries, Inertia, Placement, Settings};
 use super::skin::Skin;
 use super::state::{Drifted, Elements, Piston, Rotation};
@@ -37,7 +37,7 @@ pub struct CoreState {
     pairs: PairStore,
     accounts: Accounts,
     wall_shear: Vec<[f64; WALLS]>,
-    wall_virial: Virial,
+    plane_contacts: Vec<PlaneContact>,
     phases: Phases,
 }
 
@@ -83,7 +83,7 @@ impl Core {
             } else {
                 Vec::new()
             },
-            wall_virial: Virial::default(),
+            plane_contacts: Vec::new(),
             phases: Phases::default(),
             parallel: (settings.threads > 1).then(|| Parallel::new(settings.threads)),
         };
@@ -104,7 +104,7 @@ impl Core {
             pairs: self.medium.pairs.clone(),
             accounts: self.medium.accounts,
             wall_shear: self.medium.wall_shear.clone(),
-            wall_virial: self.medium.wall_virial,
+            plane_contacts: self.medium.plane_contacts.clone(),
             phases: self.medium.phases,
         }
     }
@@ -137,7 +137,7 @@ impl Core {
         self.medium.pairs = state.pairs;
         self.medium.accounts = state.accounts;
         self.medium.wall_shear = state.wall_shear;
-        self.medium.wall_virial = state.wall_virial;
+        self.medium.plane_contacts = state.plane_contacts;
         self.medium.phases = state.phases;
         self.spinning = self.medium.elements.spins();
         self.candidates_changed();
@@ -246,6 +246,12 @@ impl Core {
     /// `None` without a box.
     pub fn micromechanics(&self) -> Option<Micromechanics> {
         micromechanics(&self.medium, self.law.radius())
+    }
+
+    /// Every element's own Love–Weber stress `[σ_xx, σ_yy, σ_xy]` (Pa) now, over `V_p = 2π r³`
+    /// ([`super::micro`]): their sum weighted by `V_p` is the massif's `σ V`.
+    pub fn element_stresses(&self) -> Vec<Symmetric> {
+        element_stresses(&self.medium, self.law.radius())
     }
 
     /// Largest approach δ (m) of any pair so far.

@@ -9,7 +9,7 @@ use super::ledger::Accounts;
 use super::pairs::PairStore;
 use super::parallel::Parallel;
 use super::phases::Phases;
-use super::planes::{wall_distances, Virial, WALLS};
+use super::planes::{wall_distances, PlaneContact, WALLS};
 use super::setup::{Boundaries, Settings};
 use super::state::{Elements, Piston};
 
@@ -24,8 +24,8 @@ pub(crate) struct Medium {
     pub(super) accounts: Accounts,
     /// Tangential springs of the element–plane contacts, only when the walls have friction.
     pub(super) wall_shear: Vec<[f64; WALLS]>,
-    /// The element–plane contacts' virial of the last force pass, for the stress.
-    pub(super) wall_virial: Virial,
+    /// The element–plane contacts of the last force pass, in its order, for the stress.
+    pub(super) plane_contacts: Vec<PlaneContact>,
     /// Where the time went.
     pub(super) phases: Phases,
     /// The threads of the force pass, with `settings.threads` above 1.

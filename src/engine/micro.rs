@@ -6,11 +6,16 @@
 //!   element p and each of its contacts c, `f_c` the force on p. A pair (i, j) gives
 //!   `(x_i − x_j) ⊗ f_i`, `f_i = F_n n + F_s t` with `n = (x_i − x_j)/d`, `t = (−n_y, n_x)`;
 //!   a plane gives `d_w N ⊗ f`, `d_w` the centre's distance from it and `N` its inward normal
-//!   ([`super::planes::Virial`], booked in the wall pass). `V = W·Y·2r`: the box's width, the piston's height
+//!   ([`super::planes::PlaneContact`], listed by the wall pass). `V = W·Y·2r`: the box's width, the piston's height
 //!   and the thickness convention of the pressure, `P = F/(W·2r)`. At rest the sum of the
 //!   planes' terms makes `σ_yy` the piston's pressure exactly (the internal forces cancel);
 //!   moving, it is the static part of the stress, without the `Σ m v ⊗ v` term.
 //!   `σ_xy` is the symmetric part.
+//! * **Per element** (for the dumps): `σ_p = (1/V_p) Σ_c (x_p − x_c) ⊗ f_c` over p's own
+//!   contacts, `V_p = π r²·2r` (the disc's area in the thickness convention), a pair's contact
+//!   point taken halfway between the centres: each of i and j gets `½ (x_i − x_j) ⊗ f_i`, a
+//!   plane its whole `d_w N ⊗ f`. So `Σ_p V_p σ_p = V σ`: the massif's stress is the elements'
+//!   summed, exactly.
 //! * **Coordination**: an element is a rattler when it has fewer than two contacts (pairs
 //!   pressing, `F_n > 0`, and planes it overlaps), counting only contacts with elements that
 //!   are not rattlers themselves (pruned until none is left); `z = 2 C/N` over the `N` others
@@ -22,7 +27,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::medium::Medium;
-use super::planes::wall_distances;
+use super::planes::{wall_distances, Virial};
 
 /// The stress tensor's three components in 2D, `[xx, yy, xy]`.
 pub type Symmetric = [f64; 3];
@@ -72,7 +77,7 @@ pub(super) fn micromechanics(medium: &Medium, radius: f64) -> Option<Micromechan
             })
         })
         .collect();
-    let mut sum = medium.wall_virial;
+    let mut sum = Virial::of_planes(&medium.plane_contacts);
     let mut fabric = [0.0; 3];
     for contact in &pressing {
         let normal = contact.normal;
@@ -108,6 +113,42 @@ pub(super) fn micromechanics(medium: &Medium, radius: f64) -> Option<Micromechan
         stress,
         fabric,
     })
+}
+
+/// Every element's own stress `[σ_xx, σ_yy, σ_xy]` (Pa, compression positive) over
+/// `V_p = 2π r³`: half of each pressing pair's `(x_i − x_j) ⊗ f_i` to each of its elements, and
+/// each plane contact's `d_w N ⊗ f` to its element.
+pub(super) fn element_stresses(medium: &Medium, radius: f64) -> Vec<Symmetric> {
+    let e = &medium.elements;
+    let mut virials = vec![Virial::default(); e.x.len()];
+    for p in medium.pairs.pairs().iter().filter(|p| p.state.touching) {
+        let (i, j) = (p.i as usize, p.j as usize);
+        let offset = [e.x[i] - e.x[j], e.y[i] - e.y[j]];
+        let distance = (offset[0] * offset[0] + offset[1] * offset[1]).sqrt();
+        if distance == 0.0 {
+            continue;
+        }
+        let normal = [offset[0] / distance, offset[1] / distance];
+        let (f_n, f_s) = (p.normal_force, p.state.shear_force);
+        let force = [
+            normal[0] * f_n - normal[1] * f_s,
+            normal[1] * f_n + normal[0] * f_s,
+        ];
+        let half = [0.5 * offset[0], 0.5 * offset[1]];
+        virials[i].add(half, force);
+        virials[j].add(half, force);
+    }
+    for contact in &medium.plane_contacts {
+        virials[contact.element as usize].add(contact.branch(), contact.force);
+    }
+    let volume = 2.0 * std::f64::consts::PI * radius.powi(3);
+    virials
+        .iter()
+        .map(|v| {
+            let [xx, xy, yx, yy] = v.0;
+            [xx / volume, yy / volume, 0.5 * (xy + yx) / volume]
+        })
+        .collect()
 }
 
 /// `z` and the rattlers of `n` elements with the pressing pairs `pressing` and `walls[k]`

@@ -1,6 +1,6 @@
 //! The planes of the box: the left wall (x = 0), the right wall (x = W), the floor (y = 0)
-//! and the piston's face (y = Y), each touched by the mirror law (docs/model.md §5), and the
-//! virial of their contacts.
+//! and the piston's face (y = Y), each touched by the mirror law (docs/model.md §5), their
+//! contacts of a force pass and the contacts' virial.
 
 use serde::{Deserialize, Serialize};
 
@@ -20,6 +20,28 @@ pub fn wall_distances(x: f64, y: f64, width: f64, piston_y: f64) -> [f64; WALLS]
     [x, width - x, y, piston_y - y]
 }
 
+/// One element–plane contact of a force pass: the element, the plane, the centre's distance
+/// from it and the plane's force on the element (N).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlaneContact {
+    /// The element.
+    pub element: u32,
+    /// The plane, an index of [`WALL_NAMES`].
+    pub wall: u8,
+    /// The centre's distance from the plane (m).
+    pub distance: f64,
+    /// The plane's force on the element.
+    pub force: [f64; 2],
+}
+
+impl PlaneContact {
+    /// `d_w N`: from the contact point on the plane to the centre.
+    pub fn branch(&self) -> [f64; 2] {
+        let [x, y] = INWARD[self.wall as usize];
+        [x * self.distance, y * self.distance]
+    }
+}
+
 /// `Σ d_w N ⊗ f` of the element–plane contacts of one force pass, `d_w` an element's distance
 /// from a plane, `N` the plane's inward normal and `f` the plane's force on the element:
 /// `[xx, xy, yx, yy]` (N·m), for the Love–Weber stress ([`super::micro`]).
@@ -27,11 +49,13 @@ pub fn wall_distances(x: f64, y: f64, width: f64, piston_y: f64) -> [f64; WALLS]
 pub struct Virial(pub [f64; 4]);
 
 impl Virial {
-    /// Adds the contact of an element at `distance` from plane `wall` with `force`.
-    #[inline(always)]
-    pub fn add_plane(&mut self, wall: usize, distance: f64, force: [f64; 2]) {
-        let [x, y] = INWARD[wall];
-        self.add([x * distance, y * distance], force);
+    /// The sum over `contacts`, in their order.
+    pub fn of_planes(contacts: &[PlaneContact]) -> Self {
+        let mut virial = Virial::default();
+        for contact in contacts {
+            virial.add(contact.branch(), contact.force);
+        }
+        virial
     }
 
     /// Adds `branch ⊗ force`.
@@ -55,8 +79,12 @@ mod tests {
         virial.add([1.0, 2.0], [3.0, 5.0]);
         assert_eq!(virial.0, [3.0, 5.0, 6.0, 10.0]);
         // The piston pressing an element down at 0.01 m: σ_yy's share F·d.
-        let mut piston = Virial::default();
-        piston.add_plane(PISTON, 0.01, [0.0, -100.0]);
-        assert_eq!(piston.0, [0.0, 0.0, 0.0, 1.0]);
+        let piston = PlaneContact {
+            element: 0,
+            wall: PISTON as u8,
+            distance: 0.01,
+            force: [0.0, -100.0],
+        };
+        assert_eq!(Virial::of_planes(&[piston]).0, [0.0, 0.0, 0.0, 1.0]);
     }
 }

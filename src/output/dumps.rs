@@ -3,8 +3,10 @@
 //! (`frame, t, elements, contacts`: each frame's time and files), so that
 //! `pandas.read_csv("dumps/elements_00003.csv")` is one call.
 //!
-//! * `elements_NNNNN.csv`: `id, x, y, radius, vx, vy, angle, spin, fx, fy, torque` (m, m/s,
-//!   rad, rad/s, N, N·m; the force and torque the last force pass gave);
+//! * `elements_NNNNN.csv`: `id, x, y, radius, vx, vy, angle, spin, fx, fy, torque, stress_xx,
+//!   stress_yy, stress_xy` (m, m/s, rad, rad/s, N, N·m, Pa; the force and torque the last force
+//!   pass gave, and the element's own Love–Weber stress, docs/model.md §14: weighted by
+//!   `V_p = 2π r³` the elements' stresses sum to the row's `σ V`);
 //! * `contacts_NNNNN.csv`: the pressing pairs, `i, j, normal_force, shear_force, approach,
 //!   max_approach, residual_approach, branch` (N, m; δ, δ_m, δ_k of eqs. 1–6, and the branch
 //!   by name, as `pairs.csv` has them).
@@ -32,13 +34,15 @@ impl Snapshot for Csv {
     const EXTENSION: &'static str = "csv";
 
     fn files(&self, core: &Core) -> Vec<Vec<u8>> {
-        let mut elements = String::from("id,x,y,radius,vx,vy,angle,spin,fx,fy,torque\n");
+        let mut elements = String::from(
+            "id,x,y,radius,vx,vy,angle,spin,fx,fy,torque,stress_xx,stress_yy,stress_xy\n",
+        );
         let radius = core.law().radius();
-        for k in 0..core.len() {
+        for (k, [s_xx, s_yy, s_xy]) in core.element_stresses().into_iter().enumerate() {
             let ([x, y], [vx, vy], [fx, fy]) = (core.position(k), core.velocity(k), core.force(k));
             let _ = writeln!(
                 elements,
-                "{k},{x},{y},{radius},{vx},{vy},{},{},{fx},{fy},{}",
+                "{k},{x},{y},{radius},{vx},{vy},{},{},{fx},{fy},{},{s_xx},{s_yy},{s_xy}",
                 core.angle(k),
                 core.spin(k),
                 core.torque(k)

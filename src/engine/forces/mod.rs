@@ -23,7 +23,6 @@ use std::time::Instant;
 use super::fault::Fault;
 use super::medium::Medium;
 use super::phases::lap;
-use super::planes::Virial;
 use crate::contact::model::ContactModel;
 
 use self::blocks::{limits, parallel_pairs, serial_pairs};
@@ -60,7 +59,7 @@ pub(crate) fn force_pass<M: ContactModel>(
         return Ok(());
     };
     medium.piston.reaction = 0.0;
-    medium.wall_virial = Virial::default();
+    medium.plane_contacts.clear();
     let outcome = wall_pass(
         medium,
         model,

@@ -5,7 +5,7 @@ use nalgebra::Vector2;
 
 use super::super::fault::Fault;
 use super::super::medium::Medium;
-use super::super::planes::{INWARD, PISTON, WALL_NAMES};
+use super::super::planes::{PlaneContact, INWARD, PISTON, WALL_NAMES};
 use crate::contact::model::ContactModel;
 use crate::contact::wall::WallSlip;
 
@@ -74,9 +74,12 @@ fn wall_force<M: ContactModel>(
         }
     });
     let out = model.wall(inward, distance, shear, slip);
-    medium
-        .wall_virial
-        .add_plane(wall, distance, [out.force.x, out.force.y]);
+    medium.plane_contacts.push(PlaneContact {
+        element: k as u32,
+        wall: wall as u8,
+        distance,
+        force: [out.force.x, out.force.y],
+    });
     if M::WALL_FRICTION {
         medium.wall_shear[k][wall] = out.shear_force;
         medium.accounts.friction += out.friction_dissipation;
