@@ -25,7 +25,7 @@ use crate::contact::pair::Pose;
 const PER_THREAD: usize = 1024;
 
 /// The force of one pair: on i, `(F_x, F_y)` and the torque `τ`; j receives `(−F_x, −F_y)` and
-/// `τ`. Zero for a pair that exerts none.
+/// `τ`.
 pub type PairForce = [f64; 3];
 
 /// Every element's pairs, in pair order: entry `2p` when the element is pair p's i, `2p + 1`
@@ -76,8 +76,60 @@ pub struct Parallel {
     pub tallies: Vec<Vec<Tally>>,
     /// Each element's pairs.
     pub adjacency: Adjacency,
+    /// Whether each element is on a boundary: some pair of it is evaluated by a member that
+    /// does not own it ([`Parallel::rebuild`]).
+    pub boundary: Vec<bool>,
+    /// The boundary elements, in order.
+    pub boundary_elements: Vec<u32>,
     /// True when the candidates changed since the adjacency was built.
     pub stale: bool,
+}
+
+/// Where a member puts the force of a pair it evaluated: straight into the force columns of the
+/// elements it owns that are not on a boundary (their columns' slices, from `first`), and into
+/// [`Parallel::forces`] when either element is on a boundary.
+pub struct Sink<'a> {
+    /// The member's slots of [`Parallel::forces`].
+    pub forces: &'a mut [PairForce],
+    /// [`Parallel::boundary`], for every element.
+    pub boundary: &'a [bool],
+    /// The first element the member owns.
+    pub first: usize,
+    /// The force columns of the elements the member owns.
+    pub fx: &'a mut [f64],
+    /// See `fx`.
+    pub fy: &'a mut [f64],
+    /// See `fx`.
+    pub torque: &'a mut [f64],
+}
+
+impl Sink<'_> {
+    /// Pair `k` (its i and j) exerts `force`: `+F` on i, `−F` on j, the torque on both (with
+    /// `friction`), as the one-thread pass adds them, but for a boundary element, whose force is
+    /// gathered afterwards from the pair's slot.
+    #[inline(always)]
+    pub fn exert(&mut self, k: usize, i: usize, j: usize, force: PairForce, friction: bool) {
+        let (on_i, on_j) = (self.boundary[i], self.boundary[j]);
+        if on_i || on_j {
+            self.forces[k] = force;
+        }
+        if !on_i {
+            let i = i - self.first;
+            self.fx[i] += force[0];
+            self.fy[i] += force[1];
+            if friction {
+                self.torque[i] += force[2];
+            }
+        }
+        if !on_j {
+            let j = j - self.first;
+            self.fx[j] -= force[0];
+            self.fy[j] -= force[1];
+            if friction {
+                self.torque[j] += force[2];
+            }
+        }
+    }
 }
 
 /// The elements the `k`-th of `size` members owns: nearly equal numbers of whole blocks, in
@@ -136,8 +188,33 @@ impl Parallel {
             forces: Vec::new(),
             tallies: Vec::new(),
             adjacency: Adjacency::default(),
+            boundary: Vec::new(),
+            boundary_elements: Vec::new(),
             stale: true,
         }
+    }
+
+    /// Takes new candidates `pairs` (sorted by (i, j)) of `elements` elements: the adjacency,
+    /// the boundary elements (a pair is evaluated by the member owning its i; its j is on a
+    /// boundary when another member owns it), and every pair's slot cleared.
+    pub fn rebuild(&mut self, pairs: &[Pair], elements: usize) {
+        self.adjacency.rebuild(pairs, elements);
+        let runs = runs_of(&self.team, elements);
+        let owner = |e: usize| runs.partition_point(|r| r.end <= e);
+        self.boundary.clear();
+        self.boundary.resize(elements, false);
+        for p in pairs {
+            let (i, j) = (p.i as usize, p.j as usize);
+            if owner(i) != owner(j) {
+                self.boundary[j] = true;
+            }
+        }
+        self.boundary_elements.clear();
+        self.boundary_elements
+            .extend((0..elements as u32).filter(|&e| self.boundary[e as usize]));
+        self.forces.clear();
+        self.forces.resize(pairs.len(), [0.0; 3]);
+        self.stale = false;
     }
 
     /// Whether `pairs` candidates are worth the threads.
@@ -163,16 +240,19 @@ impl Parallel {
             .collect()
     }
 
-    /// Runs `block` on every block of `pairs` (of `elements` elements; `lengths` from
-    /// [`super::pairs::block_lengths`]), each member on the blocks of the elements it owns: the block's pairs,
-    /// their slots in [`Parallel::forces`] and the block's [`Tally`] (in [`Parallel::tallies`],
-    /// member by member, block by block).
+    /// Runs `block` on every block of `pairs` (`lengths` from [`super::pairs::block_lengths`]),
+    /// each member on the blocks of the elements it owns: the block's pairs, a [`Sink`] for their
+    /// forces (its slots from the block's first pair) and the block's [`Tally`] (in
+    /// [`Parallel::tallies`], member by member, block by block). Each member first clears the
+    /// forces of the elements it owns (the torques with `turning`), as the one-thread pass does.
     pub(super) fn blocks(
         &mut self,
         listed: &mut Listed,
-        elements: usize,
-        block: impl Fn(&mut [Pair], &mut [Pose], &mut [PairForce], &mut Tally) + Sync,
+        (fx, fy, torque): (&mut [f64], &mut [f64], &mut [f64]),
+        turning: bool,
+        block: impl Fn(&mut [Pair], &mut [Pose], &mut Sink, &mut Tally) + Sync,
     ) {
+        let elements = fx.len();
         let Listed {
             pairs,
             poses,
@@ -192,30 +272,47 @@ impl Parallel {
                 first..next
             })
             .collect();
-        self.forces.resize(pairs.len(), [0.0; 3]);
         self.tallies.resize_with(shares_of_pairs.len(), Vec::new);
+        let runs = runs_of(&self.team, elements);
         let pairs = shares(pairs, shares_of_pairs.iter().copied());
         let poses = shares(poses, shares_of_pairs.iter().copied());
         let forces = shares(&mut self.forces, shares_of_pairs.iter().copied());
+        let columns = [fx, fy, torque].map(|column| shares(column, runs.iter().map(|r| r.len())));
         let tallies: Vec<Mutex<&mut Vec<Tally>>> =
             self.tallies.iter_mut().map(Mutex::new).collect();
+        let boundary = &self.boundary;
         self.team.run(&|k| {
             let mut pairs = pairs[k].lock().expect("a member's own pairs");
             let mut poses = poses[k].lock().expect("a member's own poses");
             let mut forces = forces[k].lock().expect("a member's own forces");
             let mut tallies = tallies[k].lock().expect("a member's own tallies");
-            // A pair the pass skips (it exerts nothing) leaves its slot as it is: zero.
-            forces.fill([0.0; 3]);
+            let [fx, fy, torque] = &columns;
+            let mut fx = fx[k].lock().expect("a member's own elements");
+            let mut fy = fy[k].lock().expect("a member's own elements");
+            let mut torque = torque[k].lock().expect("a member's own elements");
+            fx.fill(0.0);
+            fy.fill(0.0);
+            if turning {
+                torque.fill(0.0);
+            }
             let lengths = &lengths[blocks_of_members[k].clone()];
             tallies.resize_with(lengths.len(), Tally::default);
             let mut start = 0;
             for (&length, tally) in lengths.iter().zip(tallies.iter_mut()) {
                 let range = start..start + length;
                 tally.clear();
+                let mut sink = Sink {
+                    forces: &mut forces[range.clone()],
+                    boundary,
+                    first: runs[k].start,
+                    fx: &mut fx,
+                    fy: &mut fy,
+                    torque: &mut torque,
+                };
                 block(
                     &mut pairs[range.clone()],
-                    &mut poses[range.clone()],
-                    &mut forces[range],
+                    &mut poses[range],
+                    &mut sink,
                     tally,
                 );
                 start += length;
@@ -223,39 +320,40 @@ impl Parallel {
         });
     }
 
-    /// Each element's force (`fx`, `fy`) and torque: the sum over its pairs in pair order of
-    /// the pair's force, `+F` as its i and `−F` as its j, and of its torque, starting from zero.
-    pub fn gather(&self, fx: &mut [f64], fy: &mut [f64], torque: &mut [f64]) {
-        let (adjacency, forces) = (&self.adjacency, &self.forces);
-        let runs = runs_of(&self.team, fx.len());
-        let (fx, fy, torque) = (
-            shares(fx, runs.iter().map(|r| r.len())),
-            shares(fy, runs.iter().map(|r| r.len())),
-            shares(torque, runs.iter().map(|r| r.len())),
-        );
-        self.team.run(&|k| {
-            let first = runs[k].start;
-            let mut fx = fx[k].lock().expect("a member's own elements");
-            let mut fy = fy[k].lock().expect("a member's own elements");
-            let mut torque = torque[k].lock().expect("a member's own elements");
-            for local in 0..fx.len() {
-                let (mut sx, mut sy, mut st) = (0.0, 0.0, 0.0);
-                for &entry in adjacency.of(first + local) {
-                    let [x, y, t] = forces[(entry / 2) as usize];
-                    if entry % 2 == 0 {
-                        sx += x;
-                        sy += y;
-                    } else {
-                        sx -= x;
-                        sy -= y;
-                    }
+    /// Each boundary element's force (`fx`, `fy`) and, with `friction`, torque: the sum over
+    /// its pairs in pair order of the pair's force, `+F` as its i and `−F` as its j, and of its
+    /// torque, from zero, as the one-thread pass adds them. The slots read are then cleared: a
+    /// pair that exerts nothing at the next pass leaves its slot zero.
+    pub fn gather(&mut self, fx: &mut [f64], fy: &mut [f64], torque: &mut [f64], friction: bool) {
+        let (adjacency, forces) = (&self.adjacency, &mut self.forces);
+        for &e in &self.boundary_elements {
+            let e = e as usize;
+            let (mut sx, mut sy, mut st) = (0.0, 0.0, torque[e]);
+            if friction {
+                st = 0.0;
+            }
+            for &entry in adjacency.of(e) {
+                let [x, y, t] = forces[(entry / 2) as usize];
+                if entry % 2 == 0 {
+                    sx += x;
+                    sy += y;
+                } else {
+                    sx -= x;
+                    sy -= y;
+                }
+                if friction {
                     st += t;
                 }
-                fx[local] = sx;
-                fy[local] = sy;
-                torque[local] = st;
             }
-        });
+            fx[e] = sx;
+            fy[e] = sy;
+            torque[e] = st;
+        }
+        for &e in &self.boundary_elements {
+            for &entry in adjacency.of(e as usize) {
+                forces[(entry / 2) as usize] = [0.0; 3];
+            }
+        }
     }
 }
 

@@ -1,11 +1,12 @@
 //! A team of threads that runs one job at a time, the calling thread taking part: what the
-//! threaded force pass needs twice a step, at a cost of a few hundred nanoseconds instead of the
+//! threaded step needs three times a step (the kicks and drift, the pairs, the second kick), at a cost of a few hundred nanoseconds instead of the
 //! tens of microseconds a thread pool's sleep and wake-up cost on a virtual machine.
 //!
 //! [`Team::run`] publishes the job, runs member 0's share on the calling thread and waits until
 //! every helper has run its share. A helper waits for the next job spinning (1024 turns), then
-//! yielding its core until `SPIN` (2 ms) has passed without one, then asleep: it burns no core between runs, and
-//! while a run steps it answers at once. Jobs borrow the caller's data: `run` does not return,
+//! yielding its core until `SPIN` (50 µs) has passed without one, then asleep until woken: the
+//! gaps between the jobs of a step are shorter, so while a run steps a helper answers at once,
+//! and through a serial phase (a rebuild, a row, the files) it burns no core. Jobs borrow the caller's data: `run` does not return,
 //! nor unwind, before every helper is done with the job, which is what makes lending the
 //! borrowed closure to the helpers sound (the `unsafe` below); callers on two threads take turns.
 
@@ -15,8 +16,10 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-/// How long a helper spins for the next job before it yields, then sleeps.
-const SPIN: Duration = Duration::from_millis(2);
+/// How long a helper spins for the next job before it yields, then sleeps: longer than the gaps
+/// between the jobs of a step, shorter than a rebuild or a row (with 2 ms, a two-thread run of
+/// `paper-steel` used 8.7 s of CPU against 7.9 s, in the same wall time).
+const SPIN: Duration = Duration::from_micros(50);
 /// How long a sleeping helper sleeps before it looks again, unless woken.
 const NAP: Duration = Duration::from_millis(50);
 

@@ -270,6 +270,10 @@ fn evaluate_block<M: ContactModel>(
         dt,
         limits,
     } = pass;
+    // Cut here, where the pairs are looped over: the threads' pass gets its columns through a
+    // closure, which hides from the compiler that they are cut already (callgrind over
+    // `dem2d bench --threads 2`: 43 % more instructions in the pair pass without).
+    let columns = columns.cut();
     let mut sums = Sums::default();
     let mut one_by_one = |_: usize, pair: &mut Pair, pose: &mut Pose| {
         let (i, j) = (pair.i as usize, pair.j as usize);
@@ -479,10 +483,7 @@ pub(super) fn parallel_pairs<M: ContactModel>(
     dt: Option<f64>,
 ) -> Result<(), Fault> {
     if parallel.stale {
-        parallel
-            .adjacency
-            .rebuild(&listed.pairs, medium.elements.len());
-        parallel.stale = false;
+        parallel.rebuild(&listed.pairs, medium.elements.len());
     }
     let limits = limits(medium, model.radius());
     let (columns, (fx, fy, torque)) = split(&mut medium.elements);
@@ -492,11 +493,17 @@ pub(super) fn parallel_pairs<M: ContactModel>(
         dt,
         limits,
     };
-    parallel.blocks(listed, columns.x.len(), |block, poses, forces, tally| {
-        evaluate_block(pass, block, poses, tally, |k, _, _, force| {
-            forces[k] = force;
-        });
-    });
+    let turning = M::FRICTION || M::WALL_FRICTION;
+    parallel.blocks(
+        listed,
+        (&mut *fx, &mut *fy, &mut *torque),
+        turning,
+        |block, poses, sink, tally| {
+            evaluate_block(pass, block, poses, tally, |k, i, j, force| {
+                sink.exert(k, i, j, force, M::FRICTION);
+            });
+        },
+    );
     for tally in parallel.tallies.iter().flatten() {
         if let Some(stop) = book(
             &mut medium.accounts,
@@ -508,6 +515,6 @@ pub(super) fn parallel_pairs<M: ContactModel>(
             return Err(fault(medium, model.radius(), stop));
         }
     }
-    parallel.gather(fx, fy, torque);
+    parallel.gather(fx, fy, torque, M::FRICTION);
     Ok(())
 }
