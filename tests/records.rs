@@ -48,7 +48,7 @@ fn the_auto_pair_yields_in_several_contacts_and_its_flat_grows_between_them() {
         let force: f64 = r[4].parse().unwrap();
         if force > 0.0 {
             pressing = true;
-            yielded |= &r[8] == "plastic";
+            yielded |= &r[8] == "3";
             residual = r[7].parse().unwrap();
         } else if pressing {
             if yielded {
@@ -225,6 +225,57 @@ fn vtk_frames_hold_every_element_and_contact_and_the_collection_their_times() {
     // A later run without frames leaves none of these behind.
     run_small(&out, &["run.t_end=1e-4"]);
     assert!(!out.join("vtk").exists() && !out.join("run.pvd").exists());
+}
+
+#[test]
+fn pair_histories_thin_out_and_leave_their_figures_on_request() {
+    let dir = tempfile::tempdir().unwrap();
+    let (every, thinned) = (dir.path().join("every"), dir.path().join("thinned"));
+    let pairs = "record.pairs=[[0, 1], [2, 3]]";
+    run_small(&every, &["run.t_end=2e-4", pairs]);
+    let dt: f64 = {
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(every.join("summary.json")).unwrap())
+                .unwrap();
+        summary["dt"].as_f64().unwrap()
+    };
+    let interval = format!("record.pair_interval={:e}", 10.0 * dt);
+    run_small(
+        &thinned,
+        &[
+            "run.t_end=2e-4",
+            pairs,
+            &interval,
+            "record.pair_figures=false",
+        ],
+    );
+    let rows = |dir: &Path| -> Vec<Vec<String>> {
+        csv::Reader::from_path(dir.join("pairs.csv"))
+            .unwrap()
+            .records()
+            .map(|r| r.unwrap().iter().map(String::from).collect())
+            .collect()
+    };
+    let (all, some) = (rows(&every), rows(&thinned));
+    // Two pairs a row: every tenth step's rows are those of the run that records every step.
+    assert_eq!(some.len(), 2 * (all.len() / 2 / 10));
+    for (k, row) in some.iter().enumerate() {
+        // Row k is pair k % 2 at step 10 (k/2 + 1); the full history has a row per pair from
+        // step 1.
+        let step = 10 * (k / 2 + 1);
+        assert_eq!(row, &all[2 * (step - 1) + k % 2]);
+    }
+    assert!(every.join("pair-0-1.svg").exists() && every.join("pair-2-3.svg").exists());
+    assert!(!thinned.join("pair-0-1.svg").exists());
+    // Numbers in shortest e-notation when small, as in timeseries.csv; branches by code.
+    assert!(
+        all.iter().all(|r| !r[3].starts_with("0.0000")),
+        "{:?}",
+        all[0]
+    );
+    assert!(all
+        .iter()
+        .all(|r| ["0", "1", "2", "3"].contains(&r[8].as_str())));
 }
 
 #[test]

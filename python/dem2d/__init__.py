@@ -238,7 +238,7 @@ class Run:
     def pairs(self) -> Optional[Dict[str, np.ndarray]]:
         if self.folder is None or not (self.folder / "pairs.csv").is_file():
             return None
-        return _read_csv(self.folder / "pairs.csv", whole=("i", "j"))
+        return _read_csv(self.folder / "pairs.csv", whole=("i", "j", "branch"))
 
     @property
     def frames(self) -> List[Frame]:

@@ -9,7 +9,7 @@
 //!   `V_p = 2π r³` the elements' stresses sum to the row's `σ V`);
 //! * `contacts_NNNNN.csv`: the pressing pairs, `i, j, normal_force, shear_force, approach,
 //!   max_approach, residual_approach, branch` (N, m; δ, δ_m, δ_k of eqs. 1–6, and the branch
-//!   by name, as `pairs.csv` has them).
+//!   by name: apart, reloading, elastic, plastic).
 //!
 //! CSV, not Parquet: pandas reads it in one call, and the columnar crates (`arrow`,
 //! `parquet`) would add more to the build than the rest of the program. Numbers are written

@@ -122,7 +122,9 @@ fn in_folder(
         PairSelection::Listed(pairs) => pairs.clone(),
         PairSelection::Auto => Vec::new(),
     };
-    let mut pairs = PairRecorder::new(out, &listed);
+    let record = &resolved.scene.record;
+    let every = (record.pair_interval / resolved.dt).round() as u64;
+    let mut pairs = PairRecorder::new(out, &listed, every, record.pair_figures);
     let mut observers: Vec<&mut dyn Observer> =
         vec![&mut scene, &mut csv, &mut progress, &mut pairs];
     if resolved.scene.record.force_chains {

@@ -1,9 +1,12 @@
 //! Pair histories (the paper's Fig. 3): `pairs.csv` and `pair-I-J.svg` for the pairs of
 //! `record.pairs`, and the choice of `record.pairs = "auto"`.
 //!
-//! `pairs.csv` has a row per step and pair: `t, i, j, approach, normal_force, shear_force,
-//! max_approach, residual_approach, branch` (δ, F_n, F_s, δ_m, δ_k in m and N; the branch of
-//! eq. 2–5: apart, reloading, elastic or plastic). `pair-I-J.svg` draws F_n (kN) against t and
+//! `pairs.csv` has a row per pair every `record.pair_interval` (every step by default): `t, i,
+//! j, approach, normal_force, shear_force, max_approach, residual_approach, branch` (δ, F_n,
+//! F_s, δ_m, δ_k in m and N, each number in its shortest form, in e-notation when small or
+//! large, as `timeseries.csv` writes them; the branch of eqs. 2–5 by the code the VTK frames
+//! use, [`branch_code`]: 0 apart, 1 reloading, 2 elastic, 3 plastic). Unless
+//! `record.pair_figures = false`, `pair-I-J.svg` draws F_n (kN) against t and
 //! against δ (µm), each contact in its own colour and named with the δ_k it leaves (and a memory
 //! reset by eq. 6 before it), with the law's yield force (the paper's F_pl) on both: each
 //! contact in which the pair yields again starts from a larger δ_k.
@@ -26,13 +29,24 @@ use crate::run::checkpoint::{decode, encode};
 use crate::run::{run, Context, Observer, OutputError, RunError, Summary};
 use crate::scene::{PairSelection, Resolved};
 
-/// The branch's name in `pairs.csv`.
+/// The branch's name, in the dumps.
 pub(super) fn branch_name(branch: Branch) -> &'static str {
     match branch {
         Branch::Apart => "apart",
         Branch::Reloading => "reloading",
         Branch::Elastic => "elastic",
         Branch::Plastic => "plastic",
+    }
+}
+
+/// The branch's code in `pairs.csv` and the VTK frames: 0 apart, 1 reloading, 2 elastic,
+/// 3 plastic.
+pub(super) fn branch_code(branch: Branch) -> i32 {
+    match branch {
+        Branch::Apart => 0,
+        Branch::Reloading => 1,
+        Branch::Elastic => 2,
+        Branch::Plastic => 3,
     }
 }
 
@@ -50,16 +64,23 @@ struct Sample {
 pub struct PairRecorder {
     dir: PathBuf,
     pairs: Vec<(u32, u32)>,
+    /// Steps between rows.
+    every: u64,
+    /// Whether `pair-I-J.svg` is drawn (and so the samples kept).
+    figures: bool,
     writer: Option<BufWriter<File>>,
     samples: Vec<Vec<Sample>>,
 }
 
 impl PairRecorder {
-    /// Records `pairs` (element indices, any order) into folder `dir`.
-    pub fn new(dir: &Path, pairs: &[[u32; 2]]) -> Self {
+    /// Records `pairs` (element indices, any order) into folder `dir`, a row every `every`
+    /// steps (at least 1), with their figures when `figures`.
+    pub fn new(dir: &Path, pairs: &[[u32; 2]], every: u64, figures: bool) -> Self {
         PairRecorder {
             dir: dir.to_path_buf(),
             pairs: pairs.iter().map(|&[a, b]| (a.min(b), a.max(b))).collect(),
+            every: every.max(1),
+            figures,
             writer: None,
             samples: vec![Vec::new(); pairs.len()],
         }
@@ -87,14 +108,23 @@ impl PairRecorder {
                 }
             };
             let (max_approach, residual_approach) = core.law().loading(&state);
+            let mut number = ryu::Buffer::new();
+            let mut cell = |x: f64| number.format(x).to_string();
             writeln!(
                 writer,
-                "{},{i},{j},{approach},{normal_force},{},{max_approach},{residual_approach},{}",
-                core.time(),
-                state.shear_force,
-                branch_name(branch)
+                "{},{i},{j},{},{},{},{},{},{}",
+                cell(core.time()),
+                cell(approach),
+                cell(normal_force),
+                cell(state.shear_force),
+                cell(max_approach),
+                cell(residual_approach),
+                branch_code(branch)
             )
             .map_err(|e| OutputError::new(&path, e))?;
+            if !self.figures {
+                continue;
+            }
             self.samples[k].push(Sample {
                 t: core.time(),
                 approach,
@@ -124,7 +154,7 @@ impl Observer for PairRecorder {
     }
 
     fn step(&mut self, core: &Core) -> Result<(), OutputError> {
-        if self.writer.is_some() {
+        if self.writer.is_some() && core.steps().is_multiple_of(self.every) {
             self.record(core)?;
         }
         Ok(())
@@ -146,6 +176,10 @@ impl Observer for PairRecorder {
         }
         let path = self.path();
         let file = reopen(&path, decode(saved, &path)?)?;
+        self.writer = Some(BufWriter::new(file));
+        if !self.figures {
+            return Ok(());
+        }
         let [t, i, j, approach, normal_force, residual] = <[Vec<f64>; 6]>::try_from(read_columns(
             &path,
             &[
@@ -169,7 +203,6 @@ impl Observer for PairRecorder {
                 });
             }
         }
-        self.writer = Some(BufWriter::new(file));
         Ok(())
     }
 
@@ -180,6 +213,9 @@ impl Observer for PairRecorder {
         writer
             .flush()
             .map_err(|e| OutputError::new(&self.path(), e))?;
+        if !self.figures {
+            return Ok(());
+        }
         let yield_force = run.resolved.law().yield_force();
         for (&(i, j), samples) in self.pairs.iter().zip(&self.samples) {
             let path = self.dir.join(format!("pair-{i}-{j}.svg"));

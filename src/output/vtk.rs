@@ -23,8 +23,8 @@ use std::path::Path;
 use flate2::write::ZlibEncoder;
 use flate2::Compression;
 
+use super::pair_history::branch_code;
 use super::snapshots::{file_name, Snapshot, Snapshots};
-use crate::contact::law::Branch;
 use crate::engine::Core;
 use crate::run::OutputError;
 use crate::scene::VtkFormat;
@@ -298,15 +298,7 @@ fn contacts(core: &Core, format: VtkFormat) -> Vec<u8> {
         1,
         &history.iter().map(|h| h.1).collect::<Vec<_>>(),
     );
-    let branches: Vec<i32> = pressing
-        .iter()
-        .map(|p| match p.branch {
-            Branch::Apart => 0,
-            Branch::Reloading => 1,
-            Branch::Elastic => 2,
-            Branch::Plastic => 3,
-        })
-        .collect();
+    let branches: Vec<i32> = pressing.iter().map(|p| branch_code(p.branch)).collect();
     file.array("branch", 1, &branches);
     file.tag("/CellData");
     let ends: Vec<i64> = pressing

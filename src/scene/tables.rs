@@ -10,7 +10,7 @@ use crate::engine::timestep::Accuracy;
 use crate::engine::EngineKind;
 
 /// `[record]`: what a run records beyond its time series.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Record {
     /// `forces.svg`: the force chains at the peak of the averaged pressure.
@@ -18,6 +18,10 @@ pub struct Record {
     /// Pairs whose history goes to `pairs.csv` and `pair-I-J.svg`: a list of `[i, j]`, or
     /// `"auto"`: the pair that went plastic in the most separate contacts, found by a first run.
     pub pairs: PairSelection,
+    /// Time between the rows of `pairs.csv` in s; 0: every step.
+    pub pair_interval: f64,
+    /// `pair-I-J.svg` for each recorded pair (a history of many pairs may want its CSV only).
+    pub pair_figures: bool,
     /// Time between VTK frames (`vtk/elements_NNNNN.vtp`, `contacts_…`, `box_…`, indexed by
     /// `run.pvd`) in s; 0: none.
     pub vtk_interval: f64,
@@ -30,6 +34,22 @@ pub struct Record {
     /// `report.html`: the run on one page (its scene, summary, figures and how it ended),
     /// written at its end; a sweep's and a trade-off's page too.
     pub report: bool,
+}
+
+impl Default for Record {
+    fn default() -> Self {
+        Record {
+            force_chains: false,
+            pairs: PairSelection::default(),
+            pair_interval: 0.0,
+            pair_figures: true,
+            vtk_interval: 0.0,
+            vtk_format: VtkFormat::default(),
+            dump_interval: 0.0,
+            png: false,
+            report: false,
+        }
+    }
 }
 
 /// `record.vtk_format`.

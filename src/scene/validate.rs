@@ -95,6 +95,8 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "run.rapier_response" => "\"sensors\", \"solver_groups\" or \"hook\"",
         "record.force_chains" => "true or false",
         "record.png" => "true or false",
+        "record.pair_figures" => "true or false",
+        "record.pair_interval" => "0 (every step) or a time in s, at most 10⁸ rows over run.t_end",
         "record.report" => "true or false",
         "record.dump_interval" => "0 (no dumps) or a time in s, at most 10⁵ dumps over run.t_end",
         "record.vtk_format" => "\"binary\" (zlib-compressed) or \"ascii\"",
@@ -289,17 +291,34 @@ pub fn check(scene: &Scene) -> Check {
             ),
         ));
     }
-    for (key, interval, what) in [
-        ("record.vtk_interval", scene.record.vtk_interval, "frames"),
-        ("record.dump_interval", scene.record.dump_interval, "dumps"),
+    for (key, interval, what, most) in [
+        (
+            "record.vtk_interval",
+            scene.record.vtk_interval,
+            "frames",
+            1e5,
+        ),
+        (
+            "record.dump_interval",
+            scene.record.dump_interval,
+            "dumps",
+            1e5,
+        ),
+        (
+            "record.pair_interval",
+            scene.record.pair_interval,
+            "rows",
+            1e8,
+        ),
     ] {
         if !(interval == 0.0
-            || (interval > 0.0 && interval.is_finite() && r.t_end / interval <= 1e5))
+            || (interval > 0.0 && interval.is_finite() && r.t_end / interval <= most))
         {
             return Err((
                 key,
                 format!(
-                    "must be 0 or a time in s giving at most 1e5 {what} over run.t_end, found {}",
+                    "must be 0 or a time in s giving at most {most:e} {what} over run.t_end, \
+                     found {}",
                     short(interval)
                 ),
             ));
