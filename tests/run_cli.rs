@@ -245,6 +245,104 @@ fn a_written_packing_reruns_the_generated_one_to_the_last_bit() {
 }
 
 #[test]
+fn a_packing_file_launches_its_velocities_and_refuses_columns_it_does_not_have() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("small.csv");
+    let written = dem2d(&["packing", "small", "--out", csv.to_str().unwrap()]);
+    assert!(written.status.success());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let with_columns = |header: &str, cells: &str| -> String {
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("x,y"));
+        let mut out = format!("x,y,{header}\n");
+        for line in lines {
+            out.push_str(&format!("{line},{cells}\n"));
+        }
+        out
+    };
+    let moving = dir.path().join("moving.csv");
+    std::fs::write(&moving, with_columns("id,radius,vx,omega", "7,0.01,0.5,3")).unwrap();
+    let file = |path: &Path| format!("packing.file=\"{}\"", path.display());
+    for engine in ["rapier", "reference"] {
+        let out = dir.path().join(engine);
+        let engine = format!("run.engine=\"{engine}\"");
+        let moving = file(&moving);
+        let args = [
+            "run",
+            "small",
+            "--quiet",
+            "--set",
+            "packing.kind=\"file\"",
+            "--set",
+            &moving,
+            "--set",
+            "run.t_end=1e-5",
+            "--set",
+            &engine,
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        let ran = dem2d(&args);
+        assert!(
+            ran.status.success(),
+            "{}",
+            String::from_utf8_lossy(&ran.stderr)
+        );
+        // The first row: E_k = N m v²/2 and E_r = N I ω²/2, spheres of r = 0.01 m, ρ = 7800.
+        let mut reader = csv::Reader::from_path(out.join("timeseries.csv")).unwrap();
+        let header = reader.headers().unwrap().clone();
+        let first = reader.records().next().unwrap().unwrap();
+        let cell = |name: &str| -> f64 {
+            first[header.iter().position(|h| h == name).unwrap()]
+                .parse()
+                .unwrap()
+        };
+        let mass = 4.0 / 3.0 * std::f64::consts::PI * 0.01f64.powi(3) * 7.8e3;
+        let inertia = 0.4 * mass * 0.01 * 0.01;
+        let (kinetic, rotational) = (500.0 * mass * 0.25 / 2.0, 500.0 * inertia * 9.0 / 2.0);
+        assert!(
+            (cell("E_k") - kinetic).abs() <= 1e-12 * kinetic,
+            "{}",
+            cell("E_k")
+        );
+        assert!(
+            (cell("E_r") - rotational).abs() <= 1e-12 * rotational,
+            "{}",
+            cell("E_r")
+        );
+    }
+    // A column a packing file does not have, or a radius the scene's elements do not have.
+    let odd = dir.path().join("odd.csv");
+    std::fs::write(&odd, with_columns("vz", "1")).unwrap();
+    let odd = file(&odd);
+    assert_bad_input(
+        &[
+            "run",
+            "small",
+            "--set",
+            "packing.kind=\"file\"",
+            "--set",
+            &odd,
+        ],
+        &["odd.csv", "packing.file", "`vz`", "vx, vy, omega"],
+    );
+    let wide = dir.path().join("wide.csv");
+    std::fs::write(&wide, with_columns("radius", "0.02")).unwrap();
+    let wide = file(&wide);
+    assert_bad_input(
+        &[
+            "run",
+            "small",
+            "--set",
+            "packing.kind=\"file\"",
+            "--set",
+            &wide,
+        ],
+        &["wide.csv", "line 2", "`radius` = 0.02", "material.radius"],
+    );
+}
+
+#[test]
 fn a_runs_resolved_scene_reruns_it_to_the_last_bit() {
     // A run shorter than its automatic pressure window (t_max/20 = 110 µs for small): the
     // resolved scene.toml states that window, which must load again.

@@ -12,7 +12,7 @@
 
 use std::path::Path;
 
-use super::packing::{generate, top_of};
+use super::packing::{generate, top_of, Motion, Packed};
 use super::{InputError, PairSelection, Scene, Setting, Shape};
 use crate::engine::{short, timestep, Choice, Inertia, Law, Placement, Settings};
 
@@ -57,6 +57,9 @@ pub struct Resolved {
     pub scene: Scene,
     /// Initial centres (m).
     pub centres: Vec<[f64; 2]>,
+    /// Each element's initial velocity and spin from the packing file; empty: all at rest (and
+    /// always after a resume, whose state is the checkpoint's).
+    pub motion: Vec<Motion>,
     /// The scene's file, for messages.
     pub origin: String,
     /// Time step (s).
@@ -80,8 +83,8 @@ impl Resolved {
     /// time step. `scene_file` names the scene in errors and resolves a relative packing file.
     pub fn new(scene: &Scene, scene_file: &Path) -> Result<Self, InputError> {
         scene.validate(&scene_file.display().to_string())?;
-        let centres = generate(scene, scene_file)?;
-        Self::with_centres(scene, scene_file, centres)
+        let packed = generate(scene, scene_file)?;
+        Self::resolve(scene, scene_file, packed, None)
     }
 
     /// [`Resolved::new`] with the packing's centres given, not generated or read: a resumed run
@@ -91,7 +94,11 @@ impl Resolved {
         scene_file: &Path,
         centres: Vec<[f64; 2]>,
     ) -> Result<Self, InputError> {
-        Self::resolve(scene, scene_file, centres, None)
+        let packed = Packed {
+            centres,
+            motion: Vec::new(),
+        };
+        Self::resolve(scene, scene_file, packed, None)
     }
 
     /// [`Resolved::in_memory`] under a law given in code, of any type implementing
@@ -101,16 +108,17 @@ impl Resolved {
     pub fn with_law(scene: &Scene, law: Law) -> Result<Self, InputError> {
         let origin = Path::new("(in memory)");
         scene.validate(&origin.display().to_string())?;
-        let centres = generate(scene, origin)?;
-        Self::resolve(scene, origin, centres, Some(law))
+        let packed = generate(scene, origin)?;
+        Self::resolve(scene, origin, packed, Some(law))
     }
 
     fn resolve(
         scene: &Scene,
         scene_file: &Path,
-        centres: Vec<[f64; 2]>,
+        packed: Packed,
         custom_law: Option<Law>,
     ) -> Result<Self, InputError> {
+        let Packed { centres, motion } = packed;
         let origin = scene_file.display().to_string();
         scene.validate(&origin)?;
         if let PairSelection::Listed(pairs) = &scene.record.pairs {
@@ -238,6 +246,7 @@ impl Resolved {
         Ok(Resolved {
             scene,
             centres,
+            motion,
             origin,
             dt,
             dt_reason,
@@ -296,14 +305,19 @@ impl Resolved {
         self.scene.engine_settings(self.dt)
     }
 
-    /// The elements at rest at their initial centres.
+    /// The elements at their initial centres, with the motion the packing file gave them, else
+    /// at rest.
     pub fn placements(&self) -> Vec<Placement> {
         self.centres
             .iter()
-            .map(|&position| Placement {
-                position,
-                velocity: [0.0, 0.0],
-                spin: 0.0,
+            .enumerate()
+            .map(|(k, &position)| {
+                let motion = self.motion.get(k).copied().unwrap_or_default();
+                Placement {
+                    position,
+                    velocity: motion.velocity,
+                    spin: motion.spin,
+                }
             })
             .collect()
     }

@@ -17,6 +17,25 @@ use crate::cells::close_pairs;
 
 pub use file::write as write_file;
 
+/// An element's initial velocity (m/s) and spin (rad/s), from a packing file.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Motion {
+    /// `(vx, vy)`.
+    pub velocity: [f64; 2],
+    /// `omega`.
+    pub spin: f64,
+}
+
+/// A packing: the centres, and the elements' initial motion when a packing file gives one
+/// (empty: every element at rest).
+#[derive(Clone, Debug, Default)]
+pub struct Packed {
+    /// The centres (m).
+    pub centres: Vec<[f64; 2]>,
+    /// Each element's initial motion, or none.
+    pub motion: Vec<Motion>,
+}
+
 /// Relative tolerance of the overlap and box checks: touching discs made by the generators sit
 /// at d = 2r up to round-off.
 const TOLERANCE: f64 = 1e-9;
@@ -35,7 +54,7 @@ impl Rng01 for Pcg64 {
 
 /// Makes the packing the scene asks for. `scene_file` names the scene in errors and resolves a
 /// relative `packing.file`.
-pub fn generate(scene: &Scene, scene_file: &Path) -> Result<Vec<[f64; 2]>, InputError> {
+pub fn generate(scene: &Scene, scene_file: &Path) -> Result<Packed, InputError> {
     let p = &scene.packing;
     let radius = scene.material.radius;
     let origin = scene_file.display().to_string();
@@ -70,8 +89,22 @@ pub fn generate(scene: &Scene, scene_file: &Path) -> Result<Vec<[f64; 2]>, Input
         PackingKind::Lattice => lattice::lattice(made, p.width, radius, p.jitter, &mut rng),
         PackingKind::File => {
             let path = scene_dir.join(p.file.as_ref().expect("validated: file is set"));
-            let centres = file::read(&path)
+            let listing = file::read(&path)
                 .map_err(|e| InputError::new(path.display().to_string(), "packing.file", e))?;
+            if let Some(k) = listing.radii.iter().flatten().position(|&r| r != radius) {
+                return Err(InputError::new(
+                    path.display().to_string(),
+                    "packing.file",
+                    format!(
+                        "line {}: `radius` = {} m, but every element has material.radius = {} m \
+                         (a packing of several radii is not supported yet)",
+                        k + 2,
+                        listing.radii.as_ref().expect("found in it")[k],
+                        radius
+                    ),
+                ));
+            }
+            let centres = listing.centres;
             if centres.len() != p.count {
                 return Err(InputError::new(
                     path.display().to_string(),
@@ -86,14 +119,20 @@ pub fn generate(scene: &Scene, scene_file: &Path) -> Result<Vec<[f64; 2]>, Input
             }
             check(&centres, p.width, radius, |k| format!("line {}", k + 2))
                 .map_err(|e| InputError::new(path.display().to_string(), "packing.file", e))?;
-            return fits(centres, scene, origin);
+            return Ok(Packed {
+                centres: fits(centres, scene, origin)?,
+                motion: listing.motion.unwrap_or_default(),
+            });
         }
     }
     .map_err(|e| InputError::new(origin, "packing.kind", e))?;
     let generated = lowest(generated, p.count);
     check(&generated, p.width, radius, |k| format!("element {k}"))
         .map_err(|e| InputError::new(origin, "packing.kind", format!("generator defect: {e}")))?;
-    fits(generated, scene, origin)
+    Ok(Packed {
+        centres: fits(generated, scene, origin)?,
+        motion: Vec::new(),
+    })
 }
 
 /// The packing must fit under `packing.height` when one is given.
@@ -243,7 +282,7 @@ mod tests {
     fn packed(settings: &[&str]) -> Vec<[f64; 2]> {
         let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
         let scene = Scene::with_overrides(&settings).unwrap();
-        generate(&scene, Path::new("test.toml")).unwrap()
+        generate(&scene, Path::new("test.toml")).unwrap().centres
     }
 
     /// Area fraction of the elements whose centres lie in the middle 60 % of the height, away
