@@ -76,7 +76,7 @@ fn every_packing_kind_stays_inside_the_box_without_overlaps() {
                     &format!("packing.seed={seed}"),
                 ],
             );
-            let centres = generate(&scene, Path::new("small.toml")).unwrap();
+            let centres = generate(&scene, Path::new("small.toml")).unwrap().centres;
             assert_eq!(centres.len(), scene.packing.count);
             check(&centres, scene.packing.width, scene.material.radius, |k| {
                 k.to_string()
@@ -92,7 +92,7 @@ fn a_flat_top_keeps_the_count_and_puts_a_whole_row_within_a_diameter_of_the_top(
     // them, a flat one a whole row (W/2r = 20 in `small`).
     let near_the_piston = |top: &str| {
         let scene = load("small", &[&format!("packing.top=\"{top}\"")]);
-        let centres = generate(&scene, Path::new("small.toml")).unwrap();
+        let centres = generate(&scene, Path::new("small.toml")).unwrap().centres;
         assert_eq!(centres.len(), scene.packing.count);
         let r = scene.material.radius;
         check(&centres, scene.packing.width, r, |k| k.to_string()).unwrap();
@@ -115,7 +115,8 @@ fn a_packing_file_is_read_and_its_faults_are_named_by_line() {
     );
     write("overlap.csv", "x,y\n0.01,0.01\n0.025,0.01\n");
     write("outside.csv", "x,y\n0.01,0.01\n0.5,0.01\n");
-    write("noheader.csv", "a,b\n0.01,0.01\n");
+    write("noheader.csv", "y,vx\n0.01,0.01\n");
+    write("unknown.csv", "x,y,a\n0.01,0.01,1\n");
     let scene = |file: &str, count: usize| {
         let settings = [
             "packing.kind=file".to_string(),
@@ -125,12 +126,15 @@ fn a_packing_file_is_read_and_its_faults_are_named_by_line() {
         ];
         Scene::with_overrides(&settings).unwrap()
     };
-    let centres = generate(&scene("good.csv", 3), &dir.path().join("scene.toml")).unwrap();
+    let centres = generate(&scene("good.csv", 3), &dir.path().join("scene.toml"))
+        .unwrap()
+        .centres;
     assert_eq!(centres[2], [0.02, 0.0274]);
     for (file, count, expected) in [
         ("overlap.csv", 2, "line 2 and line 3 overlap"),
         ("outside.csv", 2, "line 3"),
         ("noheader.csv", 1, "no `x` column"),
+        ("unknown.csv", 1, "the header names `a`"),
         ("good.csv", 4, "packing.count"),
         ("missing.csv", 1, "cannot read"),
     ] {
@@ -337,7 +341,7 @@ fn deposition_fills_boxes_one_or_two_elements_wide() {
             "small",
             &[&format!("packing.width={width}"), "packing.count=6"],
         );
-        let centres = generate(&scene, Path::new("small.toml")).unwrap();
+        let centres = generate(&scene, Path::new("small.toml")).unwrap().centres;
         assert_eq!(centres.len(), 6, "width {width}");
         check(&centres, scene.packing.width, scene.material.radius, |k| {
             format!("{k}")

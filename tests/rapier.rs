@@ -231,7 +231,9 @@ fn fast_loose_scene() -> (Scene, Vec<Placement>, f64) {
             "material.youngs_modulus=1e6",
         ],
     );
-    let centres = dem2d::scene::packing::generate(&scene, Path::new("small.toml")).unwrap();
+    let centres = dem2d::scene::packing::generate(&scene, Path::new("small.toml"))
+        .unwrap()
+        .centres;
     let mut uniform = common::uniform(7);
     let mut next = || uniform() * 2.0 - 1.0;
     let placements = centres
