@@ -161,7 +161,9 @@ fn a_tradeoff_and_a_comparison_report_their_tables() {
     let html = page(&out);
     assert!(html.contains("<h1>Trade-off of speed and accuracy: small [run.t_end=2e-4"));
     assert!(html.contains("<th>dev_pressure_curve</th>"));
-    assert!(html.contains("energy_error_order"));
+    // The convergence orders, one row per engine.
+    assert!(html.contains("<th>engine</th><th>energy_error_order</th>"));
+    assert!(html.contains("<tr><td>reference</td>"));
     for engine in ["rapier", "reference"] {
         assert!(html.contains(&format!("<a href=\"{engine}/report.html\">")));
         page(&out.join(engine));

@@ -260,7 +260,30 @@ fn flatten(prefix: &str, value: &serde_json::Value, rows: &mut Vec<Vec<String>>)
     }
 }
 
+/// A JSON value as a table: a list of objects with a column per key (`tradeoff.json`), anything
+/// else as `figure, value` rows ([`flatten`]).
 fn key_value_table(page: &mut Page, value: &serde_json::Value) {
+    if let Some(items) = value.as_array() {
+        let objects: Vec<_> = items.iter().filter_map(|v| v.as_object()).collect();
+        if let Some(first) = objects.first().filter(|_| objects.len() == items.len()) {
+            let header: Vec<String> = first.keys().cloned().collect();
+            let rows: Vec<Vec<String>> = objects
+                .iter()
+                .map(|object| {
+                    header
+                        .iter()
+                        .map(|key| match object.get(key) {
+                            Some(serde_json::Value::String(s)) => s.clone(),
+                            Some(serde_json::Value::Null) | None => String::new(),
+                            Some(v) => v.to_string(),
+                        })
+                        .collect()
+                })
+                .collect();
+            page.table(&header, &rows);
+            return;
+        }
+    }
     let mut rows = Vec::new();
     flatten("", value, &mut rows);
     page.table(&["figure".into(), "value".into()], &rows);
