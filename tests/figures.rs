@@ -7,7 +7,7 @@ mod common;
 
 use std::path::Path;
 
-use common::dem2d;
+use common::succeed;
 
 /// Every SVG in `folder` (not its subfolders), each parsed: its name and its text.
 fn figures(folder: &Path) -> Vec<(String, String)> {
@@ -35,15 +35,6 @@ fn count(text: &str, tag: &str) -> usize {
 }
 
 /// Runs `dem2d` with `args`, which must succeed.
-fn succeed(args: &[&str]) {
-    let done = dem2d(args);
-    assert!(
-        done.status.success(),
-        "{}",
-        String::from_utf8_lossy(&done.stderr)
-    );
-}
-
 /// A short sweep of `small` over two values of P_pl on `seeds` packings.
 fn sweep(out: &Path, seeds: &str) {
     succeed(&[

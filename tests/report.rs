@@ -7,17 +7,7 @@ mod common;
 use std::path::Path;
 
 use base64::Engine;
-use common::{assert_bad_input, dem2d};
-
-/// `dem2d ARGS`, which must succeed.
-fn ok(args: &[&str]) {
-    let out = dem2d(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
+use common::{assert_bad_input, succeed};
 
 /// Every SVG figure of `dir`, by name.
 fn figures(dir: &Path) -> Vec<String> {
@@ -59,7 +49,7 @@ fn a_run_reports_its_end_summary_figures_and_scene() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
     let out_text = out.to_str().unwrap();
-    ok(&[
+    succeed(&[
         "run",
         "small",
         "--quiet",
@@ -88,14 +78,14 @@ fn a_run_reports_its_end_summary_figures_and_scene() {
 
     // `dem2d report` on the same folder writes the same page.
     std::fs::remove_file(out.join("report.html")).unwrap();
-    ok(&["report", out_text]);
+    succeed(&["report", out_text]);
     assert_eq!(
         std::fs::read_to_string(out.join("report.html")).unwrap(),
         html
     );
 
     // A new run into the folder without the key leaves no page of the old run.
-    ok(&[
+    succeed(&[
         "run",
         "small",
         "--quiet",
@@ -111,7 +101,7 @@ fn a_run_reports_its_end_summary_figures_and_scene() {
 fn a_sweep_reports_its_means_trends_and_members() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("sweep");
-    ok(&[
+    succeed(&[
         "sweep",
         "small",
         "--key",
@@ -145,7 +135,7 @@ fn a_sweep_reports_its_means_trends_and_members() {
 fn a_tradeoff_and_a_comparison_report_their_tables() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tradeoff");
-    ok(&[
+    succeed(&[
         "tradeoff",
         "small",
         "--dt-factors",
@@ -171,7 +161,7 @@ fn a_tradeoff_and_a_comparison_report_their_tables() {
 
     let out = dir.path().join("compare");
     let out_text = out.to_str().unwrap();
-    ok(&[
+    succeed(&[
         "compare",
         "small",
         "--quiet",
@@ -180,7 +170,7 @@ fn a_tradeoff_and_a_comparison_report_their_tables() {
         "--out",
         out_text,
     ]);
-    ok(&["report", out_text]);
+    succeed(&["report", out_text]);
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains("<h1>Both engines: small [run.t_end=1e-4]</h1>"));
     assert!(html.contains("<td>positions[0].max_difference</td>"));

@@ -328,10 +328,9 @@ impl Parallel {
         let (adjacency, forces) = (&self.adjacency, &mut self.forces);
         for &e in &self.boundary_elements {
             let e = e as usize;
-            let (mut sx, mut sy, mut st) = (0.0, 0.0, torque[e]);
-            if friction {
-                st = 0.0;
-            }
+            // Without friction no pair turns the element: its torque stays as it was.
+            let (mut sx, mut sy) = (0.0, 0.0);
+            let mut st = if friction { 0.0 } else { torque[e] };
             for &entry in adjacency.of(e) {
                 let [x, y, t] = forces[(entry / 2) as usize];
                 if entry % 2 == 0 {

@@ -314,7 +314,7 @@ fn run(reader: &Reader) -> Result<Page, RunError> {
         }
         reader.figures(&mut page)?;
         page.heading("Summary");
-        let value: serde_json::Value = reader.json("summary.json")?;
+        let value = serde_json::to_value(&summary).expect("a summary serializes");
         key_value_table(&mut page, &value);
     } else {
         page.notice(

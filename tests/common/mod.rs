@@ -15,6 +15,16 @@ pub fn dem2d(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// `dem2d ARGS`, which must succeed (its stderr shown when it does not).
+pub fn succeed(args: &[&str]) {
+    let done = dem2d(args);
+    assert!(
+        done.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+}
+
 /// `dem2d ARGS` exits 2 with nothing on stdout and one line on stderr that names every one of
 /// `names`.
 pub fn assert_bad_input(args: &[&str], names: &[&str]) {
