@@ -33,7 +33,7 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
     };
     let syntax = file("syntax.toml", "version = 1\n[material\nradius = 0.01\n");
     let wrong_type = file("type.toml", "version = 1\n[material]\nradius = \"small\"\n");
-    let unknown_section = file("section.toml", "version = 1\n[gravity]\ng = 9.81\n");
+    let unknown_section = file("section.toml", "version = 1\n[wind]\nspeed = 9.81\n");
     let no_version = file("noversion.toml", "[material]\nradius = 0.01\n");
     let unknown_run_key = file("runkey.toml", "version = 1\n[run]\nbogus = 1\n");
     let overlap = file("overlap.csv", "x,y\n0.05,0.01\n0.06,0.01\n");
@@ -168,6 +168,25 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
         ),
         ("packing.kind=\"file\"", &["packing.file", "required"]),
         ("packing.top=\"level\"", &["packing.top", "flat"]),
+        // [piston] beyond eq. (10)
+        ("piston.start_gap=-0.01", &["piston.start_gap", "≥ 0"]),
+        ("piston.velocity=nan", &["piston.velocity", "finite"]),
+        ("piston.drive=\"position\"", &["piston.drive", "velocity"]),
+        (
+            "piston.speed=1",
+            &["piston.speed", "piston.drive = \"velocity\""],
+        ),
+        (
+            "piston.profile=\"constant\"",
+            &["piston.profile", "piston.drive = \"velocity\""],
+        ),
+        ("piston.drive=\"velocity\"", &["piston.speed", "needs"]),
+        (
+            "piston.stroke=0.01",
+            &["piston.stroke", "piston.drive = \"velocity\""],
+        ),
+        ("gravity=[0, inf]", &["gravity", "finite"]),
+        ("gravity=[0]", &["gravity"]),
         // [run]
         ("run.engine=\"bullet\"", &["run.engine", "reference"]),
         (
@@ -245,7 +264,7 @@ fn every_bad_input_exits_with_its_code_naming_the_key() {
         (
             words(&["run", &unknown_section, "--out", NOWHERE]),
             2,
-            vec!["section.toml", "gravity"],
+            vec!["section.toml", "wind"],
         ),
         (
             words(&[

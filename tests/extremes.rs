@@ -8,7 +8,7 @@ use common::{resolved, scene};
 
 use std::sync::Arc;
 
-use dem2d::engine::{build, Boundaries, Choice, Engine, Fault, Load, Placement};
+use dem2d::engine::{build, Boundaries, Choice, Engine, Fault, Load, PistonDrive, Placement};
 use dem2d::run::{run, StopReason};
 use dem2d::studies::collide::{CollideError, Collider, Impact};
 
@@ -134,7 +134,9 @@ fn gas_energy_errors(dt: f64) -> Vec<f64> {
         width: 0.2,
         piston_y: 0.2,
         piston_mass: 1.0,
-        load: Arc::new(NoLoad),
+        piston_velocity: 0.0,
+        drive: PistonDrive::Load(Arc::new(NoLoad)),
+        gravity: None,
     };
     let mut engine: Box<dyn Engine> = build(
         Choice::Reference,

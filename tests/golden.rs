@@ -15,7 +15,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::resolved;
-use dem2d::engine::ledger::columns;
+use dem2d::engine::ledger::{columns, Extra};
 use dem2d::engine::Core;
 use dem2d::output::observers::run_folder;
 use dem2d::run::interrupt::Cancel;
@@ -127,7 +127,7 @@ impl Observer for LastForces {
     fn step(&mut self, core: &Core) -> Result<(), OutputError> {
         let mut text = format!("step {}\n", core.steps());
         let ledger = core.ledger();
-        for column in columns(ledger.viscous.is_some()) {
+        for column in columns(Extra::of(&ledger)) {
             text += &format!("{} {:?}\n", column.name, (column.value)(&ledger));
         }
         for k in 0..core.len() {

@@ -21,14 +21,14 @@ fn run_in(scene: &Scene, out: &Path) -> Summary {
     run_folder(&resolved, out, false, &mut [], &Cancel::new()).unwrap()
 }
 
-/// The `small` scene with `settings` at 4, 2 and 1 × its automatic step: each run must pass
-/// `check`, and its largest energy error must fall at second order in dt.
-fn assert_energy_balance_of_order_two(settings: &[&str], check: impl Fn(&Summary) -> bool) {
+/// The largest energy errors of the `small` scene with `settings` at `factors` × its automatic
+/// step; each run must pass `check`.
+fn energy_errors(settings: &[&str], factors: &[f64], check: impl Fn(&Summary) -> bool) -> Vec<f64> {
     let auto_dt = Resolved::new(&load("small", settings), Path::new("small.toml"))
         .unwrap()
         .dt;
     let dir = tempfile::tempdir().unwrap();
-    let errors: Vec<f64> = [4.0, 2.0, 1.0]
+    factors
         .iter()
         .map(|factor| {
             let dt = format!("run.dt={}", auto_dt * factor);
@@ -41,11 +41,38 @@ fn assert_energy_balance_of_order_two(settings: &[&str], check: impl Fn(&Summary
             );
             summary.max_energy_error
         })
-        .collect();
+        .collect()
+}
+
+/// The `small` scene with `settings` at 4, 2 and 1 × its automatic step: each run must pass
+/// `check`, and its largest energy error must fall at second order in dt.
+fn assert_energy_balance_of_order_two(settings: &[&str], check: impl Fn(&Summary) -> bool) {
+    let errors = energy_errors(settings, &[4.0, 2.0, 1.0], check);
     for pair in errors.windows(2) {
         let order = (pair[0] / pair[1]).log2();
         assert!(order >= 1.8, "order {order}, errors {errors:?}");
     }
+}
+
+/// As [`assert_energy_balance_of_order_two`], for a run whose error is set by a few events (a
+/// striker's impact, a press that starts or stops at once): each halving of dt is one sample of the order, so the order is the
+/// least-squares slope of log error against log dt over five steps, 8 to 0.5 × the automatic.
+fn assert_fitted_energy_balance_of_order_two(settings: &[&str], check: impl Fn(&Summary) -> bool) {
+    let factors = [8.0, 4.0, 2.0, 1.0, 0.5];
+    let errors = energy_errors(settings, &factors, check);
+    let points: Vec<(f64, f64)> = factors
+        .iter()
+        .zip(&errors)
+        .map(|(f, e)| (f.log2(), e.log2()))
+        .collect();
+    let n = points.len() as f64;
+    let (mx, my) = (
+        points.iter().map(|p| p.0).sum::<f64>() / n,
+        points.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let slope = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+        / points.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    assert!(slope >= 1.8, "order {slope}, errors {errors:?}");
 }
 
 #[test]
@@ -63,6 +90,51 @@ fn energy_balance_with_frictional_walls_converges_as_dt_squared() {
         "walls.friction=0.3",
     ];
     assert_energy_balance_of_order_two(&settings, |s| s.ledger.friction > 0.0);
+}
+
+#[test]
+fn energy_balance_of_the_velocity_drive_converges_as_dt_squared() {
+    // The drive's work is the elements' push over each step and the piston's own kinetic
+    // energy: with a smooth profile and one that starts and stops at once.
+    for profile in ["sin2", "constant"] {
+        let profile = format!("piston.profile=\"{profile}\"");
+        let settings = ["piston.drive=\"velocity\"", "piston.speed=8", &profile];
+        assert_fitted_energy_balance_of_order_two(&settings, |s| {
+            s.plastic_pairs > 0 && s.ledger.external_work > 0.0
+        });
+    }
+}
+
+#[test]
+fn energy_balance_of_a_striker_converges_as_dt_squared() {
+    // No drive: the piston launched at 5 m/s from 2 mm above the top, its kinetic energy the
+    // scale of the balance.
+    let settings = [
+        "piston.f0=0",
+        "piston.velocity=-5",
+        "piston.start_gap=0.002",
+    ];
+    assert_fitted_energy_balance_of_order_two(&settings, |s| {
+        s.plastic_pairs > 0 && s.ledger.external_work == 0.0
+    });
+}
+
+#[test]
+fn energy_balance_under_gravity_converges_as_dt_squared() {
+    // The weight of the elements and of the piston, sideways too, with the force drive and
+    // with the velocity drive.
+    for drive in [
+        &["gravity=[1.5, -9.81]"][..],
+        &[
+            "gravity=[0, -9.81]",
+            "piston.drive=\"velocity\"",
+            "piston.speed=8",
+        ],
+    ] {
+        assert_energy_balance_of_order_two(drive, |s| {
+            s.plastic_pairs > 0 && s.ledger.gravity.is_some()
+        });
+    }
 }
 
 #[test]

@@ -169,10 +169,12 @@ fn the_pair_list_misses_no_contact() {
         width: scene.packing.width,
         piston_y: dem2d::scene::packing::top_of(&centres) + law.radius(),
         piston_mass: 1.0,
-        load: Arc::new(dem2d::run::drive::Drive {
+        piston_velocity: 0.0,
+        drive: dem2d::engine::PistonDrive::Load(Arc::new(dem2d::run::drive::Drive {
             amplitude: 0.0,
             duration: scene.piston.t_max,
-        }),
+        })),
+        gravity: None,
     };
     let width = boundaries.width;
     let settings = scene.engine_settings(dt);

@@ -73,6 +73,7 @@ fn a_sweep_writes_one_row_per_value_and_seed_in_order_and_their_means() {
         "E_d",
         "E_visc",
         "E_pis",
+        "E_g",
         "W_ext",
         "plastic_pair_fraction",
         "max_energy_error",

@@ -9,6 +9,9 @@ $dem2d run paper-fig3 --engine reference --quiet --out runs/paper-fig3 > /dev/nu
 $dem2d sweep paper-flat --engine reference --quiet --out runs/paper-flat-sweep
 $dem2d run paper-steel --engine reference --quiet --out runs/paper-steel > /dev/null
 $dem2d run paper-flat --engine reference --quiet --out runs/paper-flat > /dev/null
+$dem2d sweep paper-flat --engine reference --key piston.t_max --values 2.2e-3,2.2e-2 --seeds 1 \
+    --set 'piston.drive="velocity"' --set piston.stroke=0.0105 --set run.t_end=2.4e-2 \
+    --quiet --out runs/paper-flat-rates
 cp runs/paper-fig1-sweep/fig1-deformation.svg runs/paper-fig1-sweep/fig2-energies.svg docs/figures/
 cp runs/paper-fig1-sweep/trends.md docs/figures/paper-fig1-trends.md
 cp runs/paper-fig3/forces.svg docs/figures/fig3-forces.svg
@@ -18,3 +21,4 @@ cp runs/paper-flat-sweep/fig2-energies.svg docs/figures/flat-fig2-energies.svg
 cp runs/paper-flat-sweep/trends.md docs/figures/paper-flat-trends.md
 cp runs/paper-steel/deformation.svg docs/figures/rough-deformation.svg
 cp runs/paper-flat/deformation.svg docs/figures/flat-deformation.svg
+cp runs/paper-flat-rates/fig1-deformation.svg docs/figures/rates-deformation.svg

@@ -20,7 +20,7 @@ use super::pairs::{Pair, PairStore};
 use super::parallel::{on_runs, Parallel};
 use super::phases::{lap, Phases};
 use super::planes::{PlaneContact, WALLS};
-use super::setup::{Boundaries, Inertia, Placement, Settings};
+use super::setup::{Boundaries, Inertia, PistonDrive, Placement, Settings, Stroke};
 use super::skin::Skin;
 use super::state::{Drifted, Elements, Piston, Rotation};
 use super::team::Team;
@@ -71,6 +71,10 @@ impl Core {
             settings,
             piston: Piston {
                 y: boundaries.as_ref().map_or(0.0, |b| b.piston_y),
+                velocity: boundaries.as_ref().map_or(0.0, |b| match &b.drive {
+                    PistonDrive::Load(_) => b.piston_velocity,
+                    PistonDrive::Stroke(stroke) => 0.0 - stroke.speed(0.0),
+                }),
                 ..Piston::default()
             },
             boundaries,
@@ -199,12 +203,50 @@ impl Core {
         self.medium.piston.reaction
     }
 
-    /// The drive's force on the piston at `time` (N, downwards), 0 without a box.
+    /// The drive's force on the piston at `time` (N, downwards), 0 without a box: a load's
+    /// `f(t)`; for a stroke, what holds the piston to it, `F_elements + M·a(t) + M g_y` (its
+    /// weight helps it down).
     pub fn load(&self, time: f64) -> f64 {
         self.medium
             .boundaries
             .as_ref()
-            .map_or(0.0, |b| b.load.force(time))
+            .map_or(0.0, |b| match &b.drive {
+                PistonDrive::Load(load) => load.force(time),
+                PistonDrive::Stroke(stroke) => {
+                    self.medium.piston.reaction
+                        + b.piston_mass * stroke.acceleration(time)
+                        + self.piston_weight()
+                }
+            })
+    }
+
+    /// The acceleration of gravity (m/s²), in a box that has it.
+    fn gravity(&self) -> Option<[f64; 2]> {
+        self.medium.boundaries.as_ref()?.gravity
+    }
+
+    /// The piston's weight `M g_y` (N, up positive; negative under gravity pointing down), 0
+    /// without gravity.
+    fn piston_weight(&self) -> f64 {
+        self.medium
+            .boundaries
+            .as_ref()
+            .and_then(|b| Some(b.piston_mass * b.gravity?[1]))
+            .unwrap_or(0.0)
+    }
+
+    /// The piston's stroke and its face's height at t = 0, when its motion is prescribed.
+    fn stroke(&self) -> Option<(Arc<dyn Stroke>, f64)> {
+        let b = self.medium.boundaries.as_ref()?;
+        match &b.drive {
+            PistonDrive::Stroke(stroke) => Some((Arc::clone(stroke), b.piston_y)),
+            PistonDrive::Load(_) => None,
+        }
+    }
+
+    /// Whether the piston's motion is prescribed (a stroke), not integrated.
+    pub(crate) fn piston_prescribed(&self) -> bool {
+        self.stroke().is_some()
     }
 
     /// The candidate pairs, sorted by (i, j).
@@ -280,6 +322,12 @@ impl Core {
         let piston = self.medium.boundaries.as_ref().map_or(0.0, |b| {
             0.5 * b.piston_mass * self.medium.piston.velocity * self.medium.piston.velocity
         });
+        let gravity = self.gravity().map(|g| {
+            self.medium
+                .elements
+                .gravitational_energy(self.inertia.mass, g)
+                - self.piston_weight() * self.medium.piston.y
+        });
         let ledger = Ledger {
             kinetic,
             rotational,
@@ -289,15 +337,19 @@ impl Core {
             viscous: (self.law.account() == Some(Account::Viscous))
                 .then_some(self.medium.accounts.viscous),
             piston,
+            gravity,
             external_work: self.medium.accounts.external_work,
         };
         (ledger, contacts)
     }
 
     /// Net force on the piston (N, upwards positive) at `time`: the elements' push minus the
-    /// drive.
+    /// drive, and its weight in a scene with gravity.
     pub(crate) fn piston_force(&self, time: f64) -> f64 {
-        self.medium.piston.reaction - self.load(time)
+        match self.gravity() {
+            Some(_) => self.medium.piston.reaction - self.load(time) + self.piston_weight(),
+            None => self.medium.piston.reaction - self.load(time),
+        }
     }
 
     /// Centre distance (m) below which two elements are candidates: `2r` plus the margin.
@@ -335,7 +387,8 @@ impl Core {
         self.medium.phases
     }
 
-    /// `v ← v + F/m·h` for every element and the piston, at `time`.
+    /// `v ← v + F/m·h` for every element and the piston, at `time`; a prescribed piston takes
+    /// its stroke's velocity at `time`.
     pub(crate) fn kick(&mut self, h: f64, time: f64) {
         let mut clock = Instant::now();
         let (inertia, turning) = (self.inertia, self.turning());
@@ -347,15 +400,18 @@ impl Core {
             }
             None => self.medium.elements.kick(&inertia, h, turning),
         }
-        if let Some(b) = &self.medium.boundaries {
+        if let Some((stroke, _)) = self.stroke() {
+            self.medium.piston.velocity = 0.0 - stroke.speed(time);
+        } else if let Some(b) = &self.medium.boundaries {
             self.medium.piston.velocity += self.piston_force(time) / b.piston_mass * h;
         }
         lap(&mut self.medium.phases.integration, &mut clock);
     }
 
     /// The first half of a step on the skin: `v ← v + F/m·h` at `time`, then `x ← x + v·dt`,
-    /// `θ ← θ + ω·dt`, for the elements and the piston; the elements in one pass that also
-    /// checks them ([`Run::kick_and_drift`]). Returns the piston's drop `−V·dt` and whether
+    /// `θ ← θ + ω·dt`, for the elements and the piston (a prescribed piston to its stroke's
+    /// position); the elements in one pass that also checks them ([`Run::kick_and_drift`]).
+    /// Returns the piston's drop `−V·dt` and whether
     /// `skin` is used up; fails if some element's state is not finite.
     pub(crate) fn kick_and_drift(
         &mut self,
@@ -378,11 +434,24 @@ impl Core {
                 run.kick_and_drift(&inertia, h, dt, listed, reach_squared, rotation)
             }
         };
-        if let Some(b) = &self.medium.boundaries {
-            self.medium.piston.velocity += self.piston_force(time) / b.piston_mass * h;
-        }
-        let drop = -self.medium.piston.velocity * dt;
-        self.medium.piston.y -= drop;
+        let drop = match self.stroke() {
+            Some((stroke, start)) => {
+                // The stroke's own positions: `y_{n+1} = y_0 − D(t_{n+1})`, at `−ΔD/dt`.
+                let after = (self.medium.steps + 1) as f64 * dt;
+                let drop = stroke.descent(after) - stroke.descent(time);
+                self.medium.piston.velocity = (0.0 - drop) / dt;
+                self.medium.piston.y = start - stroke.descent(after);
+                drop
+            }
+            None => {
+                if let Some(b) = &self.medium.boundaries {
+                    self.medium.piston.velocity += self.piston_force(time) / b.piston_mass * h;
+                }
+                let drop = -self.medium.piston.velocity * dt;
+                self.medium.piston.y -= drop;
+                drop
+            }
+        };
         self.medium.steps += 1;
         lap(&mut self.medium.phases.integration, &mut clock);
         if let Some(element) = drifted.not_finite {
@@ -409,7 +478,11 @@ impl Core {
         dt: Option<f64>,
         walls: &[(u32, u8)],
     ) -> Result<(), Fault> {
-        self.law.forces(&mut self.medium, dt, walls)
+        self.law.forces(&mut self.medium, dt, walls)?;
+        if let Some(gravity) = self.gravity() {
+            self.medium.elements.add_weight(self.inertia.mass, gravity);
+        }
+        Ok(())
     }
 
     /// The end of a velocity-Verlet step whose drift has been done: forces at the new positions
@@ -422,14 +495,25 @@ impl Core {
         drop: f64,
     ) -> Result<(), Fault> {
         let dt = self.medium.settings.dt;
+        let reaction_before = self.medium.piston.reaction;
         self.compute_forces(Some(dt), walls)?;
         let after = self.time();
         self.kick(0.5 * dt, after);
-        if self.medium.boundaries.is_some() {
+        let work = match (self.stroke(), &self.medium.boundaries) {
             // ½(f(t_n) + f(t_{n+1}))·drop, the quadrature the integrator uses.
-            self.medium.accounts.external_work +=
-                0.5 * (self.load(before) + self.load(after)) * drop;
-        }
+            (None, Some(_)) => 0.5 * (self.load(before) + self.load(after)) * drop,
+            // A stroke does the work of the elements' push over the step, by the same
+            // quadrature, the change of the piston's own kinetic energy, and that of its
+            // potential in a scene with gravity.
+            (Some((stroke, _)), Some(b)) => {
+                let (v0, v1) = (stroke.speed(before), stroke.speed(after));
+                0.5 * (reaction_before + self.medium.piston.reaction) * drop
+                    + 0.5 * b.piston_mass * (v1 * v1 - v0 * v0)
+                    + self.piston_weight() * drop
+            }
+            (_, None) => 0.0,
+        };
+        self.medium.accounts.external_work += work;
         Ok(())
     }
 
@@ -535,12 +619,13 @@ impl Core {
 
     /// Takes the motion of an integrator that moved the elements itself (Rapier's step):
     /// element k's centre, velocity and spin from `element(k)`, its angle turned by `ω·dt`, and
-    /// the piston's face and velocity.
+    /// the piston's face and (half-step) velocity, unless the piston follows a stroke, which
+    /// puts it where [`Core::kick_and_drift`] would. Returns the piston's drop over the step.
     pub(crate) fn take_motion(
         &mut self,
         element: impl Fn(usize) -> ([f64; 2], [f64; 2], f64),
         piston: Option<(f64, f64)>,
-    ) {
+    ) -> f64 {
         let dt = self.medium.settings.dt;
         let e = &mut self.medium.elements;
         for k in 0..e.len() {
@@ -552,10 +637,18 @@ impl Core {
             e.spin[k] = spin;
             e.angle[k] += e.spin[k] * dt;
         }
+        if let Some((stroke, start)) = self.stroke() {
+            let (before, after) = ((self.medium.steps - 1) as f64 * dt, self.time());
+            let drop = stroke.descent(after) - stroke.descent(before);
+            self.medium.piston.velocity = (0.0 - drop) / dt;
+            self.medium.piston.y = start - stroke.descent(after);
+            return drop;
+        }
         if let Some((y, velocity)) = piston {
             self.medium.piston.y = y;
             self.medium.piston.velocity = velocity;
         }
+        -self.medium.piston.velocity * dt
     }
 
     /// The velocities as they are now, to be put back by [`Core::restore_motion`].

@@ -30,6 +30,8 @@ trait Passes: Send + Sync {
     fn account(&self) -> Option<Account>;
     fn reads_rate(&self) -> bool;
     fn stiffness(&self, force: f64) -> f64;
+    fn wall_force(&self, wall_approach: f64) -> f64;
+    fn wall_energy(&self, wall_approach: f64) -> f64;
     fn yield_force(&self) -> f64;
     fn elastic_impact(&self, mass: f64, normal_speed: f64) -> ElasticImpact;
     fn loading(&self, history: [f64; 2]) -> (f64, f64);
@@ -67,6 +69,14 @@ impl<M: ContactModel> Passes for M {
 
     fn stiffness(&self, force: f64) -> f64 {
         self.law().stiffness(force)
+    }
+
+    fn wall_force(&self, wall_approach: f64) -> f64 {
+        self.law().wall_force(wall_approach)
+    }
+
+    fn wall_energy(&self, wall_approach: f64) -> f64 {
+        self.law().wall_energy(wall_approach)
     }
 
     fn yield_force(&self) -> f64 {
@@ -186,6 +196,16 @@ impl Law {
     /// The normal force (N) at which a fresh pair yields; infinite for a law that never does.
     pub fn yield_force(&self) -> f64 {
         self.passes.yield_force()
+    }
+
+    /// The mirror law of a plane: the force (N) on an element pressed `wall_approach` into it.
+    pub fn wall_force(&self, wall_approach: f64) -> f64 {
+        self.passes.wall_force(wall_approach)
+    }
+
+    /// Elastic energy (J) of an element pressed `wall_approach` into a plane.
+    pub fn wall_energy(&self, wall_approach: f64) -> f64 {
+        self.passes.wall_energy(wall_approach)
     }
 
     /// The scales of an elastic impact of two elements of mass `mass` at `normal_speed`.

@@ -3,9 +3,10 @@
 //! `E_k = Σ½mv²`, `E_r = Σ½Iω²`, `E_pis = ½MV²`, `E_p` all stored elastic energy (normal,
 //! tangential springs, walls), `E_pl` the plastic dissipation `Σ D(δ_m)` booked as it grows,
 //! `E_d` the friction dissipation, `E_visc` the viscous dissipation of a law with a dashpot (a
-//! column only under such a law), and `W_ext = ∫ f(t)·(−V_piston) dt`. The paper's total
-//! `E = E_k + E_r + E_p + E_pl + E_d + E_pis` (`+ E_visc`) must equal `W_ext` plus the initial
-//! energy; the difference is the integration error.
+//! column only under such a law), `E_g = −Σ m g·x − M g_y y_p` the potential of the weight in a
+//! scene with gravity (a column only there), and `W_ext = ∫ f(t)·(−V_piston) dt` the work of the
+//! drive. The paper's total `E = E_k + E_r + E_p + E_pl + E_d + E_pis` (`+ E_visc`, `+ E_g`)
+//! must equal `W_ext` plus the initial energy; the difference is the integration error.
 //!
 //! [`COLUMNS`] names every figure once: `timeseries.csv`, `summary.json`, `compare.json` and
 //! the energy plot all take their names from it.
@@ -36,6 +37,9 @@ pub struct Ledger {
     /// Kinetic energy of the piston.
     #[serde(rename = "E_pis")]
     pub piston: f64,
+    /// Potential energy of the weight of the elements and the piston, in a scene with gravity.
+    #[serde(rename = "E_g", default, skip_serializing_if = "Option::is_none")]
+    pub gravity: Option<f64>,
     /// Work of the piston drive.
     #[serde(rename = "W_ext")]
     pub external_work: f64,
@@ -50,9 +54,13 @@ impl Ledger {
             + self.plastic
             + self.friction
             + self.piston;
-        match self.viscous {
+        let viscous = match self.viscous {
             Some(viscous) => paper + viscous,
             None => paper,
+        };
+        match self.gravity {
+            Some(gravity) => viscous + gravity,
+            None => viscous,
         }
     }
 
@@ -124,15 +132,51 @@ pub const VISCOUS: Column = Column {
     value: |l| l.viscous.unwrap_or(0.0),
 };
 
-/// The columns of a ledger with (`viscous`) or without a viscous account, in the order of
-/// `timeseries.csv`: [`COLUMNS`] with [`VISCOUS`] after `E_d`.
-pub fn columns(viscous: bool) -> Vec<Column> {
+/// The gravitational column, after `E_pis`, in a ledger that has one ([`columns`]).
+pub const GRAVITY: Column = Column {
+    name: "E_g",
+    meaning: "gravitational",
+    value: |l| l.gravity.unwrap_or(0.0),
+};
+
+/// The columns a ledger has, in the order of `timeseries.csv`: [`COLUMNS`], with [`VISCOUS`]
+/// after `E_d` under a dashpot law and [`GRAVITY`] after `E_pis` in a scene with gravity.
+pub fn columns(extra: Extra) -> Vec<Column> {
     let mut all = COLUMNS.to_vec();
-    if viscous {
+    if extra.viscous {
         let at = all.iter().position(|c| c.name == "E_d").expect("E_d") + 1;
         all.insert(at, VISCOUS);
     }
+    if extra.gravity {
+        let at = all.iter().position(|c| c.name == "E_pis").expect("E_pis") + 1;
+        all.insert(at, GRAVITY);
+    }
     all
+}
+
+/// The columns a ledger has beyond [`COLUMNS`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Extra {
+    /// `E_visc`, under a law with a dashpot.
+    pub viscous: bool,
+    /// `E_g`, in a scene with gravity.
+    pub gravity: bool,
+}
+
+impl Extra {
+    /// Every column there can be.
+    pub const ALL: Extra = Extra {
+        viscous: true,
+        gravity: true,
+    };
+
+    /// The columns `ledger` has.
+    pub fn of(ledger: &Ledger) -> Extra {
+        Extra {
+            viscous: ledger.viscous.is_some(),
+            gravity: ledger.gravity.is_some(),
+        }
+    }
 }
 
 /// The energies the force pass books as they happen (J).
@@ -162,6 +206,7 @@ mod tests {
             friction: 5.0,
             viscous: None,
             piston: 6.0,
+            gravity: None,
             external_work: 7.0,
         };
         let json = serde_json::to_value(ledger).unwrap();

@@ -8,7 +8,8 @@
 //!
 //! The engine owns what it integrates: the element state ([`state`]), the pair memory
 //! ([`pairs`]), the energy ledger ([`ledger`]), the time step's stability ([`timestep`]), and
-//! the piston's [`Load`], which the caller supplies (`run::drive`, eq. 10).
+//! the piston's drive ([`PistonDrive`]: a [`Load`] or a [`Stroke`]), which the caller supplies
+//! (`run::drive`, eq. 10).
 
 pub mod core;
 pub mod fault;
@@ -37,7 +38,7 @@ pub use self::core::Core;
 pub use self::fault::{short, Fault};
 pub use self::law::Law;
 pub use self::pairs::Pair;
-pub use self::setup::{Boundaries, Inertia, Load, Placement, Settings};
+pub use self::setup::{Boundaries, Inertia, Load, PistonDrive, Placement, Settings, Stroke};
 
 /// An engine: moves the elements of a [`Core`] one step at a time.
 pub trait Engine {

@@ -469,14 +469,15 @@ impl Rapier {
         }
     }
 
-    /// Reads positions and half-step velocities back from Rapier.
-    fn pull_state(&mut self) {
+    /// Reads positions and half-step velocities back from Rapier; returns the piston's drop
+    /// over the step. A piston on a stroke is put back where its stroke says, body included.
+    fn pull_state(&mut self) -> f64 {
         let (bodies, handles) = (&self.world.bodies, &self.bodies);
         let piston = self.piston.map(|handle| {
             let body = &bodies[handle];
             (body.translation().y, body.linvel().y)
         });
-        self.core.take_motion(
+        let drop = self.core.take_motion(
             |k| {
                 let body = &bodies[handles[k]];
                 let (position, velocity) = (body.translation(), body.linvel());
@@ -488,6 +489,13 @@ impl Rapier {
             },
             piston,
         );
+        if self.core.piston_prescribed() {
+            if let Some(handle) = self.place_piston_body() {
+                let velocity = Vector::new(0.0, self.core.piston().1);
+                self.world.bodies[handle].set_linvel(velocity, false);
+            }
+        }
+        drop
     }
 
     fn check_quarantine(&self) -> Result<(), Fault> {
@@ -638,10 +646,9 @@ impl Rapier {
         self.core.lap_candidates(&mut clock);
         self.core.count_step();
         self.check_quarantine()?;
-        self.pull_state();
-        self.core.check_finite()?;
         // The piston's drop over the step, as the reference integrates it: −V_{n+1/2}·dt.
-        let drop = -self.core.piston().1 * dt;
+        let drop = self.pull_state();
+        self.core.check_finite()?;
         let largest_move = self.core.max_speed() * dt;
         let prediction = self.core.settings().margin;
         if 2.0 * largest_move * MARGIN_SAFETY > prediction {

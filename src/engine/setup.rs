@@ -46,14 +46,38 @@ pub struct Boundaries {
     pub width: f64,
     /// Initial height of the piston's lower face (m).
     pub piston_y: f64,
+    /// Initial velocity of the piston (m/s, up positive); a [`PistonDrive::Stroke`] sets its own.
+    pub piston_velocity: f64,
     /// Piston mass `M` (kg).
     pub piston_mass: f64,
-    /// The piston's load (eq. 10 in the piston experiment).
-    pub load: Arc<dyn Load>,
+    /// What moves the piston.
+    pub drive: PistonDrive,
+    /// The acceleration of gravity `g` (m/s²) on the elements and the piston, if any.
+    pub gravity: Option<[f64; 2]>,
+}
+
+/// What moves the piston.
+#[derive(Clone)]
+pub enum PistonDrive {
+    /// A force on a free piston (eq. 10 in the piston experiment).
+    Load(Arc<dyn Load>),
+    /// A prescribed motion: the piston is where the stroke puts it, whatever pushes on it.
+    Stroke(Arc<dyn Stroke>),
 }
 
 /// The force of a piston drive (N, pushing the piston down) at a time (s).
 pub trait Load: Send + Sync {
     /// The force at `time`.
     fn force(&self, time: f64) -> f64;
+}
+
+/// A prescribed piston motion: how far it has gone down since t = 0, and how fast.
+pub trait Stroke: Send + Sync {
+    /// Distance (m) the piston has moved down at `time`.
+    fn descent(&self, time: f64) -> f64;
+    /// Its downward velocity (m/s) at `time`, `d descent/dt`.
+    fn speed(&self, time: f64) -> f64;
+    /// Its downward acceleration (m/s²) at `time`, `d speed/dt` (the jumps of a profile that
+    /// starts or stops at once left out).
+    fn acceleration(&self, time: f64) -> f64;
 }

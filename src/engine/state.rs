@@ -149,6 +149,27 @@ impl Elements {
             .sum()
     }
 
+    /// `−Σ m g·x` (J): the potential of the elements' weight in the field `gravity`, zero at
+    /// the origin (the floor, for the vertical part).
+    pub fn gravitational_energy(&self, mass: f64, gravity: [f64; 2]) -> f64 {
+        let [gx, gy] = gravity;
+        -mass
+            * (0..self.len())
+                .map(|k| gx * self.x[k] + gy * self.y[k])
+                .sum::<f64>()
+    }
+
+    /// Adds every element's weight `m g` (N) to its force.
+    pub fn add_weight(&mut self, mass: f64, gravity: [f64; 2]) {
+        let [wx, wy] = [mass * gravity[0], mass * gravity[1]];
+        for force in &mut self.fx {
+            *force += wx;
+        }
+        for force in &mut self.fy {
+            *force += wy;
+        }
+    }
+
     /// `Σ½Iω²` (J).
     pub fn rotational_energy(&self, moment: f64) -> f64 {
         0.5 * moment * self.spin.iter().map(|w| w * w).sum::<f64>()

@@ -30,6 +30,29 @@ pub fn stability_limit(law: &Law, inertia: &Inertia, max_force: f64) -> f64 {
     2.0 / normal.max(tangential).sqrt()
 }
 
+/// The largest force (N) a motion of kinetic energy `energy` (J) can press into one contact:
+/// that of the mirror law of a plane holding all of it, `F_w(δ_w)` with `E_w(δ_w) = energy`
+/// (a pair of elements, softer, holds the same energy at a lower force). Found by bisection on
+/// `δ_w` in `[0, r]`; `F_w(r)` if even the whole radius does not hold it. 0 for no motion.
+pub fn impact_force(law: &Law, energy: f64) -> f64 {
+    if energy <= 0.0 {
+        return 0.0;
+    }
+    let (mut low, mut high) = (0.0, law.radius());
+    if law.wall_energy(high) <= energy {
+        return law.wall_force(high);
+    }
+    for _ in 0..100 {
+        let middle = 0.5 * (low + high);
+        if law.wall_energy(middle) < energy {
+            low = middle;
+        } else {
+            high = middle;
+        }
+    }
+    law.wall_force(high)
+}
+
 /// `ω²` of the normal and the tangential contact (0 without springs).
 fn squared_frequencies(law: &Law, inertia: &Inertia, max_force: f64) -> (f64, f64) {
     // Against the centre distance (the full overlap 2δ).
@@ -177,7 +200,7 @@ mod tests {
     use super::*;
     use crate::contact::laws::danylenko_mykulyak::normal::{hertz_force, hertz_stiffness};
     use crate::engine::reference::Reference;
-    use crate::engine::{Boundaries, Engine, Load, Placement};
+    use crate::engine::{Boundaries, Engine, Load, PistonDrive, Placement};
     use crate::scene::Scene;
 
     struct NoLoad;
@@ -202,7 +225,9 @@ mod tests {
             width,
             piston_y: 1.0,
             piston_mass: 1.0,
-            load: Arc::new(NoLoad),
+            piston_velocity: 0.0,
+            drive: PistonDrive::Load(Arc::new(NoLoad)),
+            gravity: None,
         };
         let placement = Placement {
             position: [0.5 * width + offset, 0.1],

@@ -32,7 +32,7 @@ use super::pair_history::{choose_pairs, PairRecorder};
 use super::record::{read_rows, CsvRecorder, Row};
 use super::vtk::{Vtk, VtkFrames};
 use crate::contact::laws::LawName;
-use crate::engine::ledger::columns;
+use crate::engine::ledger::{columns, Extra};
 use crate::engine::Core;
 use crate::report::plots::{self, Series};
 use crate::run::checkpoint::{decode, encode, Checkpoint};
@@ -319,7 +319,7 @@ impl SvgFigures {
 }
 
 /// Colours of the energy plot, by ledger column.
-const ENERGY_COLOURS: [(&str, [u8; 3]); 9] = [
+const ENERGY_COLOURS: [(&str, [u8; 3]); 10] = [
     ("W_ext", [190, 190, 190]),
     ("E_total", [0, 0, 0]),
     ("E_k", [31, 119, 180]),
@@ -329,6 +329,7 @@ const ENERGY_COLOURS: [(&str, [u8; 3]); 9] = [
     ("E_d", [148, 103, 189]),
     ("E_visc", [23, 190, 207]),
     ("E_pis", [140, 86, 75]),
+    ("E_g", [188, 189, 34]),
 ];
 
 /// The points of a ledger column by its name, if the run has it.
@@ -343,7 +344,7 @@ pub fn energy_lines(points: &ColumnPoints) -> Vec<Series> {
         .iter()
         .enumerate()
         .filter_map(|(k, &(name, colour))| {
-            let column = columns(true)
+            let column = columns(Extra::ALL)
                 .into_iter()
                 .find(|c| c.name == name)
                 .expect("a ledger column");
@@ -420,9 +421,12 @@ impl Observer for SvgFigures {
                 points: mpa(|r| (r.strain, r.applied_pressure)),
             },
         ];
-        let viscous = rows.first().is_some_and(|r| r.ledger.viscous.is_some());
+        let extra = rows
+            .first()
+            .map(|r| Extra::of(&r.ledger))
+            .unwrap_or_default();
         let energies = energy_lines(&|name| {
-            let column = columns(viscous).into_iter().find(|c| c.name == name)?;
+            let column = columns(extra).into_iter().find(|c| c.name == name)?;
             Some(
                 rows.iter()
                     .map(|r| (r.t * 1e3, (column.value)(&r.ledger)))

@@ -19,7 +19,7 @@ use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::engine::ledger::{columns, Ledger};
+use crate::engine::ledger::{columns, Extra, Ledger};
 use crate::engine::micro::Micromechanics;
 use crate::engine::Core;
 use crate::run::checkpoint::{decode, encode};
@@ -123,7 +123,8 @@ pub fn reopen(path: &Path, length: u64) -> Result<File, OutputError> {
 /// The first `count` rows of a `timeseries.csv`.
 pub fn read_rows(path: &Path, count: usize) -> Result<Vec<Row>, OutputError> {
     let viscous = read_columns(path, &["E_visc"]).is_ok();
-    let ledger = columns(viscous);
+    let gravity = read_columns(path, &["E_g"]).is_ok();
+    let ledger = columns(Extra { viscous, gravity });
     let mut names: Vec<&str> = FIRST.to_vec();
     names.extend(ledger.iter().map(|c| c.name));
     names.extend(LAST);
@@ -165,6 +166,7 @@ pub fn read_rows(path: &Path, count: usize) -> Result<Vec<Row>, OutputError> {
                     friction: energy("E_d"),
                     viscous: viscous.then(|| energy("E_visc")),
                     piston: energy("E_pis"),
+                    gravity: gravity.then(|| energy("E_g")),
                     external_work: energy("W_ext"),
                 },
                 energy_error: value(last_at),

@@ -64,15 +64,15 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use self::average::TrailingMean;
 use self::checkpoint::{Checkpoint, RunState};
-use self::drive::{pressure, strain, Drive};
+use self::drive::{pressure, strain, Drive, Press};
 use self::figures::Figures;
 use self::interrupt::Cancel;
 use self::row::Row;
 use self::steps::{step_loop, Experiment};
 use crate::engine::ledger::Ledger;
 use crate::engine::phases::Phases;
-use crate::engine::{build, short, Boundaries, Core, Engine, EngineKind, Fault};
-use crate::scene::{InputError, Resolved};
+use crate::engine::{build, short, Boundaries, Core, Engine, EngineKind, Fault, PistonDrive};
+use crate::scene::{DriveKind, InputError, Resolved};
 
 /// What an observer learns when a run starts and ends.
 pub struct Context<'a> {
@@ -409,6 +409,18 @@ pub struct Readings {
     pub max_work: f64,
     /// Largest |imbalance| over the rows and the checks between them (J).
     pub max_imbalance: f64,
+    /// `E_k + E_r + E_pis` at t = 0 (J): a run launched with motion, a striker's, measures its
+    /// energy error against the larger of this and the work.
+    #[serde(default)]
+    pub initial_motion: f64,
+}
+
+impl Readings {
+    /// The energy the balance is measured against: the largest work so far, or the motion the
+    /// run started with when that is larger; 0 for a run at rest before any work.
+    fn energy_scale(&self) -> f64 {
+        self.max_work.max(self.initial_motion)
+    }
 }
 
 /// Steps between two bookings of the energy balance when no row falls between them: a run
@@ -419,7 +431,9 @@ pub const ENERGY_CHECK_STEPS: u64 = 100;
 
 /// Turns the engine's state into rows.
 struct Gauge {
-    drive: Drive,
+    /// The drive's duration `t_max` (s).
+    duration: f64,
+    /// The packing's top at t = 0 (m), the strain's reference height.
     initial_piston_y: f64,
     width: f64,
     radius: f64,
@@ -463,13 +477,15 @@ impl Gauge {
     }
 
     /// Books the largest work and imbalance with `ledger`'s; returns its energy error, the
-    /// imbalance over the largest work so far (0 before any work).
+    /// imbalance over the largest work so far (or the initial motion, when larger; 0 before any
+    /// work in a run started at rest).
     fn book(&mut self, ledger: &Ledger) -> f64 {
         self.readings.max_work = self.readings.max_work.max(ledger.external_work);
         let imbalance = ledger.imbalance(self.readings.initial_energy);
         self.readings.max_imbalance = self.readings.max_imbalance.max(imbalance.abs());
-        if self.readings.max_work > 0.0 {
-            imbalance / self.readings.max_work
+        let scale = self.readings.energy_scale();
+        if scale > 0.0 {
+            imbalance / scale
         } else {
             0.0
         }
@@ -485,7 +501,7 @@ impl Gauge {
             t: time,
             strain: self.strain(core),
             pressure: self.pressure(core.piston_reaction()),
-            applied_pressure: self.pressure(self.drive.force(time)),
+            applied_pressure: self.pressure(core.load(time)),
             pressure_avg: self.readings.pressure_avg.mean(),
             strain_avg: self.readings.strain_avg.mean(),
             piston_y,
@@ -499,11 +515,11 @@ impl Gauge {
         }
     }
 
-    /// The elements' kinetic energy `E_k + E_r` in `ledger` over the largest W_ext so far (0
-    /// before any work).
+    /// The elements' kinetic energy `E_k + E_r` in `ledger` over the largest W_ext so far, or
+    /// the initial motion when larger (0 before any work in a run started at rest).
     fn kinetic_fraction(&self, ledger: &Ledger) -> f64 {
         let kinetic = ledger.kinetic + ledger.rotational;
-        let work = self.readings.max_work.max(ledger.external_work);
+        let work = self.readings.energy_scale().max(ledger.external_work);
         if work > 0.0 {
             kinetic / work
         } else {
@@ -511,10 +527,12 @@ impl Gauge {
         }
     }
 
-    /// Largest imbalance over the rows and checks / largest work, 0 before any work.
+    /// Largest imbalance over the rows and checks over [`Readings::energy_scale`], 0 before
+    /// any work in a run started at rest.
     fn max_energy_error(&self) -> f64 {
-        if self.readings.max_work > 0.0 {
-            self.readings.max_imbalance / self.readings.max_work
+        let scale = self.readings.energy_scale();
+        if scale > 0.0 {
+            self.readings.max_imbalance / scale
         } else {
             0.0
         }
@@ -634,7 +652,7 @@ impl PistonRun<'_, '_, '_, '_> {
             // Written so that a NaN energy stops the run too.
             let balanced = error.abs() <= scene.run.max_energy_error;
             let checked =
-                time >= 0.05 * self.gauge.drive.duration && self.gauge.readings.max_work > 0.0;
+                time >= 0.05 * self.gauge.duration && self.gauge.readings.energy_scale() > 0.0;
             if !total.is_finite() || (checked && !balanced) {
                 return Ok(Some(StopReason::EnergyError {
                     error,
@@ -703,15 +721,25 @@ pub fn run_from(
 ) -> Result<Summary, RunError> {
     let scene = &resolved.scene;
     let law = resolved.law();
-    let drive = Drive {
-        amplitude: scene.piston.f0,
-        duration: scene.piston.t_max,
+    let p = &scene.piston;
+    let drive = match (p.drive, p.speed) {
+        (DriveKind::Velocity, Some(speed)) => PistonDrive::Stroke(Arc::new(Press {
+            speed,
+            duration: p.t_max,
+            profile: p.profile.unwrap_or_default(),
+        })),
+        _ => PistonDrive::Load(Arc::new(Drive {
+            amplitude: p.f0,
+            duration: p.t_max,
+        })),
     };
     let boundaries = Boundaries {
         width: scene.packing.width,
-        piston_y: resolved.initial_piston_y(),
+        piston_y: resolved.piston_start_y(),
+        piston_velocity: p.velocity,
         piston_mass: resolved.piston_mass,
-        load: Arc::new(drive),
+        drive,
+        gravity: scene.gravity,
     };
     let context = Context {
         resolved,
@@ -740,17 +768,19 @@ pub fn run_from(
         )
     })?;
     let top_layer = top_layer(&resolved.centres, law.radius());
+    let start = engine.core().ledger();
     let gauge = Gauge {
-        drive,
+        duration: p.t_max,
         initial_piston_y: resolved.initial_piston_y(),
         width: scene.packing.width,
         radius: law.radius(),
         readings: Readings {
             pressure_avg: TrailingMean::new(resolved.window_steps()),
             strain_avg: TrailingMean::new(resolved.window_steps()),
-            initial_energy: engine.core().ledger().total(),
+            initial_energy: start.total(),
             max_work: 0.0,
             max_imbalance: 0.0,
+            initial_motion: start.kinetic + start.rotational + start.piston,
         },
         initial_top: mean_top(&resolved.centres, &top_layer, law.radius()),
         top_layer,

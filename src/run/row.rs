@@ -4,7 +4,7 @@
 
 use serde::ser::{Serialize, SerializeStruct, Serializer};
 
-use crate::engine::ledger::{columns, Ledger};
+use crate::engine::ledger::{columns, Extra, Ledger};
 use crate::engine::micro::Micromechanics;
 
 /// One row of the time series.
@@ -80,7 +80,7 @@ impl Row {
     /// ([`FIRST`], the ledger's columns, [`LAST`], [`MICRO`]); the [`COUNTS`] are whole
     /// numbers.
     pub fn columns(&self) -> Vec<(&'static str, f64)> {
-        let ledger = columns(self.ledger.viscous.is_some());
+        let ledger = columns(Extra::of(&self.ledger));
         let first = [
             self.t,
             self.strain,

@@ -36,8 +36,8 @@ pub use self::error::InputError;
 pub use self::experiments::{experiment_dirs, experiments};
 use self::experiments::{experiment_path, one_line};
 pub use self::tables::{
-    DerivedFrom, Material, Packing, PackingKind, PairSelection, Piston, Record, Run, Setting,
-    Shape, SweepSpec, Top, VtkFormat, Walls,
+    DerivedFrom, DriveKind, Material, Packing, PackingKind, PairSelection, Piston, Profile, Record,
+    Run, Setting, Shape, SweepSpec, Top, VtkFormat, Walls,
 };
 
 use crate::contact::laws::{Builtin, Elements};
@@ -54,6 +54,10 @@ pub struct Scene {
     /// One line saying what the scene is for.
     #[serde(default)]
     pub description: String,
+    /// The acceleration of gravity `[g_x, g_y]` (m/s², e.g. `[0, -9.81]`) on the elements and
+    /// the piston; none by default (the paper's experiment has none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gravity: Option<[f64; 2]>,
     /// The elements.
     #[serde(default)]
     pub material: Material,
@@ -88,6 +92,7 @@ impl Default for Scene {
         Scene {
             version: 1,
             description: String::new(),
+            gravity: None,
             material: Material::default(),
             contact: Contact::default(),
             walls: Walls::default(),

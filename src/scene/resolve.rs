@@ -13,7 +13,7 @@
 use std::path::Path;
 
 use super::packing::{generate, top_of, Motion, Packed};
-use super::{InputError, PairSelection, Scene, Setting, Shape};
+use super::{DriveKind, InputError, PairSelection, Profile, Scene, Setting, Shape};
 use crate::engine::{short, timestep, Choice, Inertia, Law, Placement, Settings};
 
 /// The most steps a run may take: more is a scene whose time step is degenerate.
@@ -47,6 +47,25 @@ fn check_step_count(
         ),
     };
     Err(InputError::new(origin, "run.dt", why))
+}
+
+/// The kinetic energy (J) the elements and the piston start with: the packing file's motion,
+/// `piston.velocity`, or a constant-velocity press that starts at once.
+fn initial_motion(scene: &Scene, inertia: &Inertia, piston_mass: f64, motion: &[Motion]) -> f64 {
+    let elements: f64 = motion
+        .iter()
+        .map(|m| {
+            let [vx, vy] = m.velocity;
+            0.5 * inertia.mass * (vx * vx + vy * vy) + 0.5 * inertia.moment * m.spin * m.spin
+        })
+        .sum();
+    let p = &scene.piston;
+    let piston_speed = match (p.drive, p.profile.unwrap_or_default()) {
+        (DriveKind::Velocity, Profile::Constant) => p.speed.unwrap_or(0.0),
+        (DriveKind::Velocity, Profile::Sin2) => 0.0,
+        (DriveKind::Force, _) => p.velocity,
+    };
+    elements + 0.5 * piston_mass * piston_speed * piston_speed
 }
 
 /// A scene with concrete values and its initial packing.
@@ -160,6 +179,14 @@ impl Resolved {
         if scene.material.shape == Shape::Disc && scene.material.thickness == Setting::Auto {
             scene.material.thickness = Setting::Value(2.0 * scene.material.radius);
         }
+        if let (Some(stroke), None) = (scene.piston.stroke, scene.piston.speed) {
+            let p = &mut scene.piston;
+            p.speed = Some(match p.profile.unwrap_or_default() {
+                Profile::Sin2 => 2.0 * stroke / p.t_max,
+                Profile::Constant => stroke / p.t_max,
+            });
+            p.stroke = None;
+        }
         let inertia = scene.inertia();
         let law = custom_law.clone().unwrap_or_else(|| scene.contact_law());
         let per_row = (scene.packing.width / (2.0 * law.radius()))
@@ -167,7 +194,13 @@ impl Resolved {
             .max(1.0);
         let piston_mass = scene.piston.mass.or(per_row * inertia.mass);
         scene.piston.mass = Setting::Value(piston_mass);
-        let load = scene.piston.f0;
+        // The largest contact force the step is made for: the load, the impact of the initial
+        // motion, and the weight of everything in a scene with gravity.
+        let weight = scene.gravity.map_or(0.0, |[gx, gy]| {
+            (centres.len() as f64 * inertia.mass + piston_mass) * gx.hypot(gy)
+        });
+        let impact = initial_motion(&scene, &inertia, piston_mass, &motion);
+        let load = scene.piston.f0 + timestep::impact_force(&law, impact) + weight;
         let piston = timestep::Piston {
             mass: piston_mass,
             contacts: per_row,
@@ -187,8 +220,8 @@ impl Resolved {
                     "run.dt",
                     format!(
                         "{dt:e} s is above the stability estimate {limit:e} s of velocity Verlet \
-                         for this scene (2/ω_max at contact force f0 = {load} N); use at most \
-                         that, or \"auto\""
+                         for this scene (2/ω_max at the contact force {load} N of piston.f0 \
+                         and the initial motion's impact); use at most that, or \"auto\""
                     ),
                 ));
             }
@@ -322,9 +355,15 @@ impl Resolved {
             .collect()
     }
 
-    /// Initial height of the piston's face (m): resting on the highest element.
+    /// The packing's top at t = 0 (m), the top of the highest element: where the piston starts
+    /// resting, and the strain's reference height.
     pub fn initial_piston_y(&self) -> f64 {
         top_of(&self.centres) + self.scene.material.radius
+    }
+
+    /// Height of the piston's face at t = 0 (m): `piston.start_gap` above the packing's top.
+    pub fn piston_start_y(&self) -> f64 {
+        self.initial_piston_y() + self.scene.piston.start_gap
     }
 
     /// Steps to `t_end` and the relaxation after it (`run.relax`), the most a run takes.

@@ -237,17 +237,39 @@ pub struct Walls {
     pub friction: f64,
 }
 
-/// `[piston]`: the load of eq. (10).
+/// `[piston]`: the piston, its start and its drive: the load of eq. (10), or a prescribed
+/// velocity (docs/model.md §5).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Piston {
-    /// Amplitude f_0 (N).
+    /// Amplitude f_0 (N) of the force drive. Under the velocity drive it is no load but the
+    /// contact force the time step is made for (docs/model.md §6): the largest expected.
     pub f0: f64,
-    /// Load duration t_max (s).
+    /// Load duration t_max (s): of the force pulse, or of the velocity profile.
     pub t_max: f64,
     /// Piston mass M (kg); the paper does not give it. `"auto"`: one row of elements across
     /// the box, `floor(W/2r)·m`.
     pub mass: Setting,
+    /// `"force"` (the paper's eq. 10, the piston free under `f(t)`) or `"velocity"` (the
+    /// piston moved at a prescribed velocity, `piston.speed` and `piston.profile`).
+    pub drive: DriveKind,
+    /// Peak speed v_0 (m/s, downwards) of the velocity drive; it, or `piston.stroke`, is
+    /// required by that drive and refused without.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed: Option<f64>,
+    /// The velocity drive's whole descent over t_max (m), instead of `piston.speed`: the
+    /// resolved scene states the speed it gives, `2·stroke/t_max` for `"sin2"`, `stroke/t_max`
+    /// for `"constant"`. A sweep over `piston.t_max` at one stroke is a sweep of strain rates.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stroke: Option<f64>,
+    /// Shape of the velocity drive's profile over t_max (default `"sin2"`); velocity drive only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub profile: Option<Profile>,
+    /// Initial velocity of the piston (m/s, the y component: negative moves it down, into the
+    /// packing): a striker launched at a speed, with f0 = 0. Force drive only.
+    pub velocity: f64,
+    /// Gap (m) between the piston's face and the top of the highest element at t = 0.
+    pub start_gap: f64,
 }
 
 impl Default for Piston {
@@ -256,8 +278,37 @@ impl Default for Piston {
             f0: 2.0e5,
             t_max: 2.2e-3,
             mass: Setting::Auto,
+            drive: DriveKind::Force,
+            speed: None,
+            stroke: None,
+            profile: None,
+            velocity: 0.0,
+            start_gap: 0.0,
         }
     }
+}
+
+/// `piston.drive`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DriveKind {
+    /// The force `f(t) = f_0 sin²(πt/t_max)` of eq. (10) on a free piston.
+    #[default]
+    Force,
+    /// The piston's velocity prescribed, `piston.profile` scaled by `piston.speed`.
+    Velocity,
+}
+
+/// `piston.profile`: the velocity drive's downward speed over `0 ≤ t ≤ t_max`; 0 after, the
+/// piston held where it stopped.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Profile {
+    /// `v(t) = v_0 sin²(πt/t_max)`, eq. (10)'s shape: starts and stops smoothly.
+    #[default]
+    Sin2,
+    /// `v(t) = v_0`: a constant strain rate, started and stopped at once.
+    Constant,
 }
 
 /// How the initial positions are made.

@@ -1,6 +1,6 @@
 //! Ranges of every scene key. A violation is reported as (key, allowed range and value found).
 
-use super::{PackingKind, Scene, Setting};
+use super::{DriveKind, PackingKind, Scene, Setting};
 use crate::engine::short;
 
 type Check = Result<(), (&'static str, String)>;
@@ -30,6 +30,17 @@ fn non_negative(key: &'static str, value: f64) -> Check {
         Err((
             key,
             format!("must be a finite number ≥ 0, found {}", short(value)),
+        ))
+    }
+}
+
+fn finite(key: &'static str, value: f64) -> Check {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err((
+            key,
+            format!("must be a finite number, found {}", short(value)),
         ))
     }
 }
@@ -65,6 +76,7 @@ pub fn allowed(key: &str) -> Option<&'static str> {
     Some(match key {
         "version" => "1",
         "description" => "a string",
+        "gravity" => "[g_x, g_y] in m/s², two finite numbers (e.g. [0, -9.81])",
         "material.youngs_modulus" | "material.density" | "material.radius" => "a finite number > 0",
         "material.poisson_ratio" => "a number in (-1, 0.5)",
         "material.shape" => "\"sphere\" or \"disc\"",
@@ -78,7 +90,14 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "contact.shear_stiffness" | "piston.t_max" | "packing.width" | "run.t_end" => {
             "a finite number > 0"
         }
-        "contact.friction" | "walls.friction" | "piston.f0" => "a finite number ≥ 0",
+        "contact.friction" | "walls.friction" | "piston.f0" | "piston.start_gap" => {
+            "a finite number ≥ 0"
+        }
+        "piston.velocity" => "a finite number in m/s (negative: downwards)",
+        "piston.speed" => "a finite number > 0 in m/s (velocity drive only)",
+        "piston.stroke" => "a finite number > 0 in m (velocity drive only)",
+        "piston.drive" => "\"force\" or \"velocity\"",
+        "piston.profile" => "\"sin2\" or \"constant\" (velocity drive only)",
         "contact.memory" => "true or false",
         "contact.law" => {
             "\"danylenko_mykulyak\", \"thornton_ning\", \"walton_braun\" or \"viscoelastic_hertz\""
@@ -150,10 +169,66 @@ pub fn check(scene: &Scene) -> Check {
     non_negative("contact.friction", c.friction)?;
     non_negative("walls.friction", scene.walls.friction)?;
 
+    if let Some(g) = scene.gravity {
+        if !g.iter().all(|a| a.is_finite()) {
+            return Err((
+                "gravity",
+                format!("must be two finite numbers [g_x, g_y] in m/s², found {g:?}"),
+            ));
+        }
+    }
     let p = &scene.piston;
     non_negative("piston.f0", p.f0)?;
     positive("piston.t_max", p.t_max)?;
     positive_or_auto("piston.mass", p.mass)?;
+    non_negative("piston.start_gap", p.start_gap)?;
+    finite("piston.velocity", p.velocity)?;
+    match p.drive {
+        DriveKind::Force => {
+            for (key, given) in [
+                ("piston.speed", p.speed.is_some()),
+                ("piston.stroke", p.stroke.is_some()),
+                ("piston.profile", p.profile.is_some()),
+            ] {
+                if given {
+                    return Err((
+                        key,
+                        "belongs to the velocity drive: set piston.drive = \"velocity\", or \
+                         leave it out"
+                            .into(),
+                    ));
+                }
+            }
+        }
+        DriveKind::Velocity => {
+            match (p.speed, p.stroke) {
+                (Some(speed), None) => positive("piston.speed", speed)?,
+                (None, Some(stroke)) => positive("piston.stroke", stroke)?,
+                (Some(_), Some(_)) => {
+                    return Err((
+                        "piston.stroke",
+                        "and piston.speed both set the velocity drive's speed: give one".into(),
+                    ))
+                }
+                (None, None) => {
+                    return Err((
+                        "piston.speed",
+                        "the velocity drive needs its peak speed in m/s (> 0, downwards), or \
+                         piston.stroke, its descent over t_max in m"
+                            .into(),
+                    ))
+                }
+            }
+            if p.velocity != 0.0 {
+                return Err((
+                    "piston.velocity",
+                    "under the velocity drive the profile gives the piston's velocity: leave \
+                     it 0"
+                        .into(),
+                ));
+            }
+        }
+    }
 
     if let Some(sweep) = &scene.sweep {
         if sweep.seeds == 0 || sweep.seeds > MAX_SEEDS {

@@ -150,6 +150,17 @@ fn fits(centres: Vec<[f64; 2]>, scene: &Scene, origin: &str) -> Result<Vec<[f64;
                 ),
             ));
         }
+        let gap = scene.piston.start_gap;
+        if top + gap > height {
+            return Err(InputError::new(
+                origin,
+                "piston.start_gap",
+                format!(
+                    "{gap} m above the packing's top at {top:.4} m puts the piston above \
+                     packing.height = {height} m"
+                ),
+            ));
+        }
     }
     Ok(centres)
 }

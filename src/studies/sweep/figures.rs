@@ -8,7 +8,7 @@
 use std::path::Path;
 
 use super::{Definition, Row};
-use crate::engine::ledger::columns;
+use crate::engine::ledger::{columns, Extra};
 use crate::output::observers::energy_lines;
 use crate::output::record::read_columns_where_present;
 use crate::report::plots::{grid, line_chart, Band, Panel, PlotError, Series, PALETTE};
@@ -38,7 +38,7 @@ pub(super) fn draw_figures(
         "pressure_avg",
         "applied_pressure",
     ];
-    names.extend(columns(true).iter().map(|c| c.name));
+    names.extend(columns(Extra::ALL).iter().map(|c| c.name));
     let mut bands = Vec::new();
     let mut drawn: Vec<(String, Vec<f64>)> = Vec::new();
     let mut packings = 0;

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::Member;
-use crate::engine::ledger::{columns, Ledger};
+use crate::engine::ledger::{columns, Extra, Ledger};
 use crate::run::{RunError, Summary, COMMIT, VERSION};
 
 /// A figure of a run, a column of `sweep.csv` and `sweep-mean.csv`: its name and where a
@@ -35,8 +35,8 @@ impl Figure {
 
 /// The figures of a row after the key, the seed and the stop reason, in the order of
 /// `sweep.csv`: those of P(ε), the ledger's columns but `E_total` (whose balance
-/// `max_energy_error` reports) with `E_visc` (0 under a law without a dashpot, so that a sweep
-/// over `contact.law` has one table), the share of plastic pairs, the energy error, and the peak
+/// `max_energy_error` reports) with `E_visc` and `E_g` (0 under a law without a dashpot and in a
+/// scene without gravity, so that a sweep over `contact.law` has one table), the share of plastic pairs, the energy error, and the peak
 /// of the averaged signal (the one Fig. 1 draws).
 pub fn figures() -> Vec<Figure> {
     let summary = |name, of| Figure {
@@ -50,7 +50,7 @@ pub fn figures() -> Vec<Figure> {
         summary("residual_strain", |s| s.residual_strain),
     ];
     all.extend(
-        columns(true)
+        columns(Extra::ALL)
             .into_iter()
             .filter(|c| c.name != "E_total")
             .map(|c| Figure {
