@@ -12,6 +12,7 @@ $dem2d run paper-flat --engine reference --quiet --out runs/paper-flat > /dev/nu
 $dem2d sweep paper-flat --engine reference --key piston.t_max --values 2.2e-3,2.2e-2 --seeds 1 \
     --set 'piston.drive="velocity"' --set piston.stroke=0.0105 --set run.t_end=2.4e-2 \
     --quiet --out runs/paper-flat-rates
+$dem2d sweep chain-impact --engine reference --quiet --out runs/chain-impact-sweep
 cp runs/paper-fig1-sweep/fig1-deformation.svg runs/paper-fig1-sweep/fig2-energies.svg docs/figures/
 cp runs/paper-fig1-sweep/trends.md docs/figures/paper-fig1-trends.md
 cp runs/paper-fig3/forces.svg docs/figures/fig3-forces.svg
@@ -22,3 +23,4 @@ cp runs/paper-flat-sweep/trends.md docs/figures/paper-flat-trends.md
 cp runs/paper-steel/deformation.svg docs/figures/rough-deformation.svg
 cp runs/paper-flat/deformation.svg docs/figures/flat-deformation.svg
 cp runs/paper-flat-rates/fig1-deformation.svg docs/figures/rates-deformation.svg
+cp runs/chain-impact-sweep/wave-peaks.svg docs/figures/chain-wave-peaks.svg

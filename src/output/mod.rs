@@ -13,3 +13,4 @@ pub mod pair_history;
 pub mod record;
 pub mod snapshots;
 pub mod vtk;
+pub mod wave;

@@ -31,6 +31,7 @@ use super::folder;
 use super::pair_history::{choose_pairs, PairRecorder};
 use super::record::{read_rows, CsvRecorder, Row};
 use super::vtk::{Vtk, VtkFrames};
+use super::wave::Wave;
 use crate::contact::laws::LawName;
 use crate::engine::ledger::{columns, Extra};
 use crate::engine::Core;
@@ -38,7 +39,7 @@ use crate::report::plots::{self, Series};
 use crate::run::checkpoint::{decode, encode, Checkpoint};
 use crate::run::interrupt::Cancel;
 use crate::run::{run_from, Context, Observer, OutputError, RunError, Summary};
-use crate::scene::{setting_key, InputError, PairSelection, Resolved, Scene};
+use crate::scene::{setting_key, InputError, PackingKind, PairSelection, Resolved, Scene};
 
 /// Runs `resolved` into the run folder `out` (with a progress bar if `show_progress` and
 /// stderr is a terminal), then tells `extra` observers too; the run stops early, interrupted,
@@ -147,6 +148,10 @@ fn in_folder(
     let mut png = PngCopies::new(out);
     if resolved.scene.record.png {
         observers.push(&mut png);
+    }
+    let mut wave = Wave::new(out);
+    if resolved.scene.packing.kind == PackingKind::Column {
+        observers.push(&mut wave);
     }
     let mut report = ReportPage::new(out);
     if resolved.scene.record.report {

@@ -323,6 +323,9 @@ pub enum PackingKind {
     Lattice,
     /// Centres read from the CSV `packing.file` (header with at least `x` and `y`).
     File,
+    /// A single column of touching elements up the middle of the box, `(W/2, r + 2rk)`: a
+    /// chain, whose wave the run follows (`wave.csv`).
+    Column,
 }
 
 /// The top surface of a generated packing.

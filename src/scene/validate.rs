@@ -103,7 +103,7 @@ pub fn allowed(key: &str) -> Option<&'static str> {
             "\"danylenko_mykulyak\", \"thornton_ning\", \"walton_braun\" or \"viscoelastic_hertz\""
         }
         "contact.thornton_ning.unloading" => "\"thornton_ning\" or \"liggghts\"",
-        "packing.kind" => "\"deposition\", \"loose\", \"lattice\" or \"file\"",
+        "packing.kind" => "\"deposition\", \"loose\", \"lattice\", \"column\" or \"file\"",
         "packing.count" => "a whole number in [1, 10000000]",
         "packing.seed" => "a whole number ≥ 0",
         "packing.fraction" => "a number in [0.001, 0.5]",

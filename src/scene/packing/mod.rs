@@ -87,6 +87,9 @@ pub fn generate(scene: &Scene, scene_file: &Path) -> Result<Packed, InputError> 
         PackingKind::Deposition => deposition::deposit(made, p.width, radius, &mut rng),
         PackingKind::Loose => loose::loose(made, p.width, radius, p.fraction, &mut rng),
         PackingKind::Lattice => lattice::lattice(made, p.width, radius, p.jitter, &mut rng),
+        PackingKind::Column => Ok((0..made)
+            .map(|k| [0.5 * p.width, radius + 2.0 * radius * k as f64])
+            .collect()),
         PackingKind::File => {
             let path = scene_dir.join(p.file.as_ref().expect("validated: file is set"));
             let listing = file::read(&path)

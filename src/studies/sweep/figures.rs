@@ -1,5 +1,6 @@
 //! The sweep's figures: the P(ε) of every value overlaid, the mean over its packings with a band
-//! of ± one standard deviation of the pressure, and its energies, panel by panel.
+//! of ± one standard deviation of the pressure, and its energies, panel by panel; for a column,
+//! the wave's peak force along it at every value.
 //!
 //! The packings of a value record their rows at the same times (one scene but the seed), so
 //! they are averaged row by row: the mean strain and the mean pressure at each time trace the mean curve,
@@ -10,7 +11,8 @@ use std::path::Path;
 use super::{Definition, Row};
 use crate::engine::ledger::{columns, Extra};
 use crate::output::observers::energy_lines;
-use crate::output::record::read_columns_where_present;
+use crate::output::record::{read_columns, read_columns_where_present};
+use crate::output::wave::Speeds;
 use crate::report::plots::{grid, line_chart, Band, Panel, PlotError, Series, PALETTE};
 use crate::run::OutputError;
 use crate::scene::DerivedFrom;
@@ -147,10 +149,56 @@ pub(super) fn draw_figures(
     let columns = if panels.len() <= 4 { 2 } else { 3 };
     let path = out.join("fig2-energies.svg");
     grid(&path, &title, &panels, (columns, true), &legend).map_err(fail(&path))?;
+    let waves = wave_lines(definition, rows, out);
+    if !waves.is_empty() {
+        let path = out.join("wave-peaks.svg");
+        line_chart(
+            &path,
+            &format!("{scene}: each contact's peak force along the column{unfinished}"),
+            "depth below the struck end (m)",
+            "peak normal force (kN)",
+            &waves,
+            &[],
+        )
+        .map_err(fail(&path))?;
+    }
     if png {
         crate::report::png::render_folder(out).map_err(fail(out))?;
     }
     Ok(())
+}
+
+/// The peak force against depth of each value's first member that followed a wave along a
+/// column (`wave.csv`, [`crate::output::wave`]), labelled with the speed its `wave.json` gives.
+fn wave_lines(definition: &Definition, rows: &[Row], out: &Path) -> Vec<Series> {
+    let mut lines = Vec::new();
+    for (k, value) in definition.values.iter().enumerate() {
+        let Some((folder, columns)) = rows.iter().filter(|r| &r.value == value).find_map(|r| {
+            let folder = out.join(r.folder());
+            let columns = read_columns(&folder.join("wave.csv"), &["depth", "peak_force"]).ok()?;
+            Some((folder, columns))
+        }) else {
+            continue;
+        };
+        let speed = std::fs::read_to_string(folder.join("wave.json"))
+            .ok()
+            .and_then(|text| serde_json::from_str::<Speeds>(&text).ok())
+            .map_or_else(
+                || ", no wave through the column's middle".to_string(),
+                |s| format!(", {:.1} m/s", s.speed),
+            );
+        lines.push(Series {
+            label: format!("{}{speed}", value_label(&definition.key, value)),
+            colour: PALETTE[k % PALETTE.len()],
+            width: 2,
+            points: columns[0]
+                .iter()
+                .zip(&columns[1])
+                .map(|(&d, &f)| (d, f * 1e-3))
+                .collect(),
+        });
+    }
+    lines
 }
 
 /// The panels of Fig. 2 and their one legend. In a sweep of `contact.p_pl` with the elastic law
