@@ -332,6 +332,8 @@ fn run(reader: &Reader) -> Result<Page, RunError> {
             "summary.json",
             "scene.toml",
             "pairs.csv",
+            "wave.csv",
+            "wave.json",
             "run.pvd",
             "dumps/index.csv",
         ],
