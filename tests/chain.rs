@@ -14,6 +14,7 @@ use dem2d::output::observers::run_folder;
 use dem2d::output::wave::Speeds;
 use dem2d::run::interrupt::Cancel;
 use dem2d::run::{run, Observer, OutputError, Summary};
+use dem2d::studies::statistics::slope;
 
 /// Fails the run's test at the first step an element leaves the column's axis or turns.
 struct SingleFile {
@@ -135,13 +136,7 @@ fn the_elastic_chain_closes_its_energy_balance_at_second_order() {
         .zip(&errors)
         .map(|(dt, e)| (dt.log2(), e.log2()))
         .collect();
-    let n = points.len() as f64;
-    let (mx, my) = (
-        points.iter().map(|p| p.0).sum::<f64>() / n,
-        points.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    let order = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
-        / points.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    let order = slope(&points).unwrap();
     assert!(order >= 1.8, "order {order}, errors {errors:?}");
     assert!(errors[3] < 1e-4, "{errors:?}");
 }

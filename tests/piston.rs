@@ -10,6 +10,7 @@ use dem2d::run::interrupt::Cancel;
 use dem2d::run::{StopReason, Summary, ENERGY_CHECK_STEPS};
 use dem2d::scene::packing::{check, generate};
 use dem2d::scene::{Resolved, Scene};
+use dem2d::studies::statistics::slope;
 
 fn load(name: &str, settings: &[&str]) -> Scene {
     let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
@@ -65,14 +66,8 @@ fn assert_fitted_energy_balance_of_order_two(settings: &[&str], check: impl Fn(&
         .zip(&errors)
         .map(|(f, e)| (f.log2(), e.log2()))
         .collect();
-    let n = points.len() as f64;
-    let (mx, my) = (
-        points.iter().map(|p| p.0).sum::<f64>() / n,
-        points.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    let slope = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
-        / points.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
-    assert!(slope >= 1.8, "order {slope}, errors {errors:?}");
+    let order = slope(&points).unwrap();
+    assert!(order >= 1.8, "order {order}, errors {errors:?}");
 }
 
 #[test]

@@ -25,6 +25,7 @@ use crate::engine::Core;
 use crate::report::plots::{line_chart, Series, PALETTE};
 use crate::run::checkpoint::{decode, encode};
 use crate::run::{Context, Observer, OutputError, Summary};
+use crate::studies::statistics::slope;
 
 /// One contact's peak so far.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -125,17 +126,6 @@ impl Wave {
     }
 }
 
-/// The least-squares slope of `y` against `x`.
-fn slope(points: &[(f64, f64)]) -> f64 {
-    let n = points.len() as f64;
-    let (mx, my) = (
-        points.iter().map(|p| p.0).sum::<f64>() / n,
-        points.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
-        / points.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>()
-}
-
 /// `wave.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Speeds {
@@ -165,9 +155,9 @@ pub fn speeds(depth: &[f64], time: &[f64], force: &[f64]) -> Option<Speeds> {
     }
     let half = points.len() / 2;
     Some(Speeds {
-        speed: slope(&points),
-        speed_first: slope(&points[..half]),
-        speed_second: slope(&points[half..]),
+        speed: slope(&points)?,
+        speed_first: slope(&points[..half])?,
+        speed_second: slope(&points[half..])?,
         contacts: n,
         span: [span[0], span[1] - 1],
     })

@@ -1,5 +1,6 @@
 //! The statistics a study reads its runs with: the mean and sample standard deviation of a set
-//! of runs, and the two paired tests of a change measured packing by packing.
+//! of runs, the two paired tests of a change measured packing by packing, and the least-squares
+//! slope of a line (a convergence order, a wave's speed).
 //!
 //! A granular run is chaotic: one run is one sample, and a sweep's every value runs on the same
 //! packings (seeds). The change of a figure from one value to another is then measured on each
@@ -12,6 +13,21 @@
 //!   `p = min(1, 2·Σ_{i ≤ min(k, n−k)} C(n, i)/2ⁿ)`, exact, with no assumption on the
 //!   distribution of the differences. With four packings it cannot go below 1/8, with eight
 //!   1/128: the t-test says more of few packings, the sign test assumes less.
+
+/// Least-squares slope of y against x; `None` for fewer than two points.
+pub fn slope(points: &[(f64, f64)]) -> Option<f64> {
+    let n = points.len() as f64;
+    if points.len() < 2 {
+        return None;
+    }
+    let (mx, my) = (
+        points.iter().map(|p| p.0).sum::<f64>() / n,
+        points.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = points.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+    Some(sxy / sxx)
+}
 
 /// Mean and sample standard deviation (n − 1) of `samples`: no mean of none, and no spread of
 /// fewer than two.

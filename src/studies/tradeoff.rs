@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::statistics::mean_and_std;
+use super::statistics::{mean_and_std, slope};
 use super::sweep::{figure_index, figures, members, sweep, Definition, Figure, Row, Shard};
 use super::Execution;
 use crate::engine::EngineKind;
@@ -345,21 +345,6 @@ fn compare(
             })
         })
         .collect()
-}
-
-/// Least-squares slope of y against x; `None` for fewer than two points.
-fn slope(points: &[(f64, f64)]) -> Option<f64> {
-    let n = points.len() as f64;
-    if points.len() < 2 {
-        return None;
-    }
-    let (mx, my) = (
-        points.iter().map(|p| p.0).sum::<f64>() / n,
-        points.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = points.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
-    Some(sxy / sxx)
 }
 
 fn write(
