@@ -55,7 +55,7 @@ fn chain(settings: &[&str], out: &Path) -> (Summary, Speeds, Vec<Vec<f64>>) {
 }
 
 #[test]
-fn the_column_stays_single_file_under_any_law() {
+fn the_column_stays_single_file_elastic_and_plastic() {
     for p_pl in ["inf", "1e9"] {
         let p_pl = format!("contact.p_pl={p_pl}");
         let resolved = resolved("chain-impact", &[&p_pl, "run.t_end=2e-3"]);
@@ -187,6 +187,7 @@ fn the_chain_sweep_draws_the_wave_at_every_value() {
         "--out",
         out.to_str().unwrap(),
     ]);
+    // Each value's line is labelled with the speed its wave was measured at.
     let svg = std::fs::read_to_string(out.join("wave-peaks.svg")).unwrap();
     for value in [
         "P_pl → ∞",
@@ -194,6 +195,11 @@ fn the_chain_sweep_draws_the_wave_at_every_value() {
         "P_pl = 5·10⁸ Pa",
         "P_pl = 3·10⁸ Pa",
     ] {
-        assert!(svg.contains(value), "{value}");
+        let label = svg
+            .lines()
+            .find(|line| line.contains(value))
+            .unwrap_or_else(|| panic!("{value}"));
+        assert!(label.contains(" m/s"), "{label}");
     }
+    assert!(!svg.contains("no wave"));
 }

@@ -83,6 +83,26 @@ fn a_striker_flies_free_from_its_gap_until_it_meets_the_top() {
 }
 
 #[test]
+fn a_piston_dropped_under_gravity_has_its_balance_checked() {
+    // Nothing drives it and nothing moves at t = 0: the weight's release is the balance's scale.
+    let dir = tempfile::tempdir().unwrap();
+    let settings = [
+        "gravity=[0, -9.81]",
+        "piston.f0=0",
+        "piston.start_gap=0.005",
+        "run.t_end=0.05",
+    ];
+    let summary = run(&resolved("small", &settings), dir.path());
+    assert_eq!(summary.ledger.external_work, 0.0);
+    assert!(summary.touched_pairs > 0);
+    assert!(
+        summary.max_energy_error > 0.0 && summary.max_energy_error < 1e-3,
+        "{}",
+        summary.max_energy_error
+    );
+}
+
+#[test]
 fn a_pressed_piston_is_where_its_profile_puts_it_on_every_engine() {
     let dir = tempfile::tempdir().unwrap();
     for profile in [Profile::Sin2, Profile::Constant] {

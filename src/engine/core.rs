@@ -205,7 +205,8 @@ impl Core {
 
     /// The drive's force on the piston at `time` (N, downwards), 0 without a box: a load's
     /// `f(t)`; for a stroke, what holds the piston to it, `F_elements + M·a(t) + M g_y` (its
-    /// weight helps it down).
+    /// weight helps it down), with the elements' push of the last force pass: `time` is then
+    /// the current time.
     pub fn load(&self, time: f64) -> f64 {
         self.medium
             .boundaries
@@ -346,6 +347,8 @@ impl Core {
     /// Net force on the piston (N, upwards positive) at `time`: the elements' push minus the
     /// drive, and its weight in a scene with gravity.
     pub(crate) fn piston_force(&self, time: f64) -> f64 {
+        // Without gravity the weight is not added at all, not as +0: a −0 force stays −0, and a
+        // scene without gravity steps as it did before gravity existed, to the bit.
         match self.gravity() {
             Some(_) => self.medium.piston.reaction - self.load(time) + self.piston_weight(),
             None => self.medium.piston.reaction - self.load(time),

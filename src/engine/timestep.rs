@@ -6,7 +6,9 @@
 //! such contacts has, by Gershgorin's bound, `ω² ≤ 2zκ/m`. The tangential spring acts on the
 //! slip with effective mass `1/(2(1/m + r²/I))`, `ω_t² = 2zC_s(1/m + r²/I)`. We take `z = 6`
 //! (hexagonal coordination) and, as an upper bound of any contact force, the whole piston force
-//! `f_0` on one contact (walls alike: the mirror law gives the same ω). The piston of mass M
+//! `f_0` on one contact (walls alike: the mirror law gives the same ω), with the force of an
+//! impact of the scene's initial motion ([`impact_force`]) and the weight of everything under
+//! gravity added, both 0 in the paper's experiment. The piston of mass M
 //! rests on about `n = W/2r` elements sharing its load: `ω_p² = n·κ_w(f_0/n)/M` with the
 //! mirror-law stiffness `κ_w = dF/dδ_w = (3/2)C√δ_w`. The estimate is `dt_crit = 2/max(ω, ω_t,
 //! ω_p)`; the automatic step is `dt_crit/20` (ω·dt ≤ 0.1), and not more than a hundredth of the
@@ -79,12 +81,12 @@ pub fn limiting_term(
 ) -> &'static str {
     let (normal, tangential) = squared_frequencies(law, inertia, max_force);
     if piston.stability_limit(law, max_force) < 2.0 / normal.max(tangential).sqrt() {
-        "the piston on its contacts (piston.mass, piston.f0)"
+        "the piston on its contacts (piston.mass, piston.f0, piston.velocity, piston.speed)"
     } else if tangential > normal {
         "the tangential spring (contact.shear_stiffness, against material.density)"
     } else {
         "the elements' Hertz contacts (material.youngs_modulus, material.density, \
-         material.thickness, piston.f0)"
+         material.thickness, piston.f0 and the impact of the initial motion)"
     }
 }
 

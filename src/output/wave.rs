@@ -10,9 +10,11 @@
 //! force a step before and a step after it, place the peak's time by the vertex of the parabola
 //! through the three, `t* = t_p + ½·dt·(F₋ − F₊)/(F₋ − 2F_p + F₊)`, well inside a step.
 //!
-//! * `wave.csv`: `contact, depth, peak_force, peak_time` (m, N, s), from the top down;
+//! * `wave.csv`: `contact, depth, peak_force, peak_time, passed` (m, N, s; `passed` 1 when the
+//!   wave had passed the contact by the end of the run), from the top down;
 //! * `wave.json`: `speed`, the least-squares slope of depth against peak time over the middle
-//!   three fifths of the column (where the wave has formed and has not yet met the floor), and
+//!   three fifths of the column (where the wave has formed and has not yet met the floor; the
+//!   contacts it has passed), and
 //!   `speed_first`, `speed_second`, the same over each half of that span; with `contacts` and
 //!   `span` (the first and last contact fitted);
 //! * `wave.svg`: the peak force against depth.
@@ -30,6 +32,8 @@ use crate::studies::statistics::slope;
 /// One contact's peak so far.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 struct Peak {
+    /// The force at the first step read: a static load (under gravity) the wave adds to.
+    preload: Option<f64>,
     /// The largest normal force (N).
     force: f64,
     /// When it was read (s).
@@ -40,18 +44,34 @@ struct Peak {
     after: Option<f64>,
     /// The force at the last step.
     last: f64,
-    /// Whether the wave has passed: the force fell below half its peak. What comes later (a
-    /// reflection from the floor, the striker again) is not this wave.
+    /// Whether the wave has passed: the force fell back below the preload plus half the
+    /// wave's rise, a rise of at least a hundredth of the largest in the column. What comes
+    /// later (a reflection from the floor, the striker again) is not this wave.
     passed: bool,
 }
 
 impl Peak {
-    fn read(&mut self, force: f64, time: f64) {
+    /// Takes the force at `time`; `largest` is the largest rise any contact of the column has
+    /// had so far.
+    fn read(&mut self, force: f64, time: f64, largest: f64) {
+        let Some(preload) = self.preload else {
+            *self = Peak {
+                preload: Some(force),
+                force,
+                time,
+                before: force,
+                after: None,
+                last: force,
+                passed: false,
+            };
+            return;
+        };
         if self.passed {
             return;
         }
         if force > self.force {
             *self = Peak {
+                preload: Some(preload),
                 force,
                 time,
                 before: self.last,
@@ -60,17 +80,26 @@ impl Peak {
                 passed: false,
             };
         } else {
-            if self.after.is_none() && self.force > 0.0 {
+            if self.after.is_none() && self.force > preload {
                 self.after = Some(force);
             }
             self.last = force;
-            self.passed = self.force > 0.0 && force < 0.5 * self.force;
+            let rise = self.force - preload;
+            self.passed = rise > 0.0 && rise >= 0.01 * largest && force < preload + 0.5 * rise;
         }
     }
 
-    /// The peak's time by the parabola through the three samples around it, `dt` apart.
+    /// How far the force rose above its preload.
+    fn rise(&self) -> f64 {
+        self.force - self.preload.unwrap_or(0.0)
+    }
+
+    /// The peak's time by the parabola through the three samples around it, `dt` apart; the
+    /// time of the largest sample itself while the one after it is not read yet.
     fn vertex(&self, dt: f64) -> f64 {
-        let after = self.after.unwrap_or(self.force);
+        let Some(after) = self.after else {
+            return self.time;
+        };
         let curvature = self.before - 2.0 * self.force + after;
         if curvature < 0.0 {
             self.time + 0.5 * dt * (self.before - after) / curvature
@@ -141,13 +170,13 @@ pub struct Speeds {
     pub span: [usize; 2],
 }
 
-/// The speeds of a wave whose contact n at `depth[n]` peaked at `time[n]`; `None` when fewer
-/// than ten contacts peaked inside the span.
-pub fn speeds(depth: &[f64], time: &[f64], force: &[f64]) -> Option<Speeds> {
+/// The speeds of a wave whose contact n at `depth[n]` peaked at `time[n]`, over the contacts of
+/// the span it has `passed`; `None` when fewer than ten of them did.
+pub fn speeds(depth: &[f64], time: &[f64], passed: &[bool]) -> Option<Speeds> {
     let n = depth.len();
     let span = [n / 5, n - n / 5];
     let points: Vec<(f64, f64)> = (span[0]..span[1])
-        .filter(|&k| force[k] > 0.0)
+        .filter(|&k| passed[k])
         .map(|k| (time[k], depth[k]))
         .collect();
     if points.len() < 10 {
@@ -173,9 +202,10 @@ impl Observer for Wave {
 
     fn step(&mut self, core: &Core) -> Result<(), OutputError> {
         let time = core.time();
+        let largest = self.state.peaks.iter().map(Peak::rise).fold(0.0, f64::max);
         for (&(i, j, _), peak) in self.contacts.iter().zip(&mut self.state.peaks) {
             let force = core.pair(i, j).map_or(0.0, |p| p.normal_force);
-            peak.read(force, time);
+            peak.read(force, time, largest);
         }
         Ok(())
     }
@@ -183,17 +213,23 @@ impl Observer for Wave {
     fn finish(&mut self, _run: &Context, _summary: &Summary) -> Result<(), OutputError> {
         let csv = self.path("wave.csv");
         let fail = |path: &Path, e: std::io::Error| OutputError::new(path, e);
-        let mut text = String::from("contact,depth,peak_force,peak_time\n");
-        let (mut depth, mut time, mut force) = (Vec::new(), Vec::new(), Vec::new());
+        let mut text = String::from("contact,depth,peak_force,peak_time,passed\n");
+        let (mut depth, mut time, mut force, mut passed) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for (n, (&(_, _, d), peak)) in self.contacts.iter().zip(&self.state.peaks).enumerate() {
             let t = peak.vertex(self.dt);
-            text.push_str(&format!("{n},{d},{},{t}\n", peak.force));
+            text.push_str(&format!(
+                "{n},{d},{},{t},{}\n",
+                peak.force,
+                u8::from(peak.passed)
+            ));
             depth.push(d);
             time.push(t);
             force.push(peak.force);
+            passed.push(peak.passed);
         }
         std::fs::write(&csv, text).map_err(|e| fail(&csv, e))?;
-        if let Some(speeds) = speeds(&depth, &time, &force) {
+        if let Some(speeds) = speeds(&depth, &time, &passed) {
             let json = self.path("wave.json");
             let text = serde_json::to_string_pretty(&speeds).expect("speeds serialize");
             std::fs::write(&json, text + "\n").map_err(|e| fail(&json, e))?;
@@ -242,20 +278,39 @@ mod tests {
         let mut peak = Peak::default();
         for k in -3..=4 {
             let t = k as f64;
-            peak.read(5.0 - (t - 0.37) * (t - 0.37), t);
+            peak.read(5.0 - (t - 0.37) * (t - 0.37), t, 0.0);
         }
+        assert!(peak.passed);
         assert!(
             (peak.vertex(1.0) - 0.37).abs() < 1e-12,
             "{}",
             peak.vertex(1.0)
         );
+        // A preload the wave adds to: it passes once back under half its rise above it.
+        let mut loaded = Peak::default();
+        for (t, force) in [
+            (0.0, 10.0),
+            (1.0, 14.0),
+            (2.0, 18.0),
+            (3.0, 15.0),
+            (4.0, 13.0),
+        ] {
+            loaded.read(force, t, 8.0);
+            assert_eq!(loaded.passed, t == 4.0, "{t}");
+        }
+        // A rise under a hundredth of the column's largest is not the wave.
+        let mut faint = Peak::default();
+        for (t, force) in [(0.0, 0.0), (1.0, 0.5), (2.0, 0.0)] {
+            faint.read(force, t, 100.0);
+        }
+        assert!(!faint.passed);
     }
 
     #[test]
     fn a_wave_at_constant_speed_is_measured_at_it() {
         let depth: Vec<f64> = (0..50).map(|k| 0.02 * k as f64).collect();
         let time: Vec<f64> = depth.iter().map(|d| 1e-4 + d / 321.0).collect();
-        let s = speeds(&depth, &time, &vec![1.0; 50]).unwrap();
+        let s = speeds(&depth, &time, &[true; 50]).unwrap();
         for v in [s.speed, s.speed_first, s.speed_second] {
             assert!((v / 321.0 - 1.0).abs() < 1e-12, "{v}");
         }

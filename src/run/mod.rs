@@ -413,13 +413,21 @@ pub struct Readings {
     /// energy error against the larger of this and the work.
     #[serde(default)]
     pub initial_motion: f64,
+    /// `E_g` at t = 0 (J), in a scene with gravity.
+    #[serde(default)]
+    pub initial_gravity: Option<f64>,
+    /// The most potential energy the weight has released so far, `E_g(0) − E_g` (J): what a
+    /// piston dropped through its gap, or a column falling, puts into motion.
+    #[serde(default)]
+    pub max_release: f64,
 }
 
 impl Readings {
     /// The energy the balance is measured against: the largest work so far, or the motion the
-    /// run started with when that is larger; 0 for a run at rest before any work.
+    /// run started with, or the most the weight has released, whichever is largest; 0 for a
+    /// run at rest before any work.
     fn energy_scale(&self) -> f64 {
-        self.max_work.max(self.initial_motion)
+        self.max_work.max(self.initial_motion).max(self.max_release)
     }
 }
 
@@ -481,6 +489,9 @@ impl Gauge {
     /// work in a run started at rest).
     fn book(&mut self, ledger: &Ledger) -> f64 {
         self.readings.max_work = self.readings.max_work.max(ledger.external_work);
+        if let (Some(initial), Some(now)) = (self.readings.initial_gravity, ledger.gravity) {
+            self.readings.max_release = self.readings.max_release.max(initial - now);
+        }
         let imbalance = ledger.imbalance(self.readings.initial_energy);
         self.readings.max_imbalance = self.readings.max_imbalance.max(imbalance.abs());
         let scale = self.readings.energy_scale();
@@ -722,13 +733,13 @@ pub fn run_from(
     let scene = &resolved.scene;
     let law = resolved.law();
     let p = &scene.piston;
-    let drive = match (p.drive, p.speed) {
-        (DriveKind::Velocity, Some(speed)) => PistonDrive::Stroke(Arc::new(Press {
-            speed,
+    let drive = match p.drive {
+        DriveKind::Velocity => PistonDrive::Stroke(Arc::new(Press {
+            speed: p.speed.expect("a resolved velocity drive states its speed"),
             duration: p.t_max,
             profile: p.profile.unwrap_or_default(),
         })),
-        _ => PistonDrive::Load(Arc::new(Drive {
+        DriveKind::Force => PistonDrive::Load(Arc::new(Drive {
             amplitude: p.f0,
             duration: p.t_max,
         })),
@@ -781,6 +792,8 @@ pub fn run_from(
             max_work: 0.0,
             max_imbalance: 0.0,
             initial_motion: start.kinetic + start.rotational + start.piston,
+            initial_gravity: start.gravity,
+            max_release: 0.0,
         },
         initial_top: mean_top(&resolved.centres, &top_layer, law.radius()),
         top_layer,

@@ -49,23 +49,29 @@ fn check_step_count(
     Err(InputError::new(origin, "run.dt", why))
 }
 
-/// The kinetic energy (J) the elements and the piston start with: the packing file's motion,
-/// `piston.velocity`, or a constant-velocity press that starts at once.
-fn initial_motion(scene: &Scene, inertia: &Inertia, piston_mass: f64, motion: &[Motion]) -> f64 {
-    let elements: f64 = motion
+/// The most kinetic energy (J) an impact of the scene's motion can press into one contact
+/// (docs/model.md §6): two of the packing file's fastest elements head-on, `m·v² + I·ω²`, and
+/// the piston's, `½M·V²` of its launch with what the drive and its weight add over the gap,
+/// `(f_0 + M|g_y|)·gap`, or, under the velocity drive, `½M·v_0²` of the press's peak speed.
+/// 0 in the paper's experiment.
+fn impact_energy(scene: &Scene, inertia: &Inertia, piston_mass: f64, motion: &[Motion]) -> f64 {
+    let fastest = motion.iter().fold(0.0f64, |most, m| {
+        let [vx, vy] = m.velocity;
+        most.max(vx * vx + vy * vy)
+    });
+    let spin = motion
         .iter()
-        .map(|m| {
-            let [vx, vy] = m.velocity;
-            0.5 * inertia.mass * (vx * vx + vy * vy) + 0.5 * inertia.moment * m.spin * m.spin
-        })
-        .sum();
+        .fold(0.0f64, |most, m| most.max(m.spin * m.spin));
+    let elements = inertia.mass * fastest + inertia.moment * spin;
     let p = &scene.piston;
-    let piston_speed = match (p.drive, p.profile.unwrap_or_default()) {
-        (DriveKind::Velocity, Profile::Constant) => p.speed.unwrap_or(0.0),
-        (DriveKind::Velocity, Profile::Sin2) => 0.0,
-        (DriveKind::Force, _) => p.velocity,
+    let piston = match p.drive {
+        DriveKind::Velocity => 0.5 * piston_mass * p.speed.unwrap_or(0.0).powi(2),
+        DriveKind::Force => {
+            let weight = scene.gravity.map_or(0.0, |[_, gy]| piston_mass * gy.abs());
+            0.5 * piston_mass * p.velocity * p.velocity + (p.f0 + weight) * p.start_gap
+        }
     };
-    elements + 0.5 * piston_mass * piston_speed * piston_speed
+    elements + piston
 }
 
 /// A scene with concrete values and its initial packing.
@@ -199,7 +205,7 @@ impl Resolved {
         let weight = scene.gravity.map_or(0.0, |[gx, gy]| {
             (centres.len() as f64 * inertia.mass + piston_mass) * gx.hypot(gy)
         });
-        let impact = initial_motion(&scene, &inertia, piston_mass, &motion);
+        let impact = impact_energy(&scene, &inertia, piston_mass, &motion);
         let load = scene.piston.f0 + timestep::impact_force(&law, impact) + weight;
         let piston = timestep::Piston {
             mass: piston_mass,
@@ -220,8 +226,9 @@ impl Resolved {
                     "run.dt",
                     format!(
                         "{dt:e} s is above the stability estimate {limit:e} s of velocity Verlet \
-                         for this scene (2/ω_max at the contact force {load} N of piston.f0 \
-                         and the initial motion's impact); use at most that, or \"auto\""
+                         for this scene (2/ω_max at the contact force {load} N of piston.f0, \
+                         the impact of the initial motion and the weight); use at most that, or \
+                         \"auto\""
                     ),
                 ));
             }
