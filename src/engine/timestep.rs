@@ -205,6 +205,28 @@ mod tests {
     use crate::engine::{Boundaries, Engine, Load, PistonDrive, Placement};
     use crate::scene::Scene;
 
+    /// The mirror law `F = C·δ^{3/2}` holds `E = (2/5)·C·δ^{5/2}`: the force that holds an
+    /// energy E is `C^{2/5}·(5E/2)^{3/5}`, which the bisection must find; an energy larger than
+    /// a whole radius holds gives the force at the radius, and no energy no force.
+    #[test]
+    fn the_impact_force_is_the_mirror_law_holding_the_energy() {
+        let scene = Scene::with_overrides(&["contact.friction=0".into()]).unwrap();
+        let law = scene.contact_law();
+        let c = scene.contact.paper_law(&scene.material).hertz;
+        for energy in [1e-6f64, 1e-2, 8.17, 1e3] {
+            let closed = c.powf(0.4) * (2.5 * energy).powf(0.6);
+            let found = impact_force(&law, energy);
+            assert!(
+                (found / closed - 1.0).abs() < 1e-12,
+                "{energy} J: {found} against {closed}"
+            );
+        }
+        let r = scene.material.radius;
+        let at_radius = c * r.powf(1.5);
+        assert!((impact_force(&law, 1e30) / at_radius - 1.0).abs() < 1e-15);
+        assert_eq!(impact_force(&law, 0.0), 0.0);
+    }
+
     struct NoLoad;
 
     impl Load for NoLoad {

@@ -145,20 +145,24 @@ mod tests {
             for to in [4000, 10_000, 13_332, 20_000] {
                 let t = to as f64 * h;
                 let integral = simpson(&|t| press.speed(t), to);
-                // The constant profile's stop at t_max falls inside one panel of 2h.
-                let tolerance = if profile == Profile::Sin2 {
-                    1e-12
-                } else {
-                    2e-3
+                // The constant profile's stop at t_max falls inside one panel of 2h, whose
+                // rule is then off by at most that panel's 2h·v_0; before it, exact.
+                let tolerance = match profile {
+                    Profile::Sin2 => 1e-12 * press.descent(t),
+                    Profile::Constant if t > press.duration => 2.0 * h * press.speed,
+                    Profile::Constant => 1e-12 * press.descent(t),
                 };
                 assert!(
-                    (integral - press.descent(t)).abs() < tolerance * press.descent(t),
+                    (integral - press.descent(t)).abs() < tolerance,
                     "{profile:?} at {t}: {integral} against {}",
                     press.descent(t)
                 );
                 if profile == Profile::Sin2 {
                     let velocity = simpson(&|t| press.acceleration(t), to);
-                    assert!((velocity - press.speed(t)).abs() < 1e-9 * 3.0, "{t}");
+                    assert!(
+                        (velocity - press.speed(t)).abs() < 1e-12 * press.speed,
+                        "{t}"
+                    );
                 }
             }
             assert_eq!(press.descent(3e-3), press.descent(2e-3));

@@ -410,7 +410,7 @@ pub struct Readings {
     /// Largest |imbalance| over the rows and the checks between them (J).
     pub max_imbalance: f64,
     /// `E_k + E_r + E_pis` at t = 0 (J): a run launched with motion, a striker's, measures its
-    /// energy error against the larger of this and the work.
+    /// energy error against it where it is larger than the work ([`Readings::energy_scale`]).
     #[serde(default)]
     pub initial_motion: f64,
     /// `E_g` at t = 0 (J), in a scene with gravity.
@@ -484,9 +484,8 @@ impl Gauge {
         )
     }
 
-    /// Books the largest work and imbalance with `ledger`'s; returns its energy error, the
-    /// imbalance over the largest work so far (or the initial motion, when larger; 0 before any
-    /// work in a run started at rest).
+    /// Books the largest work, release of the weight and imbalance with `ledger`'s; returns its
+    /// energy error, the imbalance over [`Readings::energy_scale`] (0 while that is 0).
     fn book(&mut self, ledger: &Ledger) -> f64 {
         self.readings.max_work = self.readings.max_work.max(ledger.external_work);
         if let (Some(initial), Some(now)) = (self.readings.initial_gravity, ledger.gravity) {
@@ -526,8 +525,8 @@ impl Gauge {
         }
     }
 
-    /// The elements' kinetic energy `E_k + E_r` in `ledger` over the largest W_ext so far, or
-    /// the initial motion when larger (0 before any work in a run started at rest).
+    /// The elements' kinetic energy `E_k + E_r` in `ledger` over [`Readings::energy_scale`] (0
+    /// while that is 0).
     fn kinetic_fraction(&self, ledger: &Ledger) -> f64 {
         let kinetic = ledger.kinetic + ledger.rotational;
         let work = self.readings.energy_scale().max(ledger.external_work);
