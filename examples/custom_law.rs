@@ -8,7 +8,7 @@
 //! ```
 
 use dem2d::contact::law::Branch;
-use dem2d::contact::law::{ElasticImpact, Normal, NormalLaw, Nothing, Recall};
+use dem2d::contact::law::{ElasticImpact, Equivalent, Normal, NormalLaw, Nothing, Recall};
 use dem2d::engine::Law;
 use dem2d::run::run;
 use dem2d::scene::{Resolved, Scene};
@@ -27,6 +27,11 @@ impl NormalLaw for Hooke {
     /// The force is a function of the approach alone: frictionless scenes may take the packed
     /// pass, and this law says so itself.
     const PACKED: bool = true;
+
+    /// A spring of the scene's stiffness, whatever the elements' size.
+    fn between(&self, _: Equivalent) -> Self {
+        *self
+    }
 
     fn normal(&self, approach: f64, _rate: f64, _dt: Option<f64>, _: &mut Nothing) -> Normal {
         let force = self.packed_force(approach);

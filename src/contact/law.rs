@@ -136,6 +136,48 @@ pub struct ElasticImpact {
     pub peak_force: f64,
 }
 
+/// The radius and mass of one element, as a polydisperse medium gives them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Body {
+    /// Radius `r` (m).
+    pub radius: f64,
+    /// Mass `m` (kg).
+    pub mass: f64,
+}
+
+/// The two equal elements a contact is evaluated as (docs/model.md §16): of radius `2R*` and
+/// mass `2m*`, so that they share the contact's effective radius `R* = r_i r_j/(r_i + r_j)` and
+/// reduced mass `m* = m_i m_j/(m_i + m_j)`. A law's constants for two equal elements of radius
+/// `r` and mass `m` are then those of any contact with `2R* = r` and `2m* = m`; a plane is met
+/// as the element's mirror image, an equal element.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Equivalent {
+    /// `2R*` (m), the harmonic mean of the radii.
+    pub radius: f64,
+    /// `2m*` (kg), the harmonic mean of the masses.
+    pub mass: f64,
+}
+
+impl Equivalent {
+    /// The contact of elements `i` and `j`.
+    #[inline(always)]
+    pub fn of_pair(i: Body, j: Body) -> Self {
+        Equivalent {
+            radius: 2.0 * i.radius * j.radius / (i.radius + j.radius),
+            mass: 2.0 * i.mass * j.mass / (i.mass + j.mass),
+        }
+    }
+
+    /// The contact of element `body` with a plane: its mirror image.
+    #[inline(always)]
+    pub fn of_wall(body: Body) -> Self {
+        Equivalent {
+            radius: body.radius,
+            mass: body.mass,
+        }
+    }
+}
+
 /// A normal contact law. Its constants are fixed when it is built from a scene; the
 /// associated constants tell the force pass what the law needs, so that what it does not need
 /// is not compiled (an elastic law has no yield bookkeeping, a law without history no memory).
@@ -180,15 +222,22 @@ pub trait NormalLaw: Copy + Debug + Send + Sync + 'static {
     /// would return along the centre distance (`2∫F_n dδ`).
     fn stored_energy(&self, approach: f64, history: &Self::History) -> f64;
 
+    /// The law between two equal elements `equivalent` stands for, of this law's material:
+    /// what a polydisperse medium evaluates a contact with (docs/model.md §16). A law whose
+    /// constants do not depend on the elements' size returns itself.
+    fn between(&self, equivalent: Equivalent) -> Self;
+
     /// The history a pair with [`Recall::Pose`] brings into a new contact, given its pose when
-    /// it separated and now.
+    /// it separated and now, and the radii of its elements (m; a pair of equal elements has
+    /// both equal to the law's own).
     fn recall(
         &self,
         history: Self::History,
         then: SeparationPose,
         now: SeparationPose,
+        radii: [f64; 2],
     ) -> Self::History {
-        let _ = (then, now);
+        let _ = (then, now, radii);
         history
     }
 

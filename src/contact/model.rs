@@ -7,6 +7,7 @@
 //! | the law's own | the law's constants (the paper's: `P_pl` finite, `contact.memory`) | its branches and history ([`super::law`]) |
 //! | friction | `C_k > 0` and `C_s > 0` | eqs. (7)–(9): the tangential spring between elements |
 //! | wall friction | `walls.friction > 0` and `C_s > 0` | the same spring against walls and piston |
+//! | polydisperse | the elements' radii differ | each contact under the law [`NormalLaw::between`] its elements (docs/model.md §16) |
 //!
 //! [`Model`] carries the features as constants, so a feature that is off is absent from the
 //! compiled force pass: the paper's elastic frictionless law evaluates Hertz's `C δ^{3/2}`
@@ -15,7 +16,7 @@
 
 use nalgebra::Vector2;
 
-use super::law::{History, NormalLaw};
+use super::law::{Body, Equivalent, History, NormalLaw};
 use super::pair::{evaluate_as, CentresCoincide, Element, PairOutcome, PairState, Pose};
 use super::tangential::Tangential;
 use super::wall::{wall_contact_as, WallOutcome, WallSlip};
@@ -28,39 +29,61 @@ pub trait ContactModel: Copy + Send + Sync + 'static {
     const FRICTION: bool;
     /// Tangential spring against walls and piston.
     const WALL_FRICTION: bool;
+    /// The elements' sizes differ: every contact is given its elements' [`Body`]s, and its law
+    /// is taken between them.
+    const POLY: bool;
 
-    /// The normal law.
+    /// The normal law (between elements of [`ContactModel::radius`]).
     fn law(&self) -> &Self::Law;
-    /// The elements' radius `r` (m).
+    /// The elements' radius `r` (m); in a polydisperse model, that of the law's constants.
     fn radius(&self) -> f64;
     /// The springs' constants.
     fn tangential(&self) -> &Tangential;
 
     /// One pair over a step of length `dt` (`None` at the initial evaluation), as
-    /// [`evaluate_as`].
+    /// [`evaluate_as`]; `bodies` are its elements', read only by a polydisperse model.
     fn pair(
         &self,
         i: &Element,
         j: &Element,
+        bodies: Option<[Body; 2]>,
         dt: Option<f64>,
         state: &mut PairState,
         pose: &mut Pose,
     ) -> Result<PairOutcome, CentresCoincide>;
 
-    /// One element against a plane, as [`wall_contact_as`].
+    /// One element against a plane, as [`wall_contact_as`]; `body` is the element's, read
+    /// only by a polydisperse model.
     fn wall(
         &self,
         inward: Vector2<f64>,
         distance: f64,
         shear_force: f64,
         slip: Option<WallSlip>,
+        body: Option<Body>,
     ) -> WallOutcome;
 
-    /// Elastic energy stored in a pair at approach `δ` (J): normal and spring.
+    /// The radius (m) of an element: `body`'s in a polydisperse model, else the model's.
     #[inline(always)]
-    fn pair_energy(&self, approach: f64, state: &PairState) -> f64 {
+    fn radius_of(&self, body: Option<Body>) -> f64 {
+        match body {
+            Some(body) if Self::POLY => body.radius,
+            _ => self.radius(),
+        }
+    }
+
+    /// Elastic energy stored in a pair at approach `δ` (J): normal and spring; `bodies` as in
+    /// [`ContactModel::pair`].
+    #[inline(always)]
+    fn pair_energy(&self, approach: f64, state: &PairState, bodies: Option<[Body; 2]>) -> f64 {
         let history = <Self::Law as NormalLaw>::History::from_values(state.history);
-        let normal = self.law().stored_energy(approach, &history);
+        let normal = match bodies {
+            Some([i, j]) if Self::POLY => self
+                .law()
+                .between(Equivalent::of_pair(i, j))
+                .stored_energy(approach, &history),
+            _ => self.law().stored_energy(approach, &history),
+        };
         if Self::FRICTION {
             normal + self.spring_energy(state.shear_force)
         } else {
@@ -68,10 +91,17 @@ pub trait ContactModel: Copy + Send + Sync + 'static {
         }
     }
 
-    /// Elastic energy of an element–plane contact at approach `δ_w` (J), its spring aside.
+    /// Elastic energy of an element–plane contact at approach `δ_w` (J), its spring aside;
+    /// `body` as in [`ContactModel::wall`].
     #[inline(always)]
-    fn wall_energy(&self, wall_approach: f64) -> f64 {
-        self.law().wall_energy(wall_approach)
+    fn wall_energy(&self, wall_approach: f64, body: Option<Body>) -> f64 {
+        match body {
+            Some(body) if Self::POLY => self
+                .law()
+                .between(Equivalent::of_wall(body))
+                .wall_energy(wall_approach),
+            _ => self.law().wall_energy(wall_approach),
+        }
     }
 
     /// Energy of a tangential spring carrying `F_s` (J).
@@ -81,9 +111,10 @@ pub trait ContactModel: Copy + Send + Sync + 'static {
     }
 }
 
-/// The variant of [`ContactModel`] of law `L` with the given springs.
+/// The variant of [`ContactModel`] of law `L` with the given springs, between elements of one
+/// radius or (`POLY`) of many.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Model<L, const FRICTION: bool, const WALL_FRICTION: bool> {
+pub struct Model<L, const FRICTION: bool, const WALL_FRICTION: bool, const POLY: bool = false> {
     /// The normal law.
     pub law: L,
     /// The elements' radius (m).
@@ -92,12 +123,13 @@ pub struct Model<L, const FRICTION: bool, const WALL_FRICTION: bool> {
     pub tangential: Tangential,
 }
 
-impl<L: NormalLaw, const FRICTION: bool, const WALL_FRICTION: bool> ContactModel
-    for Model<L, FRICTION, WALL_FRICTION>
+impl<L: NormalLaw, const FRICTION: bool, const WALL_FRICTION: bool, const POLY: bool>
+    ContactModel for Model<L, FRICTION, WALL_FRICTION, POLY>
 {
     type Law = L;
     const FRICTION: bool = FRICTION;
     const WALL_FRICTION: bool = WALL_FRICTION;
+    const POLY: bool = POLY;
 
     #[inline(always)]
     fn law(&self) -> &L {
@@ -119,16 +151,18 @@ impl<L: NormalLaw, const FRICTION: bool, const WALL_FRICTION: bool> ContactModel
         &self,
         i: &Element,
         j: &Element,
+        bodies: Option<[Body; 2]>,
         dt: Option<f64>,
         state: &mut PairState,
         pose: &mut Pose,
     ) -> Result<PairOutcome, CentresCoincide> {
-        evaluate_as::<L, FRICTION>(
+        evaluate_as::<L, FRICTION, POLY>(
             &self.law,
             self.radius,
             &self.tangential,
             i,
             j,
+            bodies,
             dt,
             state,
             pose,
@@ -142,10 +176,15 @@ impl<L: NormalLaw, const FRICTION: bool, const WALL_FRICTION: bool> ContactModel
         distance: f64,
         shear_force: f64,
         slip: Option<WallSlip>,
+        body: Option<Body>,
     ) -> WallOutcome {
+        let (law, radius) = match body {
+            Some(body) if POLY => (self.law.between(Equivalent::of_wall(body)), body.radius),
+            _ => (self.law, self.radius),
+        };
         wall_contact_as::<L, WALL_FRICTION>(
-            &self.law,
-            self.radius,
+            &law,
+            radius,
             &self.tangential,
             inward,
             distance,
@@ -171,23 +210,43 @@ pub fn compose<L: NormalLaw, W: WithModel>(
     tangential: Tangential,
     work: W,
 ) -> W::Output {
+    compose_as::<L, W, false>(law, radius, tangential, work)
+}
+
+/// [`compose`] for a polydisperse medium: `law` and `radius` are those of its constants, and
+/// each contact takes the law between its elements.
+pub fn compose_polydisperse<L: NormalLaw, W: WithModel>(
+    law: L,
+    radius: f64,
+    tangential: Tangential,
+    work: W,
+) -> W::Output {
+    compose_as::<L, W, true>(law, radius, tangential, work)
+}
+
+fn compose_as<L: NormalLaw, W: WithModel, const POLY: bool>(
+    law: L,
+    radius: f64,
+    tangential: Tangential,
+    work: W,
+) -> W::Output {
     match (tangential.has_friction(), tangential.has_wall_friction()) {
-        (false, false) => work.apply(Model::<L, false, false> {
+        (false, false) => work.apply(Model::<L, false, false, POLY> {
             law,
             radius,
             tangential,
         }),
-        (false, true) => work.apply(Model::<L, false, true> {
+        (false, true) => work.apply(Model::<L, false, true, POLY> {
             law,
             radius,
             tangential,
         }),
-        (true, false) => work.apply(Model::<L, true, false> {
+        (true, false) => work.apply(Model::<L, true, false, POLY> {
             law,
             radius,
             tangential,
         }),
-        (true, true) => work.apply(Model::<L, true, true> {
+        (true, true) => work.apply(Model::<L, true, true, POLY> {
             law,
             radius,
             tangential,
@@ -231,7 +290,7 @@ mod tests {
             let i = at(half, -1.0, turn, 3.0);
             let j = at(-half, 1.0, -turn, 5.0);
             let r = model
-                .pair(&i, &j, Some(1e-7), &mut state, &mut pose)
+                .pair(&i, &j, None, Some(1e-7), &mut state, &mut pose)
                 .unwrap();
             // What the pair does to the elements and the ledger (the bookkeeping of a feature
             // that is off, such as δ_m of an elastic law, is not kept at all).
@@ -242,7 +301,7 @@ mod tests {
                 r.normal_force,
                 r.normal_dissipation,
                 r.friction_dissipation,
-                model.pair_energy(r.approach, &state)
+                model.pair_energy(r.approach, &state, None)
             ));
         }
         let mut shear = 0.0;
@@ -253,11 +312,11 @@ mod tests {
                 mid_distance: distance,
                 dt: 1e-7,
             };
-            let wall = model.wall(Vector2::new(0.0, 1.0), distance, shear, Some(slip));
+            let wall = model.wall(Vector2::new(0.0, 1.0), distance, shear, Some(slip), None);
             shear = wall.shear_force;
             out.push(format!(
                 "{wall:?} {}",
-                model.wall_energy(law.radius - distance)
+                model.wall_energy(law.radius - distance, None)
             ));
         }
         out

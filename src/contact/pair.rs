@@ -21,8 +21,8 @@
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use super::law::{Branch, History, NormalLaw, Recall};
-use super::tangential::{slip_velocity, tangential_force, Tangential};
+use super::law::{Body, Branch, Equivalent, History, NormalLaw, Recall};
+use super::tangential::{slip_velocity, tangential_force, unequal_slip_velocity, Tangential};
 
 /// The state of one element as a pair evaluation sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,8 +79,10 @@ impl PairState {
 pub struct PairOutcome {
     /// Force on i (N); j receives its opposite.
     pub force_on_i: Vector2<f64>,
-    /// Torque on each of i and j (N·m): `−(r − δ)·F_s`.
+    /// Torque on i (N·m): `−(r_i − δ)·F_s`.
     pub torque: f64,
+    /// Torque on j (N·m): `−(r_j − δ)·F_s`, the torque on i between equal elements.
+    pub torque_j: f64,
     /// Approach δ from eq. (1) (m).
     pub approach: f64,
     /// `F_n` (N).
@@ -147,11 +149,11 @@ pub struct PackedContact {
 #[inline(always)]
 pub fn packed_contact<L: NormalLaw>(
     law: &L,
-    radius: f64,
+    reach: f64,
     offset: Vector2<f64>,
     distance: f64,
 ) -> PackedContact {
-    let approach = approach(radius, distance);
+    let approach = approach(reach, distance);
     let normal = offset / distance;
     let normal_force = law.packed_force(approach);
     PackedContact {
@@ -161,15 +163,20 @@ pub fn packed_contact<L: NormalLaw>(
     }
 }
 
-/// The evaluation of a frictionless pair under a packed law, from its [`PackedContact`];
-/// updates its state (whether it presses, whether the elements overlap).
+/// The evaluation of a frictionless pair of elements of radii `radii` under a packed law, from
+/// its [`PackedContact`]; updates its state (whether it presses, whether the elements overlap).
 #[inline(always)]
-pub fn packed_outcome(radius: f64, contact: PackedContact, state: &mut PairState) -> PairOutcome {
+pub fn packed_outcome(
+    [radius_i, radius_j]: [f64; 2],
+    contact: PackedContact,
+    state: &mut PairState,
+) -> PairOutcome {
     state.touching = contact.normal_force > 0.0;
     state.overlapping = contact.approach > 0.0;
     PairOutcome {
         force_on_i: contact.force_on_i,
-        torque: -(radius - contact.approach) * state.shear_force,
+        torque: -(radius_i - contact.approach) * state.shear_force,
+        torque_j: -(radius_j - contact.approach) * state.shear_force,
         approach: contact.approach,
         normal_force: contact.normal_force,
         branch: if contact.approach > 0.0 {
@@ -183,9 +190,16 @@ pub fn packed_outcome(radius: f64, contact: PackedContact, state: &mut PairState
 }
 
 /// The paper's approach, the half overlap `δ = r − d/2` of two elements of radius `r` whose
-/// centres are `d` apart (eq. 1).
-pub fn approach(radius: f64, distance: f64) -> f64 {
-    radius - 0.5 * distance
+/// centres are `d` apart (eq. 1); between unequal elements `r` is the mean radius
+/// `(r_i + r_j)/2` (docs/model.md §16), the pair's `reach`.
+pub fn approach(reach: f64, distance: f64) -> f64 {
+    reach - 0.5 * distance
+}
+
+/// Half the sum of two radii, the `r` of eq. (1) between unequal elements.
+#[inline(always)]
+pub fn reach([radius_i, radius_j]: [f64; 2]) -> f64 {
+    0.5 * (radius_i + radius_j)
 }
 
 /// The approach rate `δ̇ = −½(v_i − v_j)·n` (m/s) of half-step velocities, with the line of
@@ -210,22 +224,41 @@ fn approach_rate(
     -0.5 * (i.velocity - j.velocity).dot(&direction)
 }
 
-/// Evaluates the pair (i, j) of elements of radius `radius` under `law` and the spring
-/// `tangential` (on with `FRICTION`) over a step of length `dt` (`None` for the initial
-/// evaluation), and updates its state. What the law does not need is not compiled: a packed
-/// frictionless law is its [`PackedContact`] alone.
+/// Evaluates the pair (i, j) under `law` and the spring `tangential` (on with `FRICTION`) over
+/// a step of length `dt` (`None` for the initial evaluation), and updates its state: between
+/// elements of radius `radius`, or, with `POLY`, of the `bodies` given, under `law` taken
+/// [`NormalLaw::between`] them (docs/model.md §16). What the law does not need is not
+/// compiled: a packed frictionless law is its [`PackedContact`] alone.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn evaluate_as<L: NormalLaw, const FRICTION: bool>(
+pub fn evaluate_as<L: NormalLaw, const FRICTION: bool, const POLY: bool>(
     law: &L,
     radius: f64,
     tangential: &Tangential,
     i: &Element,
     j: &Element,
+    bodies: Option<[Body; 2]>,
     dt: Option<f64>,
     state: &mut PairState,
     pose: &mut Pose,
 ) -> Result<PairOutcome, CentresCoincide> {
+    let bodies = if POLY {
+        bodies.expect("a polydisperse pair is given its bodies")
+    } else {
+        [Body {
+            radius,
+            mass: f64::NAN,
+        }; 2]
+    };
+    let radii = bodies.map(|b| b.radius);
+    let reach = if POLY { reach(radii) } else { radius };
+    let pair_law = |law: &L| {
+        if POLY {
+            law.between(Equivalent::of_pair(bodies[0], bodies[1]))
+        } else {
+            *law
+        }
+    };
     // What the pair carries is read before its geometry: the test of an idle pair below then
     // branches on the spring first, as the pass did before the laws became plug-ins; on the
     // other order the frictional pass of `dem2d bench` ran 9–12 % slower (issue 18).
@@ -238,13 +271,13 @@ pub fn evaluate_as<L: NormalLaw, const FRICTION: bool>(
     let (offset, distance) = separation(i.position, j.position)?;
     if L::PACKED && !FRICTION {
         return Ok(packed_outcome(
-            radius,
-            packed_contact(law, radius, offset, distance),
+            radii,
+            packed_contact(&pair_law(law), reach, offset, distance),
             state,
         ));
     }
     let forgets_apart = L::RECALL == Recall::UntilApart;
-    let approach = approach(radius, distance);
+    let approach = approach(reach, distance);
     let overlapping = approach > 0.0;
     // A pair apart that carries no spring and did not press at the last evaluation exerts
     // nothing, dissipates nothing and keeps what it kept: the line of centres, the normal law
@@ -266,7 +299,8 @@ pub fn evaluate_as<L: NormalLaw, const FRICTION: bool>(
         };
         return Ok(PairOutcome {
             force_on_i,
-            torque: -(radius - approach) * state.shear_force,
+            torque: -(radii[0] - approach) * state.shear_force,
+            torque_j: -(radii[1] - approach) * state.shear_force,
             approach,
             normal_force: 0.0,
             branch: Branch::Apart,
@@ -274,6 +308,7 @@ pub fn evaluate_as<L: NormalLaw, const FRICTION: bool>(
             friction_dissipation: 0.0,
         });
     }
+    let law = &pair_law(law);
     let normal = offset / distance;
     let mut history = L::History::from_values(state.history);
     if recall_by_pose && overlapping && !state.overlapping {
@@ -284,7 +319,7 @@ pub fn evaluate_as<L: NormalLaw, const FRICTION: bool>(
                 angle_j: j.angle,
                 line_angle: normal.y.atan2(normal.x),
             };
-            history = law.recall(history, then, now);
+            history = law.recall(history, then, now, radii);
             if history == L::History::default() {
                 *pose = None;
             }
@@ -292,7 +327,7 @@ pub fn evaluate_as<L: NormalLaw, const FRICTION: bool>(
     }
 
     let rate = if L::RATE {
-        approach_rate(radius, i, j, dt, normal)
+        approach_rate(reach, i, j, dt, normal)
     } else {
         0.0
     };
@@ -303,16 +338,21 @@ pub fn evaluate_as<L: NormalLaw, const FRICTION: bool>(
     if let Some(dt) = dt {
         if FRICTION && (response.force > 0.0 || state.shear_force != 0.0) {
             let (mid_normal, mid_approach) = line_of_centres(
-                radius,
+                reach,
                 i.position - i.velocity * (0.5 * dt),
                 j.position - j.velocity * (0.5 * dt),
             )?;
             let mid_tangent = Vector2::new(-mid_normal.y, mid_normal.x);
-            let w = slip_velocity(
-                (i.velocity - j.velocity).dot(&mid_tangent),
-                radius - mid_approach,
-                i.spin + j.spin,
-            );
+            let sliding = (i.velocity - j.velocity).dot(&mid_tangent);
+            let w = if POLY {
+                unequal_slip_velocity(
+                    sliding,
+                    [radii[0] - mid_approach, radii[1] - mid_approach],
+                    [i.spin, j.spin],
+                )
+            } else {
+                slip_velocity(sliding, radius - mid_approach, i.spin + j.spin)
+            };
             let spring = tangential_force(
                 tangential,
                 tangential.friction,
@@ -359,7 +399,8 @@ pub fn evaluate_as<L: NormalLaw, const FRICTION: bool>(
     };
     Ok(PairOutcome {
         force_on_i,
-        torque: -(radius - approach) * state.shear_force,
+        torque: -(radii[0] - approach) * state.shear_force,
+        torque_j: -(radii[1] - approach) * state.shear_force,
         approach,
         normal_force: response.force,
         branch: response.branch,

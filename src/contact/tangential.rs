@@ -66,6 +66,17 @@ pub fn slip_velocity(relative_tangential_velocity: f64, lever_arm: f64, spin_sum
     relative_tangential_velocity - lever_arm * spin_sum
 }
 
+/// Slip velocity `w_t` (m/s) between unequal elements (docs/model.md §16): each turns its
+/// surface at the contact by its own lever arm `r_k − δ`, so
+/// `w_t = relative_velocity·t − (l_i·ω_i + l_j·ω_j)`; for equal arms, [`slip_velocity`].
+pub fn unequal_slip_velocity(
+    relative_tangential_velocity: f64,
+    [lever_i, lever_j]: [f64; 2],
+    [spin_i, spin_j]: [f64; 2],
+) -> f64 {
+    relative_tangential_velocity - (lever_i * spin_i + lever_j * spin_j)
+}
+
 /// The tangential force after one step and what the step dissipated.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TangentialResponse {

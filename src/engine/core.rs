@@ -67,7 +67,14 @@ impl Core {
         placements: &[Placement],
         boundaries: Option<Boundaries>,
     ) -> Self {
+        let mut elements = Elements::new(placements);
+        let sizes = law.sizes();
+        if let Some(sizes) = sizes {
+            assert_eq!(sizes.radius.len(), placements.len(), "one size per element");
+            elements.sizes = sizes.clone();
+        }
         let medium = Medium {
+            smallest_radius: sizes.map(|sizes| sizes.radius_range().0),
             settings,
             piston: Piston {
                 y: boundaries.as_ref().map_or(0.0, |b| b.piston_y),
@@ -79,7 +86,7 @@ impl Core {
             },
             boundaries,
             steps: 0,
-            elements: Elements::new(placements),
+            elements,
             pairs: PairStore::default(),
             accounts: Accounts::default(),
             wall_shear: if law.has_wall_friction() {
@@ -136,7 +143,9 @@ impl Core {
             ));
         }
         self.medium.steps = state.steps;
+        let sizes = std::mem::take(&mut self.medium.elements.sizes);
         self.medium.elements = state.elements;
+        self.medium.elements.sizes = sizes;
         self.medium.piston = state.piston;
         self.medium.pairs = state.pairs;
         self.medium.accounts = state.accounts;
@@ -355,9 +364,46 @@ impl Core {
         }
     }
 
-    /// Centre distance (m) below which two elements are candidates: `2r` plus the margin.
+    /// Element k's radius (m).
+    pub fn radius_of(&self, k: usize) -> f64 {
+        self.medium
+            .elements
+            .body(k)
+            .map_or(self.law.radius(), |body| body.radius)
+    }
+
+    /// The approach δ (m, eq. 1) of elements i and j, centres `distance` apart.
+    pub fn approach_of(&self, i: usize, j: usize, distance: f64) -> f64 {
+        let reach = match (self.medium.elements.body(i), self.medium.elements.body(j)) {
+            (Some(bi), Some(bj)) => crate::contact::pair::reach([bi.radius, bj.radius]),
+            _ => self.law.radius(),
+        };
+        crate::contact::pair::approach(reach, distance)
+    }
+
+    /// The smallest element's radius (m), which the overlap limit is measured against.
+    pub fn smallest_radius(&self) -> f64 {
+        self.medium.smallest_radius(self.law.radius())
+    }
+
+    /// Centre distance (m) below which two elements are candidates: `2r` plus the margin; in a
+    /// polydisperse medium, twice the largest radius plus the margin, a bound of
+    /// [`Core::within_pair_reach`].
     pub(crate) fn pair_cutoff(&self) -> f64 {
-        2.0 * self.law.radius() + self.medium.settings.margin
+        2.0 * self.law.largest_radius() + self.medium.settings.margin
+    }
+
+    /// Whether elements i and j, in a polydisperse medium, are closer than `r_i + r_j` plus
+    /// `margin`: the candidates of both engines, whose pair lists then agree. In a medium of
+    /// one size every pair within [`Core::pair_cutoff`] is.
+    pub(crate) fn within_pair_reach(&self, i: usize, j: usize, margin: f64) -> bool {
+        let e = &self.medium.elements;
+        if e.sizes.is_empty() {
+            return true;
+        }
+        let cutoff = e.sizes.radius[i] + e.sizes.radius[j] + margin;
+        let (dx, dy) = (e.x[i] - e.x[j], e.y[i] - e.y[j]);
+        dx * dx + dy * dy < cutoff * cutoff
     }
 
     /// Whether a torque can act: only a tangential spring, between elements or against a wall,
@@ -381,7 +427,11 @@ impl Core {
     /// True when element k lies within `r + margin` of plane `wall`.
     pub(crate) fn within_reach(&self, k: usize, wall: usize, margin: f64) -> bool {
         self.medium.boundaries.as_ref().is_some_and(|b| {
-            self.medium.wall_distances(b.width, k)[wall] < self.law.radius() + margin
+            let radius = match self.medium.elements.body(k) {
+                Some(body) => body.radius,
+                None => self.law.radius(),
+            };
+            self.medium.wall_distances(b.width, k)[wall] < radius + margin
         })
     }
 

@@ -9,9 +9,10 @@ use std::sync::Arc;
 use super::fault::Fault;
 use super::forces;
 use super::medium::Medium;
-use crate::contact::law::{Account, ElasticImpact, History, NormalLaw, Recall, WithLaw};
+use super::setup::Sizes;
+use crate::contact::law::{Account, ElasticImpact, Equivalent, History, NormalLaw, Recall, WithLaw};
 use crate::contact::laws::Builtin;
-use crate::contact::model::{compose, ContactModel, WithModel};
+use crate::contact::model::{compose, compose_polydisperse, ContactModel, WithModel};
 use crate::contact::pair::PairState;
 use crate::contact::tangential::Tangential;
 
@@ -35,6 +36,7 @@ trait Passes: Send + Sync {
     fn yield_force(&self) -> f64;
     fn elastic_impact(&self, mass: f64, normal_speed: f64) -> ElasticImpact;
     fn loading(&self, history: [f64; 2]) -> (f64, f64);
+    fn between(&self, equivalent: Equivalent) -> Arc<dyn Passes>;
 }
 
 impl<M: ContactModel> Passes for M {
@@ -90,14 +92,21 @@ impl<M: ContactModel> Passes for M {
     fn loading(&self, history: [f64; 2]) -> (f64, f64) {
         <M::Law as NormalLaw>::History::from_values(history).loading()
     }
+
+    fn between(&self, equivalent: Equivalent) -> Arc<dyn Passes> {
+        let law = self.law().between(equivalent);
+        compose(law, equivalent.radius, *self.tangential(), Compile)
+    }
 }
 
-/// A contact law compiled for the engines: the normal law, the elements' radius and the springs.
+/// A contact law compiled for the engines: the normal law, the elements' radius and the springs,
+/// and in a polydisperse medium every element's size.
 #[derive(Clone)]
 pub struct Law {
     passes: Arc<dyn Passes>,
     radius: f64,
     tangential: Tangential,
+    sizes: Option<Arc<Sizes>>,
 }
 
 impl std::fmt::Debug for Law {
@@ -122,12 +131,16 @@ impl WithModel for Compile {
 struct CompileLaw {
     radius: f64,
     tangential: Tangential,
+    sizes: Option<Arc<Sizes>>,
 }
 
 impl WithLaw for CompileLaw {
     type Output = Law;
     fn apply<L: NormalLaw>(self, law: L) -> Law {
-        Law::new(law, self.radius, self.tangential)
+        match self.sizes {
+            Some(sizes) => Law::polydisperse(law, self.radius, self.tangential, sizes),
+            None => Law::new(law, self.radius, self.tangential),
+        }
     }
 }
 
@@ -139,12 +152,60 @@ impl Law {
             passes: compose(law, radius, tangential, Compile),
             radius,
             tangential,
+            sizes: None,
         }
     }
 
-    /// One of the laws dem2d ships.
-    pub fn builtin(law: Builtin, radius: f64, tangential: Tangential) -> Self {
-        law.select(CompileLaw { radius, tangential })
+    /// `law`, of the constants of elements of radius `radius` (m), between elements of the
+    /// `sizes` given, each contact under the law [`NormalLaw::between`] its elements.
+    pub fn polydisperse<L: NormalLaw>(
+        law: L,
+        radius: f64,
+        tangential: Tangential,
+        sizes: Arc<Sizes>,
+    ) -> Self {
+        Law {
+            passes: compose_polydisperse(law, radius, tangential, Compile),
+            radius,
+            tangential,
+            sizes: Some(sizes),
+        }
+    }
+
+    /// One of the laws dem2d ships, between elements of radius `radius` or, given `sizes`,
+    /// of those sizes ([`Law::polydisperse`]).
+    pub fn builtin(
+        law: Builtin,
+        radius: f64,
+        tangential: Tangential,
+        sizes: Option<Arc<Sizes>>,
+    ) -> Self {
+        law.select(CompileLaw {
+            radius,
+            tangential,
+            sizes,
+        })
+    }
+
+    /// The law of one contact, between two equal elements `equivalent` stands for
+    /// ([`NormalLaw::between`]), in a medium of one size.
+    pub fn between(&self, equivalent: Equivalent) -> Law {
+        Law {
+            passes: self.passes.between(equivalent),
+            radius: equivalent.radius,
+            tangential: self.tangential,
+            sizes: None,
+        }
+    }
+
+    /// Every element's size, in a polydisperse medium.
+    pub fn sizes(&self) -> Option<&Sizes> {
+        self.sizes.as_deref()
+    }
+
+    /// The largest element's radius (m): [`Law::radius`] in a medium of one size.
+    pub fn largest_radius(&self) -> f64 {
+        self.sizes().map_or(self.radius, |s| s.radius_range().1)
     }
 
     /// The name `contact.law` gives the normal law.
@@ -152,7 +213,8 @@ impl Law {
         self.passes.name()
     }
 
-    /// The elements' radius `r` (m).
+    /// The elements' radius `r` (m); in a polydisperse medium, that of the law's constants
+    /// (`material.radius`).
     pub fn radius(&self) -> f64 {
         self.radius
     }

@@ -30,6 +30,9 @@ pub(crate) struct Medium {
     pub(super) phases: Phases,
     /// The threads of the force pass, with `settings.threads` above 1.
     pub(super) parallel: Option<Parallel>,
+    /// The smallest element's radius in a polydisperse medium, which the overlap limit is
+    /// measured against.
+    pub(super) smallest_radius: Option<f64>,
 }
 
 impl Medium {
@@ -42,6 +45,11 @@ impl Medium {
     pub(super) fn wall_distances(&self, width: f64, k: usize) -> [f64; WALLS] {
         let e = &self.elements;
         wall_distances(e.x[k], e.y[k], width, self.piston.y)
+    }
+
+    /// The smallest element's radius (m): `radius`, the law's, in a medium of one size.
+    pub(super) fn smallest_radius(&self, radius: f64) -> f64 {
+        self.smallest_radius.unwrap_or(radius)
     }
 
     /// The fault of `what` overlapping with `approach`, for elements of `radius`.

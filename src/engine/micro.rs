@@ -102,6 +102,7 @@ pub(super) fn micromechanics(medium: &Medium, radius: f64) -> Option<Micromechan
     let walls: Vec<u32> = (0..n)
         .map(|k| {
             let distances = wall_distances(e.x[k], e.y[k], width, medium.piston.y);
+            let radius = e.body(k).map_or(radius, |body| body.radius);
             distances.iter().filter(|&&d| d < radius).count() as u32
         })
         .collect();
@@ -117,7 +118,9 @@ pub(super) fn micromechanics(medium: &Medium, radius: f64) -> Option<Micromechan
 
 /// Every element's own stress `[σ_xx, σ_yy, σ_xy]` (Pa, compression positive) over
 /// `V_p = 2π r³`: half of each pressing pair's `(x_i − x_j) ⊗ f_i` to each of its elements, and
-/// each plane contact's `d_w N ⊗ f` to its element.
+/// each plane contact's `d_w N ⊗ f` to its element. Between unequal elements each takes the
+/// part of the branch from its centre to the contact point, `(r_k − δ)/d` of it, over its own
+/// `2π r_k³`.
 pub(super) fn element_stresses(medium: &Medium, radius: f64) -> Vec<Symmetric> {
     let e = &medium.elements;
     let mut virials = vec![Virial::default(); e.x.len()];
@@ -134,9 +137,20 @@ pub(super) fn element_stresses(medium: &Medium, radius: f64) -> Vec<Symmetric> {
             normal[0] * f_n - normal[1] * f_s,
             normal[1] * f_n + normal[0] * f_s,
         ];
-        let half = [0.5 * offset[0], 0.5 * offset[1]];
-        virials[i].add(half, force);
-        virials[j].add(half, force);
+        match (e.body(i), e.body(j)) {
+            (Some(body_i), Some(body_j)) => {
+                let approach = p.approach;
+                let share_i = (body_i.radius - approach) / distance;
+                let share_j = (body_j.radius - approach) / distance;
+                virials[i].add([share_i * offset[0], share_i * offset[1]], force);
+                virials[j].add([share_j * offset[0], share_j * offset[1]], force);
+            }
+            _ => {
+                let half = [0.5 * offset[0], 0.5 * offset[1]];
+                virials[i].add(half, force);
+                virials[j].add(half, force);
+            }
+        }
     }
     for contact in &medium.plane_contacts {
         virials[contact.element as usize].add(contact.branch(), contact.force);
@@ -144,7 +158,11 @@ pub(super) fn element_stresses(medium: &Medium, radius: f64) -> Vec<Symmetric> {
     let volume = 2.0 * std::f64::consts::PI * radius.powi(3);
     virials
         .iter()
-        .map(|v| {
+        .enumerate()
+        .map(|(k, v)| {
+            let volume = e
+                .body(k)
+                .map_or(volume, |body| 2.0 * std::f64::consts::PI * body.radius.powi(3));
             let [xx, xy, yx, yy] = v.0;
             [xx / volume, yy / volume, 0.5 * (xy + yx) / volume]
         })

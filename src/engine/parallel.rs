@@ -24,9 +24,9 @@ use crate::contact::pair::Pose;
 /// Fewest candidate pairs, and elements, per thread worth sharing among threads.
 const PER_THREAD: usize = 1024;
 
-/// The force of one pair: on i, `(F_x, F_y)` and the torque `τ`; j receives `(−F_x, −F_y)` and
-/// `τ`.
-pub type PairForce = [f64; 3];
+/// The force of one pair: on i, `(F_x, F_y)` and the torque `τ_i`; j receives `(−F_x, −F_y)`
+/// and `τ_j` (which is `τ_i` between equal elements).
+pub type PairForce = [f64; 4];
 
 /// Every element's pairs, in pair order: entry `2p` when the element is pair p's i, `2p + 1`
 /// when it is its j.
@@ -126,7 +126,7 @@ impl Sink<'_> {
             self.fx[j] -= force[0];
             self.fy[j] -= force[1];
             if friction {
-                self.torque[j] += force[2];
+                self.torque[j] += force[3];
             }
         }
     }
@@ -213,7 +213,7 @@ impl Parallel {
         self.boundary_elements
             .extend((0..elements as u32).filter(|&e| self.boundary[e as usize]));
         self.forces.clear();
-        self.forces.resize(pairs.len(), [0.0; 3]);
+        self.forces.resize(pairs.len(), [0.0; 4]);
         self.stale = false;
     }
 
@@ -332,14 +332,16 @@ impl Parallel {
             let (mut sx, mut sy) = (0.0, 0.0);
             let mut st = if friction { 0.0 } else { torque[e] };
             for &entry in adjacency.of(e) {
-                let [x, y, t] = forces[(entry / 2) as usize];
-                if entry % 2 == 0 {
+                let [x, y, t_i, t_j] = forces[(entry / 2) as usize];
+                let t = if entry % 2 == 0 {
                     sx += x;
                     sy += y;
+                    t_i
                 } else {
                     sx -= x;
                     sy -= y;
-                }
+                    t_j
+                };
                 if friction {
                     st += t;
                 }
@@ -350,7 +352,7 @@ impl Parallel {
         }
         for &e in &self.boundary_elements {
             for &entry in adjacency.of(e as usize) {
-                forces[(entry / 2) as usize] = [0.0; 3];
+                forces[(entry / 2) as usize] = [0.0; 4];
             }
         }
     }

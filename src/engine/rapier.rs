@@ -174,6 +174,7 @@ impl Rapier {
             .as_ref()
             .map(|b| (b.width, b.piston_y, b.piston_mass));
         let radius = law.radius();
+        let sizes = law.sizes().cloned();
         let core = Core::new(law, inertia, settings, placements, boundaries);
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
@@ -198,15 +199,17 @@ impl Rapier {
             }
         };
         let mut bodies = Vec::with_capacity(placements.len());
+        // A ball of each element's own radius, mass and moment in a polydisperse medium.
+        let size = |k: usize| match &sizes {
+            Some(sizes) => (sizes.radius[k], sizes.mass[k], sizes.moment[k]),
+            None => (radius, inertia.mass, inertia.moment),
+        };
         for (k, p) in placements.iter().enumerate() {
+            let (radius, mass, moment) = size(k);
             let body = RigidBodyBuilder::dynamic()
                 .translation(Vector::new(p.position[0], p.position[1]))
                 .can_sleep(false)
-                .additional_mass_properties(MassProperties::new(
-                    Vector::ZERO,
-                    inertia.mass,
-                    inertia.moment,
-                ))
+                .additional_mass_properties(MassProperties::new(Vector::ZERO, mass, moment))
                 .user_data(k as u128)
                 .build();
             let handle = world.bodies.insert(body);
@@ -412,7 +415,7 @@ impl Rapier {
     }
 
     /// Keeps of the candidates those within `margin` now: element pairs whose centres are closer
-    /// than `2r + margin`, element–plane pairs closer than `r + margin`. Rapier's list is a
+    /// than `2r + margin` (`r_i + r_j + margin`), element–plane pairs closer than `r + margin`. Rapier's list is a
     /// superset (its leaves' boxes are loosened further by its own change detection); with the
     /// margin of the force pass, what is kept is exactly the reference engine's list.
     fn keep_within(&mut self, margin: f64) {
@@ -420,8 +423,12 @@ impl Rapier {
         let e = core.elements();
         let cutoff = 2.0 * core.law().radius() + margin;
         let cutoff_squared = cutoff * cutoff;
+        let polydisperse = core.law().sizes().is_some();
         self.candidates.retain(|&(i, j)| {
             let (i, j) = (i as usize, j as usize);
+            if polydisperse {
+                return core.within_pair_reach(i, j, margin);
+            }
             let (dx, dy) = (e.x[i] - e.x[j], e.y[i] - e.y[j]);
             dx * dx + dy * dy < cutoff_squared
         });
@@ -630,8 +637,15 @@ impl Rapier {
         // The half-step spins Rapier's solver will turn the bodies by: ω_n + τ_n/I·dt/2.
         let e = self.core.elements();
         let inv_moment = 1.0 / self.core.inertia().moment;
+        let inv_moment = |k: usize| {
+            if e.sizes.is_empty() {
+                inv_moment
+            } else {
+                1.0 / e.sizes.moment[k]
+            }
+        };
         let largest_turn = (0..e.len())
-            .map(|k| (e.spin[k] + e.torque[k] * inv_moment * 0.5 * dt).abs() * dt)
+            .map(|k| (e.spin[k] + e.torque[k] * inv_moment(k) * 0.5 * dt).abs() * dt)
             .fold(0.0, f64::max);
         if largest_turn > MAX_ROTATION {
             return Err(Fault::Rotation {

@@ -67,11 +67,16 @@ impl Reference {
         self.core.compute_forces(dt, &self.walls)
     }
 
-    /// Lists the pairs closer than `2r + margin`, carrying every pair's state over.
+    /// Lists the pairs closer than `2r + margin` (`r_i + r_j + margin` in a polydisperse
+    /// medium), carrying every pair's state over.
     fn rebuild(&mut self) {
         let core = &mut self.core;
         let e = core.elements();
-        let candidates = close_pairs(&e.x, &e.y, core.pair_cutoff());
+        let mut candidates = close_pairs(&e.x, &e.y, core.pair_cutoff());
+        let margin = core.settings().margin;
+        if e.body(0).is_some() {
+            candidates.retain(|&(i, j)| core.within_pair_reach(i as usize, j as usize, margin));
+        }
         core.relist(&candidates);
         self.walls.clear();
         for k in 0..core.len() {

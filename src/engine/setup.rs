@@ -3,6 +3,8 @@
 
 use std::sync::Arc;
 
+use crate::contact::law::Body;
+
 /// Settings every engine reads.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
@@ -19,13 +21,67 @@ pub struct Settings {
     pub threads: usize,
 }
 
-/// Mass and moment of inertia shared by all elements.
+/// Mass and moment of inertia of the scene's element (of every element, in a medium of one
+/// size).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inertia {
     /// Mass (kg).
     pub mass: f64,
     /// Moment of inertia about z (kg·m²).
     pub moment: f64,
+}
+
+/// The radius, mass and moment of inertia of every element of a polydisperse medium, in
+/// element order; empty in a medium of one size, whose elements are the scene's element.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Sizes {
+    /// Radii (m).
+    pub radius: Vec<f64>,
+    /// Masses (kg).
+    pub mass: Vec<f64>,
+    /// Moments of inertia about z (kg·m²).
+    pub moment: Vec<f64>,
+}
+
+impl Sizes {
+    /// True in a medium of one size.
+    pub fn is_empty(&self) -> bool {
+        self.radius.is_empty()
+    }
+
+    /// Element k's radius and mass.
+    #[inline(always)]
+    pub fn body(&self, k: usize) -> Body {
+        Body {
+            radius: self.radius[k],
+            mass: self.mass[k],
+        }
+    }
+
+    /// The smallest and the largest radius (m).
+    pub fn radius_range(&self) -> (f64, f64) {
+        self.radius
+            .iter()
+            .fold((f64::INFINITY, 0.0), |(low, high), &r| (low.min(r), high.max(r)))
+    }
+
+    /// The element of least mass: its mass and moment.
+    pub fn lightest(&self) -> Inertia {
+        let k = (0..self.mass.len())
+            .min_by(|&a, &b| self.mass[a].total_cmp(&self.mass[b]))
+            .expect("a polydisperse medium has elements");
+        Inertia {
+            mass: self.mass[k],
+            moment: self.moment[k],
+        }
+    }
+
+    /// The least `I/r²` (kg) of any element: what sets how fast a tangential spring turns it.
+    pub fn least_rolling_mass(&self) -> f64 {
+        (0..self.radius.len())
+            .map(|k| self.moment[k] / (self.radius[k] * self.radius[k]))
+            .fold(f64::INFINITY, f64::min)
+    }
 }
 
 /// The initial state of one element.

@@ -3,7 +3,7 @@
 //! Velocities are synchronised (full-step) between steps; during the force pass of a step they
 //! are the half-step velocities of velocity Verlet (docs/model.md §6).
 
-use super::setup::{Inertia, Placement};
+use super::setup::{Inertia, Placement, Sizes};
 
 use serde::{Deserialize, Serialize};
 
@@ -28,6 +28,10 @@ pub struct Elements {
     pub fy: Vec<f64>,
     /// Torques (N·m).
     pub torque: Vec<f64>,
+    /// Each element's radius, mass and moment in a polydisperse medium (empty in a medium of
+    /// one size). They are the scene's, not the run's state: a checkpoint does not hold them.
+    #[serde(skip)]
+    pub sizes: Sizes,
 }
 
 impl Elements {
@@ -45,6 +49,7 @@ impl Elements {
             fx: vec![0.0; count],
             fy: vec![0.0; count],
             torque: vec![0.0; count],
+            sizes: Sizes::default(),
         }
     }
 
@@ -79,7 +84,7 @@ impl Elements {
     }
 
     /// The elements `range`, to move.
-    pub fn run(&mut self, range: std::ops::Range<usize>) -> Run<'_> {
+    pub fn run<'a>(&'a mut self, range: std::ops::Range<usize>) -> Run<'a> {
         let Elements {
             x,
             y,
@@ -90,9 +95,21 @@ impl Elements {
             fx,
             fy,
             torque,
+            sizes,
         } = self;
+        // A medium of one size has no columns of sizes: its runs have none either.
+        let sized = |column: &'a [f64]| -> &'a [f64] {
+            if column.is_empty() {
+                column
+            } else {
+                &column[range.clone()]
+            }
+        };
         Run {
             first: range.start,
+            radius: sized(&sizes.radius),
+            mass: sized(&sizes.mass),
+            moment: sized(&sizes.moment),
             x: &mut x[range.clone()],
             y: &mut y[range.clone()],
             vx: &mut vx[range.clone()],
@@ -141,8 +158,15 @@ impl Elements {
             .sqrt()
     }
 
-    /// `Σ½mv²` (J).
+    /// `Σ½mv²` (J), `mass` the scene's element's.
     pub fn kinetic_energy(&self, mass: f64) -> f64 {
+        if !self.sizes.is_empty() {
+            return (0..self.len())
+                .map(|k| {
+                    0.5 * self.sizes.mass[k] * (self.vx[k] * self.vx[k] + self.vy[k] * self.vy[k])
+                })
+                .sum();
+        }
         let half_mass = 0.5 * mass;
         (0..self.len())
             .map(|k| half_mass * (self.vx[k] * self.vx[k] + self.vy[k] * self.vy[k]))
@@ -153,14 +177,26 @@ impl Elements {
     /// the origin (the floor, for the vertical part).
     pub fn gravitational_energy(&self, mass: f64, gravity: [f64; 2]) -> f64 {
         let [gx, gy] = gravity;
+        if !self.sizes.is_empty() {
+            return -(0..self.len())
+                .map(|k| self.sizes.mass[k] * (gx * self.x[k] + gy * self.y[k]))
+                .sum::<f64>();
+        }
         -mass
             * (0..self.len())
                 .map(|k| gx * self.x[k] + gy * self.y[k])
                 .sum::<f64>()
     }
 
-    /// Adds every element's weight `m g` (N) to its force.
+    /// Adds every element's weight `m g` (N) to its force, `mass` the scene's element's.
     pub fn add_weight(&mut self, mass: f64, gravity: [f64; 2]) {
+        if !self.sizes.is_empty() {
+            for (k, m) in self.sizes.mass.iter().enumerate() {
+                self.fx[k] += m * gravity[0];
+                self.fy[k] += m * gravity[1];
+            }
+            return;
+        }
         let [wx, wy] = [mass * gravity[0], mass * gravity[1]];
         for force in &mut self.fx {
             *force += wx;
@@ -170,9 +206,20 @@ impl Elements {
         }
     }
 
-    /// `Σ½Iω²` (J).
+    /// `Σ½Iω²` (J), `moment` the scene's element's.
     pub fn rotational_energy(&self, moment: f64) -> f64 {
+        if !self.sizes.is_empty() {
+            return (0..self.len())
+                .map(|k| 0.5 * self.sizes.moment[k] * self.spin[k] * self.spin[k])
+                .sum();
+        }
         0.5 * moment * self.spin.iter().map(|w| w * w).sum::<f64>()
+    }
+
+    /// Element k's radius and mass in a polydisperse medium; `None` in a medium of one size.
+    #[inline(always)]
+    pub fn body(&self, k: usize) -> Option<crate::contact::law::Body> {
+        (!self.sizes.is_empty()).then(|| self.sizes.body(k))
     }
 }
 
@@ -180,6 +227,12 @@ impl Elements {
 pub struct Run<'a> {
     /// Index of the run's first element.
     pub first: usize,
+    /// Radii (m) in a polydisperse medium; empty in a medium of one size.
+    pub radius: &'a [f64],
+    /// Masses (kg) in a polydisperse medium; empty in a medium of one size.
+    pub mass: &'a [f64],
+    /// Moments of inertia (kg·m²) in a polydisperse medium; empty in a medium of one size.
+    pub moment: &'a [f64],
     /// Centres (m).
     pub x: &'a mut [f64],
     /// Centres (m).
@@ -212,9 +265,21 @@ impl<'a> Run<'a> {
         let (fx, fx_rest) = self.fx.split_at_mut(len);
         let (fy, fy_rest) = self.fy.split_at_mut(len);
         let (torque, torque_rest) = self.torque.split_at_mut(len);
+        let sized = |column: &'a [f64]| {
+            if column.is_empty() {
+                (column, column)
+            } else {
+                column.split_at(len)
+            }
+        };
+        let (radius, radius_rest) = sized(self.radius);
+        let ((mass, mass_rest), (moment, moment_rest)) = (sized(self.mass), sized(self.moment));
         (
             Run {
                 first: self.first,
+                radius,
+                mass,
+                moment,
                 x,
                 y,
                 vx,
@@ -227,6 +292,9 @@ impl<'a> Run<'a> {
             },
             Run {
                 first: self.first + len,
+                radius: radius_rest,
+                mass: mass_rest,
+                moment: moment_rest,
                 x: x_rest,
                 y: y_rest,
                 vx: vx_rest,
@@ -243,6 +311,9 @@ impl<'a> Run<'a> {
     /// `v ← v + F/m·h`, and `ω ← ω + τ/I·h` when `turning`: a scene without tangential
     /// springs has no torque, and its spins do not change.
     pub fn kick(&mut self, inertia: &Inertia, h: f64, turning: bool) {
+        if !self.mass.is_empty() {
+            return self.kick_sized(h, turning);
+        }
         let (inv_mass, inv_moment) = (1.0 / inertia.mass, 1.0 / inertia.moment);
         for k in 0..self.x.len() {
             self.vx[k] += self.fx[k] * inv_mass * h;
@@ -251,6 +322,20 @@ impl<'a> Run<'a> {
         if turning {
             for k in 0..self.x.len() {
                 self.spin[k] += self.torque[k] * inv_moment * h;
+            }
+        }
+    }
+
+    /// [`Run::kick`] of elements of many sizes.
+    fn kick_sized(&mut self, h: f64, turning: bool) {
+        for k in 0..self.x.len() {
+            let inv_mass = 1.0 / self.mass[k];
+            self.vx[k] += self.fx[k] * inv_mass * h;
+            self.vy[k] += self.fy[k] * inv_mass * h;
+        }
+        if turning {
+            for k in 0..self.x.len() {
+                self.spin[k] += self.torque[k] * (1.0 / self.moment[k]) * h;
             }
         }
     }
@@ -275,7 +360,40 @@ impl<'a> Run<'a> {
         reach_squared: f64,
         rotation: Rotation,
     ) -> Drifted {
+        if !self.mass.is_empty() {
+            let (mass, moment) = (self.mass, self.moment);
+            return self.kick_and_drift_as(
+                |k| 1.0 / mass[k],
+                |k| 1.0 / moment[k],
+                (h, dt),
+                listed,
+                reach_squared,
+                rotation,
+            );
+        }
         let (inv_mass, inv_moment) = (1.0 / inertia.mass, 1.0 / inertia.moment);
+        self.kick_and_drift_as(
+            |_| inv_mass,
+            |_| inv_moment,
+            (h, dt),
+            listed,
+            reach_squared,
+            rotation,
+        )
+    }
+
+    /// [`Run::kick_and_drift`] with element k's inverse mass `inv_mass(k)` and inverse moment
+    /// `inv_moment(k)`.
+    #[inline(always)]
+    fn kick_and_drift_as(
+        &mut self,
+        inv_mass: impl Fn(usize) -> f64,
+        inv_moment: impl Fn(usize) -> f64,
+        (h, dt): (f64, f64),
+        listed: (&[f64], &[f64]),
+        reach_squared: f64,
+        rotation: Rotation,
+    ) -> Drifted {
         let n = self.x.len();
         let (x, y, angle) = (&mut self.x[..n], &mut self.y[..n], &mut self.angle[..n]);
         let (vx, vy, spin) = (&mut self.vx[..n], &mut self.vy[..n], &mut self.spin[..n]);
@@ -286,7 +404,7 @@ impl<'a> Run<'a> {
         if rotation != Rotation::Still {
             for k in 0..n {
                 if torqued {
-                    spin[k] += torque[k] * inv_moment * h;
+                    spin[k] += torque[k] * inv_moment(k) * h;
                 }
                 angle[k] += spin[k] * dt;
                 // `0·ω` is 0 for a finite ω and NaN for an infinite or NaN one.
@@ -294,8 +412,8 @@ impl<'a> Run<'a> {
             }
         }
         for k in 0..n {
-            vx[k] += fx[k] * inv_mass * h;
-            vy[k] += fy[k] * inv_mass * h;
+            vx[k] += fx[k] * inv_mass(k) * h;
+            vy[k] += fy[k] * inv_mass(k) * h;
             x[k] += vx[k] * dt;
             y[k] += vy[k] * dt;
             // `0·v` is 0 for a finite v and NaN for an infinite or NaN one: floating-point

@@ -16,15 +16,52 @@
 //! [`Accuracy::pulse_steps`] (200, 400 at "fine"), so that a pulse shorter than the contacts'
 //! period is not stepped over (a pulse of 1 ns fell between two steps and did no work). A given
 //! `run.dt` must give the pulse at least [`MIN_PULSE_STEPS`].
+//!
+//! In a polydisperse medium (docs/model.md §16) the element bound is that of the lightest
+//! element held by the stiffest contact it can make, `R* → r_min` (a much larger partner; a
+//! plane, `R* = r_min/2`, is softer), with its own `1/m + r²/I`: a contact's stiffness at a
+//! given force grows as `R*^{1/3}` and the mass as `r³`, so no other element is faster. The
+//! piston's contacts and an impact are bounded by the largest element's mirror law.
 
 use super::law::Law;
 use super::setup::Inertia;
+use crate::contact::law::{Body, Equivalent};
 
 /// The fewest steps a given `run.dt` may give the drive's pulse `t_max`.
 pub const MIN_PULSE_STEPS: f64 = 20.0;
 
 /// Coordination number of the bound.
 const NEIGHBOURS: f64 = 6.0;
+
+/// The lightest element, its radius, and the law of the stiffest contact it can make; in a
+/// medium of one size, the law and the scene's element.
+fn lightest(law: &Law, inertia: &Inertia) -> (Law, Inertia, f64) {
+    match law.sizes() {
+        Some(sizes) => {
+            let (smallest, _) = sizes.radius_range();
+            let light = sizes.lightest();
+            let stiffest = Equivalent {
+                radius: 2.0 * smallest,
+                mass: 2.0 * light.mass,
+            };
+            (law.between(stiffest), light, smallest)
+        }
+        None => (law.clone(), *inertia, law.radius()),
+    }
+}
+
+/// The law of the largest element against a plane (its mirror image), with the largest mass;
+/// in a medium of one size, the law.
+fn largest(law: &Law) -> Law {
+    match law.sizes() {
+        Some(sizes) => {
+            let (_, radius) = sizes.radius_range();
+            let mass = sizes.mass.iter().copied().fold(0.0, f64::max);
+            law.between(Equivalent::of_wall(Body { radius, mass }))
+        }
+        None => law.clone(),
+    }
+}
 
 /// `2/ω_max` (s) for contacts carrying up to `max_force` (N).
 pub fn stability_limit(law: &Law, inertia: &Inertia, max_force: f64) -> f64 {
@@ -40,6 +77,7 @@ pub fn impact_force(law: &Law, energy: f64) -> f64 {
     if energy <= 0.0 {
         return 0.0;
     }
+    let law = &largest(law);
     let (mut low, mut high) = (0.0, law.radius());
     if law.wall_energy(high) <= energy {
         return law.wall_force(high);
@@ -57,11 +95,12 @@ pub fn impact_force(law: &Law, energy: f64) -> f64 {
 
 /// `ω²` of the normal and the tangential contact (0 without springs).
 fn squared_frequencies(law: &Law, inertia: &Inertia, max_force: f64) -> (f64, f64) {
+    let (law, inertia, radius) = &lightest(law, inertia);
     // Against the centre distance (the full overlap 2δ).
     let stiffness = 0.5 * law.stiffness(max_force);
     let normal = 2.0 * NEIGHBOURS * stiffness / inertia.mass;
     let tangential = if law.has_friction() || law.has_wall_friction() {
-        let radius = law.radius();
+        let radius = *radius;
         2.0 * NEIGHBOURS
             * law.tangential().shear_stiffness
             * (1.0 / inertia.mass + radius * radius / inertia.moment)
@@ -190,7 +229,7 @@ pub struct Piston {
 impl Piston {
     /// `2/ω_p` (s) for the piston carrying `load` (N) on its contacts.
     pub fn stability_limit(&self, law: &Law, load: f64) -> f64 {
-        let stiffness = law.stiffness(load / self.contacts);
+        let stiffness = largest(law).stiffness(load / self.contacts);
         2.0 / (self.contacts * stiffness / self.mass).sqrt()
     }
 }

@@ -37,8 +37,8 @@ impl Snapshot for Csv {
         let mut elements = String::from(
             "id,x,y,radius,vx,vy,angle,spin,fx,fy,torque,stress_xx,stress_yy,stress_xy\n",
         );
-        let radius = core.law().radius();
         for (k, [s_xx, s_yy, s_xy]) in core.element_stresses().into_iter().enumerate() {
+            let radius = core.radius_of(k);
             let ([x, y], [vx, vy], [fx, fy]) = (core.position(k), core.velocity(k), core.force(k));
             let _ = writeln!(
                 elements,

@@ -91,7 +91,8 @@ pub fn resume_folder(
     // the packing.
     let from = checkpoints::read(&dir.join(checkpoints::FILE), &scene)?;
     let centres = from.run.initial_centres.clone();
-    let resolved = Resolved::with_centres(&scene, &path, centres)?;
+    let radii = from.run.initial_radii.clone();
+    let resolved = Resolved::with_centres(&scene, &path, centres, radii)?;
     in_folder(&resolved, dir, show_progress, &mut [], Some(from), cancel).map_err(|e| match e {
         // A file the checkpoint continues that is gone is the folder's fault, not the disk's.
         RunError::Output(e) if e.source.kind() == std::io::ErrorKind::NotFound => InputError::new(

@@ -22,7 +22,6 @@ use std::path::{Path, PathBuf};
 
 use super::record::{read_columns, reopen, written_length};
 use crate::contact::law::Branch;
-use crate::contact::pair::approach;
 use crate::engine::Core;
 use crate::report::plots::{grid, Panel, Series, PALETTE};
 use crate::run::checkpoint::{decode, encode};
@@ -101,7 +100,7 @@ impl PairRecorder {
                     let ([xi, yi], [xj, yj]) =
                         (core.position(i as usize), core.position(j as usize));
                     (
-                        approach(core.law().radius(), (xi - xj).hypot(yi - yj)),
+                        core.approach_of(i as usize, j as usize, (xi - xj).hypot(yi - yj)),
                         0.0,
                         Branch::Apart,
                     )

@@ -245,7 +245,8 @@ fn elements(core: &Core, format: VtkFormat) -> Vec<u8> {
     };
     file.tag("PointData");
     file.array("id", 1, &(0..n as i64).collect::<Vec<_>>());
-    file.array("radius", 1, &vec![core.law().radius(); n]);
+    let radii: Vec<f64> = (0..n).map(|k| core.radius_of(k)).collect();
+    file.array("radius", 1, &radii);
     file.array("velocity", 3, &vectors(&|k| core.velocity(k)));
     file.array(
         "angle",

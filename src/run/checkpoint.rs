@@ -35,7 +35,7 @@ use crate::engine::EngineState;
 use crate::scene::{InputError, Scene};
 
 /// The format of the checkpoint's body; raised whenever what it holds changes.
-pub const FORMAT: u32 = 3;
+pub const FORMAT: u32 = 4;
 /// The first field of every checkpoint.
 const MAGIC: &str = "dem2d checkpoint";
 /// Bytes of the checksum that ends the file.
@@ -67,6 +67,8 @@ pub struct RunState {
     /// The packing's centres at t = 0 (m): the initial piston height and the strain are read
     /// against them, and a resumed run needs no packing file.
     pub initial_centres: Vec<[f64; 2]>,
+    /// The elements' radii of a polydisperse packing (m); empty for one size.
+    pub initial_radii: Vec<f64>,
 }
 
 /// The complete state of a run.

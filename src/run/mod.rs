@@ -630,6 +630,7 @@ impl PistonRun<'_, '_, '_, '_> {
                     dt_reason: self.step.0.clone(),
                     dt_automatic: self.step.1,
                     initial_centres: self.resolved.centres.clone(),
+                    initial_radii: self.resolved.radii.clone(),
                 };
                 let mut saved = Vec::with_capacity(self.observers.len());
                 for observer in self.observers.iter_mut() {
@@ -911,7 +912,7 @@ pub fn run_from(
             0.0
         },
         yield_depths: depth_histogram(core.first_yield_heights(), gauge.initial_piston_y),
-        max_approach_over_r: core.max_approach() / law.radius(),
+        max_approach_over_r: core.max_approach() / core.smallest_radius(),
         yield_force: law.yield_force(),
         neighbour_rebuilds: engine.neighbour_rebuilds(),
         rapier_step_seconds: engine.backend_seconds(),

@@ -37,7 +37,7 @@ pub use self::experiments::{experiment_dirs, experiments};
 use self::experiments::{experiment_path, one_line};
 pub use self::tables::{
     DerivedFrom, DriveKind, Material, Packing, PackingKind, PairSelection, Piston, Profile, Record,
-    Run, Setting, Shape, SweepSpec, Top, VtkFormat, Walls,
+    RadiusDistribution, Run, Setting, Shape, SweepSpec, Top, VtkFormat, Walls,
 };
 
 use crate::contact::laws::{Builtin, Elements};
@@ -242,9 +242,20 @@ impl Scene {
             .map_or_else(|| "(in memory)".to_string(), DerivedFrom::label)
     }
 
-    /// The contact law this scene's constants define, compiled for the engines.
+    /// The contact law this scene's constants define, compiled for the engines, between
+    /// elements of `material.radius`.
     pub fn contact_law(&self) -> Law {
-        Law::builtin(self.normal_law(), self.material.radius, self.tangential())
+        self.contact_law_of(None)
+    }
+
+    /// [`Scene::contact_law`] between elements of the `sizes` given, or of `material.radius`.
+    pub fn contact_law_of(&self, sizes: Option<std::sync::Arc<crate::engine::Sizes>>) -> Law {
+        Law::builtin(
+            self.normal_law(),
+            self.material.radius,
+            self.tangential(),
+            sizes,
+        )
     }
 
     /// The normal law `contact.law` names, with its constants.
@@ -304,8 +315,14 @@ impl Scene {
 
     /// Mass and moment of inertia of one element (docs/model.md §1).
     pub fn inertia(&self) -> Inertia {
+        self.inertia_of(self.material.radius)
+    }
+
+    /// Mass and moment of inertia of an element of the material of radius `r` (m): a disc's
+    /// thickness is the material's whatever its radius (`auto`: the diameter of
+    /// `material.radius`).
+    pub fn inertia_of(&self, r: f64) -> Inertia {
         let m = &self.material;
-        let r = m.radius;
         match m.shape {
             Shape::Sphere => {
                 let mass = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * m.density;
@@ -315,7 +332,8 @@ impl Scene {
                 }
             }
             Shape::Disc => {
-                let mass = std::f64::consts::PI * r * r * m.density * m.thickness.or(2.0 * r);
+                let thickness = m.thickness.or(2.0 * m.radius);
+                let mass = std::f64::consts::PI * r * r * m.density * thickness;
                 Inertia {
                     mass,
                     moment: 0.5 * mass * r * r,

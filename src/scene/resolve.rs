@@ -11,10 +11,11 @@
 //! * the table `[contact.NAME]` of the law `contact.law` names, with its defaults.
 
 use std::path::Path;
+use std::sync::Arc;
 
-use super::packing::{generate, top_of, Motion, Packed};
+use super::packing::{generate, top_of, Motion, Packed, Radii};
 use super::{DriveKind, InputError, PairSelection, Profile, Scene, Setting, Shape};
-use crate::engine::{short, timestep, Choice, Inertia, Law, Placement, Settings};
+use crate::engine::{short, timestep, Choice, Inertia, Law, Placement, Settings, Sizes};
 
 /// The most steps a run may take: more is a scene whose time step is degenerate.
 pub const MAX_STEPS: f64 = 1e10;
@@ -74,6 +75,20 @@ fn impact_energy(scene: &Scene, inertia: &Inertia, piston_mass: f64, motion: &[M
     elements + piston
 }
 
+/// Every element's radius, mass and moment of a packing of radii `radii` (none for a packing of
+/// one size), of the scene's material.
+fn sizes_of(scene: &Scene, radii: &[f64]) -> Option<Arc<Sizes>> {
+    if radii.is_empty() {
+        return None;
+    }
+    let inertia: Vec<Inertia> = radii.iter().map(|&r| scene.inertia_of(r)).collect();
+    Some(Arc::new(Sizes {
+        radius: radii.to_vec(),
+        mass: inertia.iter().map(|i| i.mass).collect(),
+        moment: inertia.iter().map(|i| i.moment).collect(),
+    }))
+}
+
 /// A scene with concrete values and its initial packing.
 #[derive(Clone, Debug)]
 pub struct Resolved {
@@ -85,6 +100,9 @@ pub struct Resolved {
     /// Each element's initial velocity and spin from the packing file; empty: all at rest (and
     /// always after a resume, whose state is the checkpoint's).
     pub motion: Vec<Motion>,
+    /// Each element's radius (m) in a polydisperse packing; empty: every element has
+    /// `material.radius`.
+    pub radii: Vec<f64>,
     /// The scene's file, for messages.
     pub origin: String,
     /// Time step (s).
@@ -118,10 +136,12 @@ impl Resolved {
         scene: &Scene,
         scene_file: &Path,
         centres: Vec<[f64; 2]>,
+        radii: Vec<f64>,
     ) -> Result<Self, InputError> {
         let packed = Packed {
             centres,
             motion: Vec::new(),
+            radii,
         };
         Self::resolve(scene, scene_file, packed, None)
     }
@@ -143,7 +163,11 @@ impl Resolved {
         packed: Packed,
         custom_law: Option<Law>,
     ) -> Result<Self, InputError> {
-        let Packed { centres, motion } = packed;
+        let Packed {
+            centres,
+            motion,
+            radii,
+        } = packed;
         let origin = scene_file.display().to_string();
         scene.validate(&origin)?;
         if let PairSelection::Listed(pairs) = &scene.record.pairs {
@@ -194,7 +218,19 @@ impl Resolved {
             p.stroke = None;
         }
         let inertia = scene.inertia();
-        let law = custom_law.clone().unwrap_or_else(|| scene.contact_law());
+        let sizes = sizes_of(&scene, &radii);
+        if custom_law.is_some() && sizes.is_some() {
+            return Err(InputError::new(
+                origin,
+                "packing.radius_distribution",
+                "a law given in code is built for elements of one size: use \"mono\" and a \
+                 packing of material.radius"
+                    .to_string(),
+            ));
+        }
+        let law = custom_law
+            .clone()
+            .unwrap_or_else(|| scene.contact_law_of(sizes.clone()));
         let per_row = (scene.packing.width / (2.0 * law.radius()))
             .floor()
             .max(1.0);
@@ -202,10 +238,27 @@ impl Resolved {
         scene.piston.mass = Setting::Value(piston_mass);
         // The largest contact force the step is made for: the load, the impact of the initial
         // motion, and the weight of everything in a scene with gravity.
-        let weight = scene.gravity.map_or(0.0, |[gx, gy]| {
-            (centres.len() as f64 * inertia.mass + piston_mass) * gx.hypot(gy)
-        });
-        let impact = impact_energy(&scene, &inertia, piston_mass, &motion);
+        let elements_mass = match &sizes {
+            Some(sizes) => sizes.mass.iter().sum(),
+            None => centres.len() as f64 * inertia.mass,
+        };
+        let weight = scene
+            .gravity
+            .map_or(0.0, |[gx, gy]| (elements_mass + piston_mass) * gx.hypot(gy));
+        // An impact of the heaviest element bounds that of any.
+        let heaviest = match &sizes {
+            Some(sizes) => (0..radii.len())
+                .map(|k| Inertia {
+                    mass: sizes.mass[k],
+                    moment: sizes.moment[k],
+                })
+                .fold(inertia, |most, i| Inertia {
+                    mass: most.mass.max(i.mass),
+                    moment: most.moment.max(i.moment),
+                }),
+            None => inertia,
+        };
+        let impact = impact_energy(&scene, &heaviest, piston_mass, &motion);
         let load = scene.piston.f0 + timestep::impact_force(&law, impact) + weight;
         let piston = timestep::Piston {
             mass: piston_mass,
@@ -295,6 +348,7 @@ impl Resolved {
             pressure_window,
             piston_mass,
             custom_law,
+            radii,
         })
     }
 
@@ -323,11 +377,20 @@ impl Resolved {
         other
     }
 
-    /// The contact law.
+    /// The contact law, between the packing's elements.
     pub fn law(&self) -> Law {
-        self.custom_law
-            .clone()
-            .unwrap_or_else(|| self.scene.contact_law())
+        self.custom_law.clone().unwrap_or_else(|| {
+            self.scene
+                .contact_law_of(sizes_of(&self.scene, &self.radii))
+        })
+    }
+
+    /// The packing's radii: every element's, or the one radius.
+    pub fn radii(&self) -> Radii<'_> {
+        Radii {
+            radius: self.scene.material.radius,
+            radii: &self.radii,
+        }
     }
 
     /// Mass and moment of inertia of one element.
@@ -365,7 +428,7 @@ impl Resolved {
     /// The packing's top at t = 0 (m), the top of the highest element: where the piston starts
     /// resting, and the strain's reference height.
     pub fn initial_piston_y(&self) -> f64 {
-        top_of(&self.centres) + self.scene.material.radius
+        top_of(&self.centres, self.radii())
     }
 
     /// Height of the piston's face at t = 0 (m): `piston.start_gap` above the packing's top.

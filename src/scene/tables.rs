@@ -340,6 +340,31 @@ pub enum Top {
     Flat,
 }
 
+/// The elements' radii (`packing.radius_distribution`), drawn by the deposition from its seed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum RadiusDistribution {
+    /// Every element of `material.radius` (the default).
+    #[default]
+    Mono,
+    /// Uniform over `[r_min, r_max]` (m).
+    Uniform([f64; 2]),
+    /// Log-normal: `ln r` normal about `ln median` (m) with standard deviation `sigma`.
+    Lognormal {
+        /// The median radius (m).
+        median: f64,
+        /// The standard deviation of `ln r`.
+        sigma: f64,
+    },
+}
+
+impl RadiusDistribution {
+    /// True for [`RadiusDistribution::Mono`].
+    pub fn is_mono(&self) -> bool {
+        *self == RadiusDistribution::Mono
+    }
+}
+
 /// `[packing]`: the initial positions.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -366,6 +391,9 @@ pub struct Packing {
     /// Packing file, relative to the scene file, for `kind = "file"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub file: Option<PathBuf>,
+    /// The elements' radii, for `kind = "deposition"`.
+    #[serde(skip_serializing_if = "RadiusDistribution::is_mono")]
+    pub radius_distribution: RadiusDistribution,
 }
 
 impl Default for Packing {
@@ -380,6 +408,7 @@ impl Default for Packing {
             height: Setting::Auto,
             top: Top::Rough,
             file: None,
+            radius_distribution: RadiusDistribution::Mono,
         }
     }
 }

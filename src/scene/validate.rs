@@ -1,6 +1,6 @@
 //! Ranges of every scene key. A violation is reported as (key, allowed range and value found).
 
-use super::{DriveKind, PackingKind, Scene, Setting};
+use super::{DriveKind, PackingKind, RadiusDistribution, Scene, Setting};
 use crate::engine::short;
 
 type Check = Result<(), (&'static str, String)>;
@@ -110,6 +110,10 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "packing.jitter" => "a number in [0, 0.5)",
         "packing.file" => "a path to a CSV file",
         "packing.top" => "\"rough\" or \"flat\" (not with kind = \"file\")",
+        "packing.radius_distribution" => {
+            "\"mono\", { uniform = [r_min, r_max] } or { lognormal = { median = …, sigma = … } } \
+             (radii in m, kind = \"deposition\" only)"
+        }
         "run.engine" => "\"rapier\" or \"reference\"",
         "run.rapier_response" => "\"sensors\", \"solver_groups\" or \"hook\"",
         "record.force_chains" => "true or false",
@@ -295,6 +299,42 @@ pub fn check(scene: &Scene) -> Check {
             ))
         }
         _ => {}
+    }
+    match k.radius_distribution {
+        RadiusDistribution::Mono => {}
+        _ if k.kind != PackingKind::Deposition => {
+            return Err((
+                "packing.radius_distribution",
+                "draws radii for kind = \"deposition\" only (a packing file gives its own in a \
+                 `radius` column)"
+                    .into(),
+            ))
+        }
+        RadiusDistribution::Uniform([low, high]) => {
+            if !(low > 0.0 && high.is_finite() && high >= low) {
+                return Err((
+                    "packing.radius_distribution",
+                    format!(
+                        "uniform = [r_min, r_max] needs 0 < r_min ≤ r_max < ∞ (m), found [{}, {}]",
+                        short(low),
+                        short(high)
+                    ),
+                ));
+            }
+        }
+        RadiusDistribution::Lognormal { median, sigma } => {
+            if !(median > 0.0 && median.is_finite() && (0.0..=1.0).contains(&sigma)) {
+                return Err((
+                    "packing.radius_distribution",
+                    format!(
+                        "lognormal needs a finite median > 0 m and sigma in [0, 1], found median \
+                         = {}, sigma = {}",
+                        short(median),
+                        short(sigma)
+                    ),
+                ));
+            }
+        }
     }
     if k.kind == PackingKind::File && k.top == super::Top::Flat {
         return Err((

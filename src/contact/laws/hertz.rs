@@ -19,10 +19,16 @@ impl Hertz {
     /// Two spheres of radius `radius` (m), Young's modulus `youngs_modulus` (Pa) and Poisson's
     /// ratio `poisson_ratio`.
     pub fn of_spheres(youngs_modulus: f64, poisson_ratio: f64, radius: f64) -> Self {
+        Hertz::of_contact(
+            effective_modulus(youngs_modulus, poisson_ratio),
+            0.5 * radius,
+        )
+    }
+
+    /// A contact of effective modulus `E*` (Pa) and effective radius `R*` (m).
+    pub fn of_contact(effective_modulus: f64, effective_radius: f64) -> Self {
         Hertz {
-            constant: 4.0 / 3.0
-                * effective_modulus(youngs_modulus, poisson_ratio)
-                * (0.5 * radius).sqrt(),
+            constant: 4.0 / 3.0 * effective_modulus * effective_radius.sqrt(),
         }
     }
 

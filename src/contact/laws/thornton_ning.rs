@@ -27,7 +27,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::hertz::{effective_modulus, Hertz};
-use crate::contact::law::{Account, Branch, ElasticImpact, Normal, NormalLaw, NormalState, Recall};
+use crate::contact::law::{
+    Account, Branch, ElasticImpact, Equivalent, Normal, NormalLaw, NormalState, Recall,
+};
 
 /// `[contact.thornton_ning]`: the law's keys.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -125,9 +127,22 @@ impl ThorntonNing {
         yield_stress: f64,
         unloading: Unloading,
     ) -> Self {
-        let effective_modulus = effective_modulus(youngs_modulus, poisson_ratio);
-        let effective_radius = 0.5 * radius;
-        let elastic = Hertz::of_spheres(youngs_modulus, poisson_ratio, radius);
+        ThorntonNing::of_contact(
+            effective_modulus(youngs_modulus, poisson_ratio),
+            0.5 * radius,
+            yield_stress,
+            unloading,
+        )
+    }
+
+    /// The law of a contact of effective modulus `E*` (Pa) and effective radius `R*` (m).
+    fn of_contact(
+        effective_modulus: f64,
+        effective_radius: f64,
+        yield_stress: f64,
+        unloading: Unloading,
+    ) -> Self {
+        let elastic = Hertz::of_contact(effective_modulus, effective_radius);
         let hertz = elastic.constant;
         let ratio = std::f64::consts::PI * yield_stress / (2.0 * effective_modulus);
         let yield_overlap = effective_radius * ratio * ratio;
@@ -257,6 +272,15 @@ impl NormalLaw for ThorntonNing {
     const RECALL: Recall = Recall::UntilApart;
     const YIELDS: bool = true;
     const ACCOUNT: Option<Account> = Some(Account::Plastic);
+
+    fn between(&self, equivalent: Equivalent) -> Self {
+        ThorntonNing::of_contact(
+            self.effective_modulus,
+            0.5 * equivalent.radius,
+            self.yield_stress,
+            self.unloading,
+        )
+    }
 
     fn normal(&self, approach: f64, _: f64, _: Option<f64>, history: &mut NormalState) -> Normal {
         let overlap = 2.0 * approach;

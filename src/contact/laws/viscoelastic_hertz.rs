@@ -20,8 +20,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::hertz::Hertz;
-use crate::contact::law::{Account, Branch, ElasticImpact, History, Normal, NormalLaw, Recall};
+use super::hertz::{effective_modulus, Hertz};
+use crate::contact::law::{
+    Account, Branch, ElasticImpact, Equivalent, History, Normal, NormalLaw, Recall,
+};
 
 /// `[contact.viscoelastic_hertz]`: the law's keys.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -63,6 +65,10 @@ impl super::Keys for Keys {
 /// The constants of the law, in the full overlap.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ViscoelasticHertz {
+    /// `E*` (Pa).
+    effective_modulus: f64,
+    /// Tsuji's `α`.
+    alpha: f64,
     /// The elastic part.
     hertz: Hertz,
     /// `α·√(m*·C*)` (kg^{1/2}·N^{1/2}/m^{3/4}), the dashpot per `x^{1/4}·ẋ`.
@@ -95,10 +101,28 @@ impl ViscoelasticHertz {
         mass: f64,
         alpha: f64,
     ) -> Self {
-        let hertz = Hertz::of_spheres(youngs_modulus, poisson_ratio, radius);
+        ViscoelasticHertz::of_contact(
+            effective_modulus(youngs_modulus, poisson_ratio),
+            0.5 * radius,
+            0.5 * mass,
+            alpha,
+        )
+    }
+
+    /// The law of a contact of effective modulus `E*` (Pa), effective radius `R*` (m) and
+    /// reduced mass `m*` (kg).
+    fn of_contact(
+        effective_modulus: f64,
+        effective_radius: f64,
+        reduced_mass: f64,
+        alpha: f64,
+    ) -> Self {
+        let hertz = Hertz::of_contact(effective_modulus, effective_radius);
         ViscoelasticHertz {
+            effective_modulus,
+            alpha,
             hertz,
-            damping: alpha * (0.5 * mass * hertz.constant).sqrt(),
+            damping: alpha * (reduced_mass * hertz.constant).sqrt(),
         }
     }
 
@@ -114,6 +138,15 @@ impl NormalLaw for ViscoelasticHertz {
     const RECALL: Recall = Recall::UntilApart;
     const RATE: bool = true;
     const ACCOUNT: Option<Account> = Some(Account::Viscous);
+
+    fn between(&self, equivalent: Equivalent) -> Self {
+        ViscoelasticHertz::of_contact(
+            self.effective_modulus,
+            0.5 * equivalent.radius,
+            0.5 * equivalent.mass,
+            self.alpha,
+        )
+    }
 
     fn normal(&self, approach: f64, rate: f64, dt: Option<f64>, history: &mut Dashpot) -> Normal {
         let overlap = 2.0 * approach;

@@ -16,7 +16,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::law::{Account, Branch, ElasticImpact, Normal, NormalLaw, NormalState, Recall};
+use crate::contact::law::{
+    Account, Branch, ElasticImpact, Equivalent, Normal, NormalLaw, NormalState, Recall,
+};
 
 /// `[contact.walton_braun]`: the law's keys.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -103,6 +105,11 @@ impl NormalLaw for WaltonBraun {
     const RECALL: Recall = Recall::UntilApart;
     const YIELDS: bool = true;
     const ACCOUNT: Option<Account> = Some(Account::Plastic);
+
+    /// The stiffnesses are the scene's, in N/m, whatever the elements' size.
+    fn between(&self, _: Equivalent) -> Self {
+        *self
+    }
 
     fn normal(&self, approach: f64, _: f64, _: Option<f64>, history: &mut NormalState) -> Normal {
         let overlap = 2.0 * approach;

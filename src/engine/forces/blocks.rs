@@ -13,7 +13,7 @@ use super::super::parallel::{PairForce, Parallel};
 use super::super::state::Elements;
 use super::super::tally::{Event, Stop, Tally};
 use super::packed::{PackedRun, RUN};
-use crate::contact::law::{Account, Branch, NormalLaw};
+use crate::contact::law::{Account, Body, Branch, NormalLaw};
 use crate::contact::model::ContactModel;
 use crate::contact::pair::{packed_outcome, CentresCoincide, Element, PairOutcome, Pose};
 
@@ -27,6 +27,9 @@ pub(super) struct Columns<'a> {
     vy: &'a [f64],
     angle: &'a [f64],
     spin: &'a [f64],
+    /// Radii and masses in a polydisperse medium, empty in a medium of one size.
+    radius: &'a [f64],
+    mass: &'a [f64],
 }
 
 impl<'a> Columns<'a> {
@@ -41,7 +44,28 @@ impl<'a> Columns<'a> {
             vy: &self.vy[..n],
             angle: &self.angle[..n],
             spin: &self.spin[..n],
+            radius: if self.radius.is_empty() {
+                self.radius
+            } else {
+                &self.radius[..n]
+            },
+            mass: if self.mass.is_empty() {
+                self.mass
+            } else {
+                &self.mass[..n]
+            },
         }
+    }
+
+    /// The bodies of elements i and j in a polydisperse medium (`poly`), else `None`.
+    #[inline(always)]
+    fn bodies(&self, poly: bool, i: usize, j: usize) -> Option<[Body; 2]> {
+        poly.then(|| {
+            [i, j].map(|k| Body {
+                radius: self.radius[k],
+                mass: self.mass[k],
+            })
+        })
     }
 
     /// Element k as the law sees it.
@@ -73,6 +97,8 @@ fn split(e: &mut Elements) -> (Columns<'_>, ForceColumns<'_>) {
         vy: all.vy,
         angle: all.angle,
         spin: all.spin,
+        radius: all.radius,
+        mass: all.mass,
     }
     .cut();
     let n = columns.x.len();
@@ -117,11 +143,11 @@ const fn skips_idle_pairs<M: ContactModel>() -> bool {
     !packed::<M>()
 }
 
-/// Whether the pairs are evaluated in packed runs: a frictionless scene under a law that is
-/// [`NormalLaw::PACKED`], by the law's own choice.
+/// Whether the pairs are evaluated in packed runs: a frictionless scene of elements of one size
+/// under a law that is [`NormalLaw::PACKED`], by the law's own choice.
 #[inline(always)]
 const fn packed<M: ContactModel>() -> bool {
-    M::Law::PACKED && !M::FRICTION
+    M::Law::PACKED && !M::FRICTION && !M::POLY
 }
 
 /// Whether the law books a dissipation.
@@ -224,8 +250,17 @@ fn evaluate_until<M: ContactModel>(
         if dissipates::<M>() && !M::Law::RATE {
             normal += out.normal_dissipation;
         }
-        let torque = if M::FRICTION { out.torque } else { 0.0 };
-        exert(k, i, j, [out.force_on_i.x, out.force_on_i.y, torque]);
+        let (torque_i, torque_j) = if M::FRICTION {
+            (out.torque, out.torque_j)
+        } else {
+            (0.0, 0.0)
+        };
+        exert(
+            k,
+            i,
+            j,
+            [out.force_on_i.x, out.force_on_i.y, torque_i, torque_j],
+        );
         let (touched, loaded, yielded) = firsts::<M>(pair, was_touching, &out, limits.loaded_force);
         if touched | loaded | yielded {
             pair.loaded |= loaded;
@@ -278,7 +313,8 @@ fn evaluate_block<M: ContactModel>(
     let mut one_by_one = |_: usize, pair: &mut Pair, pose: &mut Pose| {
         let (i, j) = (pair.i as usize, pair.j as usize);
         let (ei, ej) = (columns.element(i), columns.element(j));
-        model.pair(&ei, &ej, dt, &mut pair.state, pose)
+        let bodies = columns.bodies(M::POLY, i, j);
+        model.pair(&ei, &ej, bodies, dt, &mut pair.state, pose)
     };
     if !packed::<M>() {
         evaluate_run::<M>(
@@ -298,7 +334,7 @@ fn evaluate_block<M: ContactModel>(
             // A run with a pair whose centres coincide goes one by one, which reports it.
             let stopped = if run.find(&law, radius, &columns, pairs) {
                 let mut found = |k: usize, pair: &mut Pair, _: &mut Pose| {
-                    Ok(packed_outcome(radius, run.contact(k), &mut pair.state))
+                    Ok(packed_outcome([radius; 2], run.contact(k), &mut pair.state))
                 };
                 evaluate_run::<M>(
                     limits, pairs, poses, &mut sums, tally, &mut found, &mut exert,
@@ -397,6 +433,7 @@ fn book(
 
 /// The fault of a pair pass that stopped.
 fn fault(medium: &Medium, radius: f64, stop: Stop) -> Fault {
+    let radius = medium.smallest_radius(radius);
     let pair = |i, j| format!("elements {i} and {j}");
     match stop {
         Stop::Coincide(i, j) => medium.overlap(pair(i, j), radius, radius),
@@ -404,10 +441,10 @@ fn fault(medium: &Medium, radius: f64, stop: Stop) -> Fault {
     }
 }
 
-/// The limits of a medium of elements of `radius`.
+/// The limits of a medium of elements of `radius` (its smallest, in a polydisperse medium).
 pub(super) fn limits(medium: &Medium, radius: f64) -> Limits {
     Limits {
-        safe_approach: medium.settings.max_approach_over_r * radius,
+        safe_approach: medium.settings.max_approach_over_r * medium.smallest_radius(radius),
         loaded_force: medium.settings.loaded_force,
     }
 }
@@ -454,7 +491,7 @@ pub(super) fn serial_pairs<M: ContactModel>(
                 fy[j] -= f[1];
                 if M::FRICTION {
                     torque[i] += f[2];
-                    torque[j] += f[2];
+                    torque[j] += f[3];
                 }
             });
             stop = book(

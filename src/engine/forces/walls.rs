@@ -41,7 +41,12 @@ fn wall_force<M: ContactModel>(
     dt: Option<f64>,
     safe_approach: f64,
 ) -> Result<(), Fault> {
-    let radius = model.radius();
+    let body = if M::POLY {
+        medium.elements.body(k)
+    } else {
+        None
+    };
+    let radius = model.radius_of(body);
     let distance = medium.wall_distances(width, k)[wall];
     let shear = if M::WALL_FRICTION {
         medium.wall_shear[k][wall]
@@ -73,7 +78,7 @@ fn wall_force<M: ContactModel>(
             dt,
         }
     });
-    let out = model.wall(inward, distance, shear, slip);
+    let out = model.wall(inward, distance, shear, slip, body);
     medium.plane_contacts.push(PlaneContact {
         element: k as u32,
         wall: wall as u8,

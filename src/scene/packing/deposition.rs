@@ -8,6 +8,10 @@
 //! The result is a random packing with area fraction near 0.82 in which every disc touches its
 //! supports exactly (d = 2r up to round-off). A drop that ends in a configuration this simple
 //! rule cannot settle (a support above the disc) is discarded and redrawn.
+//!
+//! Discs of several radii (`packing.radius_distribution`) deposit by the same rule, each with
+//! its own radius: a disc of radius r touches disc k at `d = r + r_k`, rolls on an arc of radius
+//! `r + r_pivot` and meets the walls at `r` from them. A redrawn drop keeps its radius.
 
 use super::{Grid, Rng01};
 
@@ -31,19 +35,26 @@ enum Motion {
     },
 }
 
-/// Deposits `count` discs in a box of width `width`; `Err` with a reason if it cannot.
+/// Deposits discs of radii `radii`, in their order, in a box of width `width`; `Err` with a
+/// reason if it cannot.
 pub fn deposit(
-    count: usize,
     width: f64,
-    radius: f64,
+    radii: &[f64],
     rng: &mut impl Rng01,
 ) -> Result<Vec<[f64; 2]>, String> {
-    let mut grid = Grid::new(width, 2.0 * radius);
-    let mut centres: Vec<[f64; 2]> = Vec::with_capacity(count);
+    let largest = radii.iter().copied().fold(0.0, f64::max);
+    let mut grid = Grid::new(width, 2.0 * largest);
+    let mut centres: Vec<[f64; 2]> = Vec::with_capacity(radii.len());
     let mut redraws = 0;
-    while centres.len() < count {
+    while centres.len() < radii.len() {
+        let radius = radii[centres.len()];
         let x = radius + rng.uniform() * (width - 2.0 * radius);
-        match settle(x, &centres, &grid, width, radius, rng) {
+        let drop = Drop {
+            radius,
+            largest,
+            radii: &radii[..centres.len()],
+        };
+        match settle(x, &centres, &grid, width, drop, rng) {
             Some(c) => {
                 grid.insert(centres.len(), c);
                 centres.push(c);
@@ -63,15 +74,30 @@ pub fn deposit(
     Ok(centres)
 }
 
+/// A disc being dropped: its radius, the largest of all, and the radii of those down already.
+#[derive(Clone, Copy)]
+struct Drop<'a> {
+    radius: f64,
+    largest: f64,
+    radii: &'a [f64],
+}
+
+impl Drop<'_> {
+    /// The distance at which the disc touches disc k.
+    fn contact(&self, k: usize) -> f64 {
+        self.radius + self.radii[k]
+    }
+}
+
 fn settle(
     x: f64,
     centres: &[[f64; 2]],
     grid: &Grid,
     width: f64,
-    radius: f64,
+    drop: Drop,
     rng: &mut impl Rng01,
 ) -> Option<[f64; 2]> {
-    let diameter = 2.0 * radius;
+    let radius = drop.radius;
     let mut motion = Motion::Falling {
         x,
         from_y: f64::INFINITY,
@@ -82,17 +108,18 @@ fn settle(
             Motion::Falling { x, from_y, skip } => {
                 // The highest disc below whose top the falling disc first meets.
                 let mut best: Option<(usize, f64)> = None;
-                for k in grid.near_column(x, diameter) {
+                for k in grid.near_column(x, radius + drop.largest) {
                     let [xk, yk] = centres[k];
                     let dx = x - xk;
-                    if Some(k) == skip || dx.abs() >= diameter {
+                    let contact = drop.contact(k);
+                    if Some(k) == skip || dx.abs() >= contact {
                         continue;
                     }
-                    let y = yk + (diameter * diameter - dx * dx).sqrt();
+                    let y = yk + (contact * contact - dx * dx).sqrt();
                     // A disc the drop touches as it starts falling (it rolled off a pivot's
                     // equator onto it) may lie a rounding error above the start: it is met at
                     // once, not fallen through.
-                    if y <= from_y + TOUCHING * diameter && best.is_none_or(|(_, b)| y > b) {
+                    if y <= from_y + TOUCHING * contact && best.is_none_or(|(_, b)| y > b) {
                         best = Some((k, y));
                     }
                 }
@@ -103,6 +130,7 @@ fn settle(
             }
             Motion::Rolling { pivot, at } => {
                 let [px, py] = centres[pivot];
+                let arc = drop.contact(pivot);
                 let side = if at[0] > px {
                     1.0
                 } else if at[0] < px {
@@ -116,10 +144,7 @@ fn settle(
                 let angle_of = |c: [f64; 2]| (side * (c[0] - px)).atan2(c[1] - py);
                 let start = angle_of(at);
                 let on_arc = |angle: f64| {
-                    [
-                        px + side * diameter * angle.sin(),
-                        py + diameter * angle.cos(),
-                    ]
+                    [px + side * arc * angle.sin(), py + arc * angle.cos()]
                 };
                 let mut first: Option<(f64, Option<usize>)> = None;
                 let mut consider = |angle: f64, what: Option<usize>| {
@@ -131,27 +156,28 @@ fn settle(
                 // Direction of motion along the arc at the start.
                 let heading = [side * start.cos(), -start.sin()];
                 let wall_x = if side > 0.0 { width - radius } else { radius };
-                let reach = side * (wall_x - px) / diameter;
+                let reach = side * (wall_x - px) / arc;
                 if (0.0..=1.0).contains(&reach) {
                     // A disc that starts at the wall (dropped at x = W − r, or handed on there by
                     // a roll) may find the wall's angle a rounding error behind its own: it
                     // meets the wall at once, instead of rolling on through it.
                     consider(reach.asin().max(start), None);
                 }
-                for k in grid.near(px, py, 2.0 * diameter) {
+                for k in grid.near(px, py, arc + radius + drop.largest) {
                     if k == pivot {
                         continue;
                     }
                     let [kx, ky] = centres[k];
+                    let contact = drop.contact(k);
                     let away = [at[0] - kx, at[1] - ky];
-                    if away[0].hypot(away[1]) <= diameter * (1.0 + TOUCHING) {
+                    if away[0].hypot(away[1]) <= contact * (1.0 + TOUCHING) {
                         // Touching already: an event now if the roll presses into it.
                         if away[0] * heading[0] + away[1] * heading[1] < 0.0 {
                             consider(start, Some(k));
                         }
                         continue;
                     }
-                    for point in circle_intersections([px, py], centres[k], diameter) {
+                    for point in circle_intersections([px, py], arc, centres[k], contact) {
                         let angle = angle_of(point);
                         if angle > start {
                             consider(angle, Some(k));
@@ -159,7 +185,7 @@ fn settle(
                     }
                 }
                 match first {
-                    None if py - radius <= 1e-12 * radius => {
+                    None if py - drop.radii[pivot] <= 1e-12 * drop.radii[pivot] => {
                         return Some(on_arc(std::f64::consts::FRAC_PI_2));
                     }
                     None => {
@@ -200,16 +226,24 @@ fn holds(c: [f64; 2], a: [f64; 2], b: [f64; 2]) -> bool {
     nb[0].abs() * na[1] + na[0].abs() * nb[1] > 0.0
 }
 
-/// The points at distance `d` from both `a` and `b`.
-fn circle_intersections(a: [f64; 2], b: [f64; 2], d: f64) -> Vec<[f64; 2]> {
+/// The points at distance `da` from `a` and `db` from `b`.
+fn circle_intersections(a: [f64; 2], da: f64, b: [f64; 2], db: f64) -> Vec<[f64; 2]> {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let distance = dx.hypot(dy);
-    if distance == 0.0 || distance >= 2.0 * d {
+    if distance == 0.0 || distance >= da + db || distance <= (da - db).abs() {
         return Vec::new();
     }
-    let half = 0.5 * distance;
-    let h = (d * d - half * half).sqrt();
-    let (mx, my) = (a[0] + 0.5 * dx, a[1] + 0.5 * dy);
     let (ux, uy) = (-dy / distance, dx / distance);
+    if da == db {
+        // Equal distances: the midpoint, as the discs of one radius always had it.
+        let half = 0.5 * distance;
+        let h = (da * da - half * half).sqrt();
+        let (mx, my) = (a[0] + 0.5 * dx, a[1] + 0.5 * dy);
+        return vec![[mx + h * ux, my + h * uy], [mx - h * ux, my - h * uy]];
+    }
+    // The foot on the line a–b, `along` from a, and the height above it.
+    let along = (da * da - db * db + distance * distance) / (2.0 * distance);
+    let h = (da * da - along * along).max(0.0).sqrt();
+    let (mx, my) = (a[0] + along * dx / distance, a[1] + along * dy / distance);
     vec![[mx + h * ux, my + h * uy], [mx - h * ux, my - h * uy]]
 }

@@ -12,7 +12,7 @@ use std::path::Path;
 use rand_core::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
-use super::{InputError, PackingKind, Scene, Setting, Top};
+use super::{InputError, PackingKind, RadiusDistribution, Scene, Setting, Top};
 use crate::cells::close_pairs;
 
 pub use file::write as write_file;
@@ -26,14 +26,80 @@ pub struct Motion {
     pub spin: f64,
 }
 
-/// A packing: the centres, and the elements' initial motion when a packing file gives one
-/// (empty: every element at rest).
+/// A packing: the centres, the elements' initial motion when a packing file gives one (empty:
+/// every element at rest), and their radii when they are not all `material.radius` (empty: a
+/// packing of one size).
 #[derive(Clone, Debug, Default)]
 pub struct Packed {
     /// The centres (m).
     pub centres: Vec<[f64; 2]>,
     /// Each element's initial motion, or none.
     pub motion: Vec<Motion>,
+    /// Each element's radius (m), or none.
+    pub radii: Vec<f64>,
+}
+
+/// `count` radii drawn from `distribution` (none for [`RadiusDistribution::Mono`]); the
+/// log-normal's normal deviates by Box and Muller's transform of two uniform ones.
+fn draw_radii(distribution: RadiusDistribution, count: usize, rng: &mut impl Rng01) -> Vec<f64> {
+    match distribution {
+        RadiusDistribution::Mono => Vec::new(),
+        RadiusDistribution::Uniform([low, high]) => (0..count)
+            .map(|_| low + rng.uniform() * (high - low))
+            .collect(),
+        RadiusDistribution::Lognormal { median, sigma } => (0..count)
+            .map(|_| {
+                let (u, v) = (1.0 - rng.uniform(), rng.uniform());
+                let normal = (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos();
+                median * (sigma * normal).exp()
+            })
+            .collect(),
+    }
+}
+
+/// The radius of every element: `radii` given, or `radius` for all.
+#[derive(Clone, Copy)]
+pub struct Radii<'a> {
+    /// The one radius (m) of a packing of one size.
+    pub radius: f64,
+    /// Each element's radius (m), or empty.
+    pub radii: &'a [f64],
+}
+
+impl Radii<'_> {
+    /// Every element of radius `radius` (m).
+    pub fn one(radius: f64) -> Radii<'static> {
+        Radii { radius, radii: &[] }
+    }
+
+    /// Element k's radius (m).
+    pub fn of(&self, k: usize) -> f64 {
+        self.radii.get(k).copied().unwrap_or(self.radius)
+    }
+
+    /// The largest radius (m).
+    pub fn largest(&self) -> f64 {
+        self.radii.iter().copied().fold(
+            if self.radii.is_empty() {
+                self.radius
+            } else {
+                0.0
+            },
+            f64::max,
+        )
+    }
+
+    /// The smallest radius (m).
+    pub fn smallest(&self) -> f64 {
+        self.radii.iter().copied().fold(
+            if self.radii.is_empty() {
+                self.radius
+            } else {
+                f64::INFINITY
+            },
+            f64::min,
+        )
+    }
 }
 
 /// Relative tolerance of the overlap and box checks: touching discs made by the generators sit
@@ -83,8 +149,12 @@ pub fn generate(scene: &Scene, scene_file: &Path) -> Result<Packed, InputError> 
         Top::Rough => p.count,
         Top::Flat => p.count + 3 * row,
     };
+    let mut radii = draw_radii(p.radius_distribution, made, &mut rng);
     let generated = match p.kind {
-        PackingKind::Deposition => deposition::deposit(made, p.width, radius, &mut rng),
+        PackingKind::Deposition if radii.is_empty() => {
+            deposition::deposit(p.width, &vec![radius; made], &mut rng)
+        }
+        PackingKind::Deposition => deposition::deposit(p.width, &radii, &mut rng),
         PackingKind::Loose => loose::loose(made, p.width, radius, p.fraction, &mut rng),
         PackingKind::Lattice => lattice::lattice(made, p.width, radius, p.jitter, &mut rng),
         PackingKind::Column => Ok((0..made)
@@ -94,19 +164,27 @@ pub fn generate(scene: &Scene, scene_file: &Path) -> Result<Packed, InputError> 
             let path = scene_dir.join(p.file.as_ref().expect("validated: file is set"));
             let listing = file::read(&path)
                 .map_err(|e| InputError::new(path.display().to_string(), "packing.file", e))?;
-            if let Some(k) = listing.radii.iter().flatten().position(|&r| r != radius) {
+            if let Some(k) = listing
+                .radii
+                .iter()
+                .flatten()
+                .position(|&r| !(r > 0.0 && r.is_finite()))
+            {
                 return Err(InputError::new(
                     path.display().to_string(),
                     "packing.file",
                     format!(
-                        "line {}: `radius` = {} m, but every element has material.radius = {} m \
-                         (a packing of several radii is not supported yet)",
+                        "line {}: `radius` = {} m; a radius must be a finite number > 0 m",
                         k + 2,
                         listing.radii.as_ref().expect("found in it")[k],
-                        radius
                     ),
                 ));
             }
+            // A file whose radii are all the scene's is a packing of one size.
+            let radii = listing
+                .radii
+                .filter(|radii| radii.iter().any(|&r| r != radius))
+                .unwrap_or_default();
             let centres = listing.centres;
             if centres.len() != p.count {
                 return Err(InputError::new(
@@ -120,28 +198,47 @@ pub fn generate(scene: &Scene, scene_file: &Path) -> Result<Packed, InputError> 
                     ),
                 ));
             }
-            check(&centres, p.width, radius, |k| format!("line {}", k + 2))
+            let sizes = Radii {
+                radius,
+                radii: &radii,
+            };
+            check(&centres, p.width, sizes, |k| format!("line {}", k + 2))
                 .map_err(|e| InputError::new(path.display().to_string(), "packing.file", e))?;
             return Ok(Packed {
-                centres: fits(centres, scene, origin)?,
+                centres: fits(centres, sizes, scene, origin)?,
                 motion: listing.motion.unwrap_or_default(),
+                radii,
             });
         }
     }
     .map_err(|e| InputError::new(origin, "packing.kind", e))?;
-    let generated = lowest(generated, p.count);
-    check(&generated, p.width, radius, |k| format!("element {k}"))
+    let kept = lowest(&generated, p.count);
+    let generated: Vec<[f64; 2]> = kept.iter().map(|&k| generated[k]).collect();
+    if !radii.is_empty() {
+        radii = kept.iter().map(|&k| radii[k]).collect();
+    }
+    let sizes = Radii {
+        radius,
+        radii: &radii,
+    };
+    check(&generated, p.width, sizes, |k| format!("element {k}"))
         .map_err(|e| InputError::new(origin, "packing.kind", format!("generator defect: {e}")))?;
     Ok(Packed {
-        centres: fits(generated, scene, origin)?,
+        centres: fits(generated, sizes, scene, origin)?,
         motion: Vec::new(),
+        radii,
     })
 }
 
 /// The packing must fit under `packing.height` when one is given.
-fn fits(centres: Vec<[f64; 2]>, scene: &Scene, origin: &str) -> Result<Vec<[f64; 2]>, InputError> {
+fn fits(
+    centres: Vec<[f64; 2]>,
+    radii: Radii,
+    scene: &Scene,
+    origin: &str,
+) -> Result<Vec<[f64; 2]>, InputError> {
     if let Setting::Value(height) = scene.packing.height {
-        let top = top_of(&centres) + scene.material.radius;
+        let top = top_of(&centres, radii);
         if top > height {
             return Err(InputError::new(
                 origin,
@@ -168,21 +265,32 @@ fn fits(centres: Vec<[f64; 2]>, scene: &Scene, origin: &str) -> Result<Vec<[f64;
     Ok(centres)
 }
 
-/// The `count` elements with the lowest centres (ties: the lower index), in their order: the
-/// packing cut level at the height of the highest kept centre (`packing.top = "flat"`).
-fn lowest(centres: Vec<[f64; 2]>, count: usize) -> Vec<[f64; 2]> {
-    if centres.len() <= count {
-        return centres;
-    }
+/// The indices of the `count` elements with the lowest centres (ties: the lower index), in
+/// their order: the packing cut level at the height of the highest kept centre
+/// (`packing.top = "flat"`).
+fn lowest(centres: &[[f64; 2]], count: usize) -> Vec<usize> {
     let mut order: Vec<usize> = (0..centres.len()).collect();
+    if centres.len() <= count {
+        return order;
+    }
     order.sort_by(|&a, &b| centres[a][1].total_cmp(&centres[b][1]).then(a.cmp(&b)));
     let mut kept = order[..count].to_vec();
     kept.sort_unstable();
-    kept.into_iter().map(|k| centres[k]).collect()
+    kept
+}
+
+/// Height of the packing's top: of the highest element's top.
+pub fn top_of(centres: &[[f64; 2]], radii: Radii) -> f64 {
+    if radii.radii.is_empty() {
+        return highest_centre(centres) + radii.radius;
+    }
+    (0..centres.len())
+        .map(|k| centres[k][1] + radii.of(k))
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// Height of the highest centre.
-pub fn top_of(centres: &[[f64; 2]]) -> f64 {
+fn highest_centre(centres: &[[f64; 2]]) -> f64 {
     centres
         .iter()
         .map(|c| c[1])
@@ -196,11 +304,12 @@ const MAX_HEIGHT: f64 = 1e6;
 pub fn check(
     centres: &[[f64; 2]],
     width: f64,
-    radius: f64,
+    radii: Radii,
     name: impl Fn(usize) -> String,
 ) -> Result<(), String> {
-    let slack = TOLERANCE * radius;
     for (k, &[x, y]) in centres.iter().enumerate() {
+        let radius = radii.of(k);
+        let slack = TOLERANCE * radius;
         if x < radius - slack || x > width - radius + slack || y < radius - slack {
             return Err(format!(
                 "{}: centre ({x}, {y}) is outside the box: need {radius} ≤ x ≤ {} and y ≥ \
@@ -221,14 +330,20 @@ pub fn check(
     }
     let xs: Vec<f64> = centres.iter().map(|c| c[0]).collect();
     let ys: Vec<f64> = centres.iter().map(|c| c[1]).collect();
-    if let Some(&(i, j)) = close_pairs(&xs, &ys, 2.0 * radius * (1.0 - TOLERANCE)).first() {
+    let close = close_pairs(&xs, &ys, 2.0 * radii.largest() * (1.0 - TOLERANCE));
+    let overlapping = close.iter().find(|&&(i, j)| {
+        let (i, j) = (i as usize, j as usize);
+        let contact = radii.of(i) + radii.of(j);
+        (xs[i] - xs[j]).hypot(ys[i] - ys[j]) < contact * (1.0 - TOLERANCE)
+    });
+    if let Some(&(i, j)) = overlapping {
         let (i, j) = (i as usize, j as usize);
         let distance = (xs[i] - xs[j]).hypot(ys[i] - ys[j]);
         return Err(format!(
-            "{} and {} overlap: centres {distance} m apart, less than 2r = {} m",
+            "{} and {} overlap: centres {distance} m apart, less than r_i + r_j = {} m",
             name(i),
             name(j),
-            2.0 * radius
+            radii.of(i) + radii.of(j)
         ));
     }
     Ok(())
@@ -302,7 +417,7 @@ mod tests {
     /// Area fraction of the elements whose centres lie in the middle 60 % of the height, away
     /// from the floor and the free top.
     fn bulk_fraction(centres: &[[f64; 2]], width: f64, radius: f64) -> f64 {
-        let top = top_of(centres);
+        let top = highest_centre(centres);
         let (low, high) = (0.2 * top, 0.8 * top);
         let inside = centres
             .iter()
@@ -377,11 +492,11 @@ mod tests {
 
     #[test]
     fn overlaps_and_escapes_are_named() {
-        let overlap = check(&[[0.02, 0.02], [0.035, 0.02]], 1.0, 0.01, |k| {
+        let overlap = check(&[[0.02, 0.02], [0.035, 0.02]], 1.0, Radii::one(0.01), |k| {
             format!("line {}", k + 2)
         });
         assert!(overlap.unwrap_err().contains("line 2 and line 3"));
-        let outside = check(&[[0.005, 0.02]], 1.0, 0.01, |k| format!("line {}", k + 2));
+        let outside = check(&[[0.005, 0.02]], 1.0, Radii::one(0.01), |k| format!("line {}", k + 2));
         assert!(outside.unwrap_err().contains("line 2"));
     }
 

@@ -8,15 +8,23 @@
 //! change of its body angle minus the change of the line's angle since separation, wrapped to
 //! (−π, π]. A flat deeper than `r/2` covers a half of the element: `φ = π`, any turn passes.
 //! Otherwise the pair starts fresh; what it dissipated stays booked in the ledger.
+//!
+//! Between unequal elements (docs/model.md §16) the flat is the chord of radius `a` the two
+//! circles share, `a² = 2·(2R*)·δ_k` to first order (`2δ_k` is the overlap, shared between the
+//! caps in inverse proportion to the radii), and each element's own flat angle follows from
+//! `sin²(φ_k/2) = a²/r_k² = (2δ_k/(2R*))·(2R*/r_k)²`: the law's radius is `2R*`, and for equal
+//! elements the ratio is exactly 1.
 
 use super::normal::NormalState;
 use super::DanylenkoMykulyak;
 use crate::contact::pair::SeparationPose;
 
-/// The angle `φ = 2·arcsin(√(2δ_k/r))` within which a flat of depth `δ_k` is still met: each
-/// element's turn is held to it (π once `2δ_k/r ≥ 1`).
-pub fn flat_angle(law: &DanylenkoMykulyak, residual_approach: f64) -> f64 {
-    let sine_squared = 2.0 * residual_approach / law.radius;
+/// The angle `φ = 2·arcsin(√(2δ_k/r))` within which a flat of depth `δ_k` is still met on an
+/// element of radius `radius` (the law's own for equal elements): its turn is held to it (π
+/// once the sine reaches 1).
+pub fn flat_angle(law: &DanylenkoMykulyak, residual_approach: f64, radius: f64) -> f64 {
+    let ratio = law.radius / radius;
+    let sine_squared = 2.0 * residual_approach / law.radius * (ratio * ratio);
     if sine_squared >= 1.0 {
         std::f64::consts::PI
     } else {
@@ -30,19 +38,21 @@ fn wrap(angle: f64) -> f64 {
     angle - turns * std::f64::consts::TAU
 }
 
-/// The normal state a pair brings into a new contact: its memory if the flats still face each
-/// other (eq. 6), else a fresh state.
+/// The normal state a pair of elements of radii `radii` brings into a new contact: its memory
+/// if the flats still face each other (eq. 6), else a fresh state.
 pub fn recall(
     law: &DanylenkoMykulyak,
     remembered: NormalState,
     at_separation: SeparationPose,
     now: SeparationPose,
+    [radius_i, radius_j]: [f64; 2],
 ) -> NormalState {
-    let limit = flat_angle(law, remembered.residual_approach);
+    let limit_i = flat_angle(law, remembered.residual_approach, radius_i);
+    let limit_j = flat_angle(law, remembered.residual_approach, radius_j);
     let line_turn = now.line_angle - at_separation.line_angle;
     let turn_i = wrap(now.angle_i - at_separation.angle_i - line_turn);
     let turn_j = wrap(now.angle_j - at_separation.angle_j - line_turn);
-    if turn_i.abs() <= limit && turn_j.abs() <= limit {
+    if turn_i.abs() <= limit_i && turn_j.abs() <= limit_j {
         remembered
     } else {
         NormalState::default()
@@ -71,25 +81,25 @@ mod tests {
     fn flat_angle_of_a_shallow_flat() {
         // For δ_k ≪ r, φ ≈ 2√(2δ_k/r).
         let law = paper_law(1e9);
-        let phi = flat_angle(&law, 1e-7);
+        let phi = flat_angle(&law, 1e-7, law.radius);
         assert!((phi / (2.0 * (2e-7f64 / 0.01).sqrt()) - 1.0).abs() < 1e-5);
-        assert_eq!(flat_angle(&law, 0.006), std::f64::consts::PI);
+        assert_eq!(flat_angle(&law, 0.006, law.radius), std::f64::consts::PI);
     }
 
     #[test]
     fn memory_survives_a_small_turn_and_is_lost_past_phi() {
         let law = paper_law(1e9);
-        let phi = flat_angle(&law, flat().residual_approach);
+        let phi = flat_angle(&law, flat().residual_approach, law.radius);
         let small = SeparationPose {
             angle_i: POSE.angle_i + 0.9 * phi,
             ..POSE
         };
-        assert_eq!(recall(&law, flat(), POSE, small), flat());
+        assert_eq!(recall(&law, flat(), POSE, small, [law.radius; 2]), flat());
         let large = SeparationPose {
             angle_j: POSE.angle_j - 1.1 * phi,
             ..POSE
         };
-        assert_eq!(recall(&law, flat(), POSE, large), NormalState::default());
+        assert_eq!(recall(&law, flat(), POSE, large, [law.radius; 2]), NormalState::default());
     }
 
     #[test]
@@ -101,11 +111,11 @@ mod tests {
             angle_j: POSE.angle_j + 2.5,
             line_angle: POSE.line_angle + 2.5,
         };
-        assert_eq!(recall(&law, flat(), POSE, turned), flat());
+        assert_eq!(recall(&law, flat(), POSE, turned, [law.radius; 2]), flat());
         let full_turn = SeparationPose {
             angle_i: POSE.angle_i + std::f64::consts::TAU,
             ..POSE
         };
-        assert_eq!(recall(&law, flat(), POSE, full_turn), flat());
+        assert_eq!(recall(&law, flat(), POSE, full_turn, [law.radius; 2]), flat());
     }
 }

@@ -19,7 +19,9 @@ use serde::{Deserialize, Serialize};
 
 use self::energy::{plastic_dissipation, stored_normal_energy, wall_energy};
 use self::normal::{hertz_force, hertz_stiffness, normal_force_as, NormalState};
-use crate::contact::law::{Account, Branch, ElasticImpact, Normal, NormalLaw, Recall, WithLaw};
+use crate::contact::law::{
+    Account, Branch, ElasticImpact, Equivalent, Normal, NormalLaw, Recall, WithLaw,
+};
 use crate::contact::model::{compose, ContactModel, WithModel};
 use crate::contact::pair::{
     CentresCoincide, Element, PairOutcome, PairState, Pose, SeparationPose,
@@ -81,6 +83,18 @@ impl DanylenkoMykulyak {
         self.plastic_slope().powi(3) / (self.hertz * self.hertz)
     }
 
+    /// The law of the same material between two equal elements of radius `radius` (m): `C`
+    /// grows as `√r` (eq. 2), and the plastic slope and the yield approach follow from it and
+    /// `r` (docs/model.md §16).
+    #[inline(always)]
+    pub fn between(&self, radius: f64) -> Self {
+        DanylenkoMykulyak {
+            radius,
+            hertz: self.hertz * (radius / self.radius).sqrt(),
+            ..*self
+        }
+    }
+
     /// True when the law can yield, i.e. `P_pl` is finite.
     pub fn is_plastic(&self) -> bool {
         self.plastic_limit.is_finite()
@@ -120,7 +134,7 @@ pub fn evaluate(
     impl WithModel for Once<'_> {
         type Output = Result<PairOutcome, CentresCoincide>;
         fn apply<M: ContactModel>(self, model: M) -> Self::Output {
-            model.pair(self.i, self.j, self.dt, self.state, self.pose)
+            model.pair(self.i, self.j, None, self.dt, self.state, self.pose)
         }
     }
     impl WithLaw for Once<'_> {
@@ -194,13 +208,19 @@ impl<const PLASTIC: bool, const MEMORY: bool> NormalLaw for Variant<PLASTIC, MEM
         stored_normal_energy(&self.0, approach, *history)
     }
 
+    #[inline(always)]
+    fn between(&self, equivalent: Equivalent) -> Self {
+        Variant(self.0.between(equivalent.radius))
+    }
+
     fn recall(
         &self,
         history: NormalState,
         then: SeparationPose,
         now: SeparationPose,
+        radii: [f64; 2],
     ) -> NormalState {
-        memory::recall(&self.0, history, then, now)
+        memory::recall(&self.0, history, then, now, radii)
     }
 
     #[inline(always)]
