@@ -145,9 +145,12 @@ fn every_packing_kind_stays_inside_the_box_without_overlaps() {
             );
             let centres = generate(&scene, Path::new("small.toml")).unwrap().centres;
             assert_eq!(centres.len(), scene.packing.count);
-            check(&centres, scene.packing.width, Radii::one(scene.material.radius), |k| {
-                k.to_string()
-            })
+            check(
+                &centres,
+                scene.packing.width,
+                Radii::one(scene.material.radius),
+                |k| k.to_string(),
+            )
             .unwrap();
         }
     }
@@ -162,7 +165,10 @@ fn a_flat_top_keeps_the_count_and_puts_a_whole_row_within_a_diameter_of_the_top(
         let centres = generate(&scene, Path::new("small.toml")).unwrap().centres;
         assert_eq!(centres.len(), scene.packing.count);
         let r = scene.material.radius;
-        check(&centres, scene.packing.width, Radii::one(r), |k| k.to_string()).unwrap();
+        check(&centres, scene.packing.width, Radii::one(r), |k| {
+            k.to_string()
+        })
+        .unwrap();
         let top = dem2d::scene::packing::top_of(&centres, Radii::one(0.0));
         centres.iter().filter(|c| top - c[1] < 2.0 * r).count()
     };
@@ -410,9 +416,12 @@ fn deposition_fills_boxes_one_or_two_elements_wide() {
         );
         let centres = generate(&scene, Path::new("small.toml")).unwrap().centres;
         assert_eq!(centres.len(), 6, "width {width}");
-        check(&centres, scene.packing.width, Radii::one(scene.material.radius), |k| {
-            format!("{k}")
-        })
+        check(
+            &centres,
+            scene.packing.width,
+            Radii::one(scene.material.radius),
+            |k| format!("{k}"),
+        )
         .unwrap();
     }
 }

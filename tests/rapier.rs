@@ -167,7 +167,10 @@ fn the_pair_list_misses_no_contact() {
     let centres: Vec<[f64; 2]> = placements.iter().map(|p| p.position).collect();
     let boundaries = dem2d::engine::Boundaries {
         width: scene.packing.width,
-        piston_y: dem2d::scene::packing::top_of(&centres, dem2d::scene::packing::Radii::one(law.radius())),
+        piston_y: dem2d::scene::packing::top_of(
+            &centres,
+            dem2d::scene::packing::Radii::one(law.radius()),
+        ),
         piston_mass: 1.0,
         piston_velocity: 0.0,
         drive: dem2d::engine::PistonDrive::Load(Arc::new(dem2d::run::drive::Drive {

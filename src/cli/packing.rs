@@ -1,4 +1,5 @@
-//! `dem2d packing`: a scene's initial packing written as a CSV of centres.
+//! `dem2d packing`: a scene's initial packing written as a CSV of centres (and radii, for a
+//! polydisperse one), and drawn as its discs.
 
 use std::path::PathBuf;
 
@@ -18,6 +19,9 @@ pub(super) struct Packing {
     /// The CSV file to write.
     #[arg(long)]
     out: PathBuf,
+    /// Also draw the packing's discs into this SVG file.
+    #[arg(long)]
+    svg: Option<PathBuf>,
 }
 
 impl Packing {
@@ -25,8 +29,16 @@ impl Packing {
         let (loaded, path) = Scene::load(&self.scene, &self.set)?;
         let resolved = Resolved::new(&loaded, &path)?;
         let out = &self.out;
-        write_file(out, &resolved.centres)
+        write_file(out, &resolved.centres, &resolved.radii)
             .map_err(|e| Failure::Output(format!("cannot write {}: {e}", out.display())))?;
+        if let Some(svg) = &self.svg {
+            let width = resolved.scene.packing.width;
+            let drawing =
+                dem2d::output::packing::svg(&resolved.centres, resolved.radii(), width, 800.0);
+            std::fs::write(svg, drawing)
+                .map_err(|e| Failure::Output(format!("cannot write {}: {e}", svg.display())))?;
+            tell!("drew the packing into {}", svg.display());
+        }
         tell!(
             "wrote {} centres to {}",
             resolved.centres.len(),

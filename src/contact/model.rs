@@ -123,8 +123,8 @@ pub struct Model<L, const FRICTION: bool, const WALL_FRICTION: bool, const POLY:
     pub tangential: Tangential,
 }
 
-impl<L: NormalLaw, const FRICTION: bool, const WALL_FRICTION: bool, const POLY: bool>
-    ContactModel for Model<L, FRICTION, WALL_FRICTION, POLY>
+impl<L: NormalLaw, const FRICTION: bool, const WALL_FRICTION: bool, const POLY: bool> ContactModel
+    for Model<L, FRICTION, WALL_FRICTION, POLY>
 {
     type Law = L;
     const FRICTION: bool = FRICTION;

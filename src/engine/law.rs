@@ -10,7 +10,9 @@ use super::fault::Fault;
 use super::forces;
 use super::medium::Medium;
 use super::setup::Sizes;
-use crate::contact::law::{Account, ElasticImpact, Equivalent, History, NormalLaw, Recall, WithLaw};
+use crate::contact::law::{
+    Account, ElasticImpact, Equivalent, History, NormalLaw, Recall, WithLaw,
+};
 use crate::contact::laws::Builtin;
 use crate::contact::model::{compose, compose_polydisperse, ContactModel, WithModel};
 use crate::contact::pair::PairState;

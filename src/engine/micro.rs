@@ -160,9 +160,9 @@ pub(super) fn element_stresses(medium: &Medium, radius: f64) -> Vec<Symmetric> {
         .iter()
         .enumerate()
         .map(|(k, v)| {
-            let volume = e
-                .body(k)
-                .map_or(volume, |body| 2.0 * std::f64::consts::PI * body.radius.powi(3));
+            let volume = e.body(k).map_or(volume, |body| {
+                2.0 * std::f64::consts::PI * body.radius.powi(3)
+            });
             let [xx, xy, yx, yy] = v.0;
             [xx / volume, yy / volume, 0.5 * (xy + yx) / volume]
         })

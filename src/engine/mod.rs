@@ -38,9 +38,7 @@ pub use self::core::Core;
 pub use self::fault::{short, Fault};
 pub use self::law::Law;
 pub use self::pairs::Pair;
-pub use self::setup::{
-    Boundaries, Inertia, Load, PistonDrive, Placement, Settings, Sizes, Stroke,
-};
+pub use self::setup::{Boundaries, Inertia, Load, PistonDrive, Placement, Settings, Sizes, Stroke};
 
 /// An engine: moves the elements of a [`Core`] one step at a time.
 pub trait Engine {

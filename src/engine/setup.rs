@@ -62,7 +62,9 @@ impl Sizes {
     pub fn radius_range(&self) -> (f64, f64) {
         self.radius
             .iter()
-            .fold((f64::INFINITY, 0.0), |(low, high), &r| (low.min(r), high.max(r)))
+            .fold((f64::INFINITY, 0.0), |(low, high), &r| {
+                (low.min(r), high.max(r))
+            })
     }
 
     /// The element of least mass: its mass and moment.

@@ -329,6 +329,22 @@ pub struct Summary {
     /// energy error); left out of `summary.json` when there is none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
+    /// The sizes of a polydisperse packing; left out for a packing of one size.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub packing: Option<PackingSizes>,
+}
+
+/// The sizes of a polydisperse packing and how densely it starts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PackingSizes {
+    /// The smallest radius (m).
+    pub radius_min: f64,
+    /// The mean radius (m).
+    pub radius_mean: f64,
+    /// The largest radius (m).
+    pub radius_max: f64,
+    /// The initial area fraction of the bulk ([`crate::scene::packing::bulk_fraction`]).
+    pub bulk_fraction: f64,
 }
 
 impl Summary {
@@ -520,7 +536,7 @@ impl Gauge {
             energy_error,
             contacts,
             plastic_contacts,
-            max_approach_over_r: core.max_approach() / self.radius,
+            max_approach_over_r: core.max_approach() / core.smallest_radius(),
             micro: core.micromechanics().unwrap_or_default(),
         }
     }
@@ -911,6 +927,19 @@ pub fn run_from(
         } else {
             0.0
         },
+        packing: (!resolved.radii.is_empty()).then(|| {
+            let radii = resolved.radii();
+            PackingSizes {
+                radius_min: radii.smallest(),
+                radius_mean: resolved.radii.iter().sum::<f64>() / resolved.radii.len() as f64,
+                radius_max: radii.largest(),
+                bulk_fraction: crate::scene::packing::bulk_fraction(
+                    &resolved.centres,
+                    radii,
+                    scene.packing.width,
+                ),
+            }
+        }),
         yield_depths: depth_histogram(core.first_yield_heights(), gauge.initial_piston_y),
         max_approach_over_r: core.max_approach() / core.smallest_radius(),
         yield_force: law.yield_force(),

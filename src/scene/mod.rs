@@ -36,8 +36,8 @@ pub use self::error::InputError;
 pub use self::experiments::{experiment_dirs, experiments};
 use self::experiments::{experiment_path, one_line};
 pub use self::tables::{
-    DerivedFrom, DriveKind, Material, Packing, PackingKind, PairSelection, Piston, Profile, Record,
-    RadiusDistribution, Run, Setting, Shape, SweepSpec, Top, VtkFormat, Walls,
+    DerivedFrom, DriveKind, Material, Packing, PackingKind, PairSelection, Piston, Profile,
+    RadiusDistribution, Record, Run, Setting, Shape, SweepSpec, Top, VtkFormat, Walls,
 };
 
 use crate::contact::laws::{Builtin, Elements};

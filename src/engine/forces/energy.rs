@@ -11,7 +11,9 @@ pub(crate) fn stored_energy<M: ContactModel>(model: &M, medium: &Medium) -> (f64
     let e = &medium.elements;
     for p in medium.pairs.pairs() {
         let bodies = if M::POLY {
-            e.body(p.i as usize).zip(e.body(p.j as usize)).map(|(i, j)| [i, j])
+            e.body(p.i as usize)
+                .zip(e.body(p.j as usize))
+                .map(|(i, j)| [i, j])
         } else {
             None
         };

@@ -97,7 +97,12 @@ mod tests {
             friction: 0.0,
             wall_friction: 0.0,
         };
-        let law = Law::builtin(Builtin::DanylenkoMykulyak(paper), paper.radius, springs, None);
+        let law = Law::builtin(
+            Builtin::DanylenkoMykulyak(paper),
+            paper.radius,
+            springs,
+            None,
+        );
         let r = paper.radius;
         let mut seed = 7u64;
         let mut jitter = || {

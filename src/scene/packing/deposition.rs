@@ -37,11 +37,7 @@ enum Motion {
 
 /// Deposits discs of radii `radii`, in their order, in a box of width `width`; `Err` with a
 /// reason if it cannot.
-pub fn deposit(
-    width: f64,
-    radii: &[f64],
-    rng: &mut impl Rng01,
-) -> Result<Vec<[f64; 2]>, String> {
+pub fn deposit(width: f64, radii: &[f64], rng: &mut impl Rng01) -> Result<Vec<[f64; 2]>, String> {
     let largest = radii.iter().copied().fold(0.0, f64::max);
     let mut grid = Grid::new(width, 2.0 * largest);
     let mut centres: Vec<[f64; 2]> = Vec::with_capacity(radii.len());
@@ -143,9 +139,7 @@ fn settle(
                 // Angle from the vertical through the pivot, increasing downhill.
                 let angle_of = |c: [f64; 2]| (side * (c[0] - px)).atan2(c[1] - py);
                 let start = angle_of(at);
-                let on_arc = |angle: f64| {
-                    [px + side * arc * angle.sin(), py + arc * angle.cos()]
-                };
+                let on_arc = |angle: f64| [px + side * arc * angle.sin(), py + arc * angle.cos()];
                 let mut first: Option<(f64, Option<usize>)> = None;
                 let mut consider = |angle: f64, what: Option<usize>| {
                     if angle <= std::f64::consts::FRAC_PI_2 && first.is_none_or(|(a, _)| angle < a)
@@ -162,6 +156,13 @@ fn settle(
                     // a roll) may find the wall's angle a rounding error behind its own: it
                     // meets the wall at once, instead of rolling on through it.
                     consider(reach.asin().max(start), None);
+                }
+                // A disc larger than its pivot meets the floor before the pivot's equator, where
+                // its centre comes down to its own radius (a plane, as a wall is). Discs of one
+                // radius meet it only at the equator of a pivot on the floor, below.
+                let floor = (radius - py) / arc;
+                if radius != drop.radii[pivot] && (0.0..=1.0).contains(&floor) {
+                    consider(floor.acos().max(start), None);
                 }
                 for k in grid.near(px, py, arc + radius + drop.largest) {
                     if k == pivot {
@@ -185,7 +186,7 @@ fn settle(
                     }
                 }
                 match first {
-                    None if py - drop.radii[pivot] <= 1e-12 * drop.radii[pivot] => {
+                    None if radius == drop.radii[pivot] && py - radius <= 1e-12 * radius => {
                         return Some(on_arc(std::f64::consts::FRAC_PI_2));
                     }
                     None => {

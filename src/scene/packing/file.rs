@@ -104,11 +104,18 @@ pub fn read(path: &Path) -> Result<Listing, String> {
 
 /// Writes the centres as a CSV with the header `x,y`, each number in its shortest form that reads
 /// back to the same bits.
-pub fn write(path: &Path, centres: &[[f64; 2]]) -> std::io::Result<()> {
+pub fn write(path: &Path, centres: &[[f64; 2]], radii: &[f64]) -> std::io::Result<()> {
     let mut writer = csv::Writer::from_path(path)?;
-    writer.write_record(["x", "y"])?;
-    for [x, y] in centres {
-        writer.write_record([x.to_string(), y.to_string()])?;
+    if radii.is_empty() {
+        writer.write_record(["x", "y"])?;
+        for [x, y] in centres {
+            writer.write_record([x.to_string(), y.to_string()])?;
+        }
+    } else {
+        writer.write_record(["x", "y", "radius"])?;
+        for ([x, y], r) in centres.iter().zip(radii) {
+            writer.write_record([x.to_string(), y.to_string(), r.to_string()])?;
+        }
     }
     writer.flush()
 }

@@ -289,6 +289,19 @@ pub fn top_of(centres: &[[f64; 2]], radii: Radii) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
+/// The area fraction of the bulk of a packing in a box of width `width`: the area of the
+/// elements whose centres lie in the middle 60 % of the height of the highest centre, away from
+/// the floor and the free top, over the area of that band.
+pub fn bulk_fraction(centres: &[[f64; 2]], radii: Radii, width: f64) -> f64 {
+    let top = highest_centre(centres);
+    let (low, high) = (0.2 * top, 0.8 * top);
+    let area: f64 = (0..centres.len())
+        .filter(|&k| centres[k][1] >= low && centres[k][1] < high)
+        .map(|k| std::f64::consts::PI * radii.of(k) * radii.of(k))
+        .sum();
+    area / (width * (high - low))
+}
+
 /// Height of the highest centre.
 fn highest_centre(centres: &[[f64; 2]]) -> f64 {
     centres
@@ -414,24 +427,12 @@ mod tests {
         generate(&scene, Path::new("test.toml")).unwrap().centres
     }
 
-    /// Area fraction of the elements whose centres lie in the middle 60 % of the height, away
-    /// from the floor and the free top.
-    fn bulk_fraction(centres: &[[f64; 2]], width: f64, radius: f64) -> f64 {
-        let top = highest_centre(centres);
-        let (low, high) = (0.2 * top, 0.8 * top);
-        let inside = centres
-            .iter()
-            .filter(|c| c[1] >= low && c[1] < high)
-            .count();
-        inside as f64 * std::f64::consts::PI * radius * radius / (width * (high - low))
-    }
-
     #[test]
     fn deposition_is_dense_and_seeded() {
         let settings = ["packing.count=600", "packing.width=0.4"];
         let centres = packed(&settings);
         assert_eq!(centres.len(), 600);
-        let fraction = bulk_fraction(&centres, 0.4, 0.01);
+        let fraction = bulk_fraction(&centres, Radii::one(0.01), 0.4);
         // Visscher–Bolsterli: near 0.82 (measured 0.79 in this narrow box, 0.82 at W = 2 m).
         assert!(fraction > 0.76 && fraction < 0.86, "{fraction}");
         assert_eq!(centres, packed(&settings));
@@ -483,10 +484,10 @@ mod tests {
             "packing.jitter=0.2",
         ]);
         assert_eq!(lattice.len(), 400);
-        let fraction = bulk_fraction(&lattice, 0.5, 0.01);
+        let fraction = bulk_fraction(&lattice, Radii::one(0.01), 0.5);
         // Hexagonal at spacing 2r·1.2: π/(2√3)/1.2² ≈ 0.63.
         assert!((fraction - 0.63).abs() < 0.04, "{fraction}");
-        let fraction = bulk_fraction(&loose, 0.5, 0.01);
+        let fraction = bulk_fraction(&loose, Radii::one(0.01), 0.5);
         assert!((fraction - 0.4).abs() < 0.04, "{fraction}");
     }
 
@@ -496,7 +497,9 @@ mod tests {
             format!("line {}", k + 2)
         });
         assert!(overlap.unwrap_err().contains("line 2 and line 3"));
-        let outside = check(&[[0.005, 0.02]], 1.0, Radii::one(0.01), |k| format!("line {}", k + 2));
+        let outside = check(&[[0.005, 0.02]], 1.0, Radii::one(0.01), |k| {
+            format!("line {}", k + 2)
+        });
         assert!(outside.unwrap_err().contains("line 2"));
     }
 

@@ -99,7 +99,10 @@ mod tests {
             angle_j: POSE.angle_j - 1.1 * phi,
             ..POSE
         };
-        assert_eq!(recall(&law, flat(), POSE, large, [law.radius; 2]), NormalState::default());
+        assert_eq!(
+            recall(&law, flat(), POSE, large, [law.radius; 2]),
+            NormalState::default()
+        );
     }
 
     #[test]
@@ -116,6 +119,9 @@ mod tests {
             angle_i: POSE.angle_i + std::f64::consts::TAU,
             ..POSE
         };
-        assert_eq!(recall(&law, flat(), POSE, full_turn, [law.radius; 2]), flat());
+        assert_eq!(
+            recall(&law, flat(), POSE, full_turn, [law.radius; 2]),
+            flat()
+        );
     }
 }
