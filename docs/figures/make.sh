@@ -13,6 +13,11 @@ $dem2d sweep paper-flat --engine reference --key piston.t_max --values 2.2e-3,2.
     --set 'piston.drive="velocity"' --set piston.stroke=0.0105 --set run.t_end=2.4e-2 \
     --quiet --out runs/paper-flat-rates
 $dem2d sweep chain-impact --engine reference --quiet --out runs/chain-impact-sweep
+$dem2d packing small --set packing.count=2000 --set packing.width=0.8 \
+    --out runs/packing-mono.csv --svg docs/figures/packing-mono.svg > /dev/null
+$dem2d packing small --set packing.count=2000 --set packing.width=0.8 \
+    --set 'packing.radius_distribution.uniform=[0.008,0.012]' \
+    --out runs/packing-poly.csv --svg docs/figures/packing-poly.svg > /dev/null
 cp runs/paper-fig1-sweep/fig1-deformation.svg runs/paper-fig1-sweep/fig2-energies.svg docs/figures/
 cp runs/paper-fig1-sweep/trends.md docs/figures/paper-fig1-trends.md
 cp runs/paper-fig3/forces.svg docs/figures/fig3-forces.svg
