@@ -311,7 +311,8 @@ fn a_packing_file_launches_its_velocities_and_refuses_columns_it_does_not_have()
             cell("E_r")
         );
     }
-    // A column a packing file does not have, or a radius the scene's elements do not have.
+    // A column a packing file does not have, or a radius no element can have (a radius of its
+    // own is a polydisperse packing: tests/polydisperse.rs).
     let odd = dir.path().join("odd.csv");
     std::fs::write(&odd, with_columns("vz", "1")).unwrap();
     let odd = file(&odd);
@@ -327,7 +328,7 @@ fn a_packing_file_launches_its_velocities_and_refuses_columns_it_does_not_have()
         &["odd.csv", "packing.file", "`vz`", "vx, vy, omega"],
     );
     let wide = dir.path().join("wide.csv");
-    std::fs::write(&wide, with_columns("radius", "0.02")).unwrap();
+    std::fs::write(&wide, with_columns("radius", "-0.02")).unwrap();
     let wide = file(&wide);
     assert_bad_input(
         &[
@@ -338,7 +339,7 @@ fn a_packing_file_launches_its_velocities_and_refuses_columns_it_does_not_have()
             "--set",
             &wide,
         ],
-        &["wide.csv", "line 2", "`radius` = 0.02", "material.radius"],
+        &["wide.csv", "line 2", "`radius` = -0.02", "finite number > 0"],
     );
 }
 
