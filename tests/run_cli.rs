@@ -339,7 +339,12 @@ fn a_packing_file_launches_its_velocities_and_refuses_columns_it_does_not_have()
             "--set",
             &wide,
         ],
-        &["wide.csv", "line 2", "`radius` = -0.02", "finite number > 0"],
+        &[
+            "wide.csv",
+            "line 2",
+            "`radius` = -0.02",
+            "finite number > 0",
+        ],
     );
 }
 

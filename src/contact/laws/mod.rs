@@ -208,3 +208,111 @@ laws! {
     WaltonBraun: walton_braun::WaltonBraun,
     ViscoelasticHertz: viscoelastic_hertz::ViscoelasticHertz,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::law::Equivalent;
+
+    /// Every law, built between elements of `radius` and `mass` of steel.
+    fn laws_of(radius: f64, mass: f64) -> Vec<Builtin> {
+        let elements = Elements {
+            youngs_modulus: 2.0e11,
+            poisson_ratio: 0.29,
+            radius,
+            mass,
+        };
+        let paper = DanylenkoMykulyak {
+            radius,
+            hertz: danylenko_mykulyak::HertzConstant::Paper.value(2.0e11, 0.29, radius),
+            plastic_limit: 1e9,
+            memory: true,
+        };
+        LawName::ALL
+            .iter()
+            .map(|&name| Builtin::of(name, paper, &Tables::default(), &elements))
+            .collect()
+    }
+
+    /// The force and stored energy of `law` along a loading to three approaches and back.
+    struct Trace {
+        approaches: [f64; 3],
+    }
+
+    impl WithLaw for Trace {
+        type Output = Vec<f64>;
+        fn apply<L: NormalLaw>(self, law: L) -> Vec<f64> {
+            let mut history = L::History::default();
+            let mut out = Vec::new();
+            for approach in self.approaches.into_iter().chain([1e-6]) {
+                let normal = law.normal(approach, 0.0, Some(1e-8), &mut history);
+                out.push(normal.force);
+                out.push(law.stored_energy(approach, &history));
+                out.push(law.wall_force(approach));
+            }
+            out
+        }
+    }
+
+    /// [`Trace`] of the law taken between two equal elements of `radius` and `mass`.
+    struct TraceBetween {
+        approaches: [f64; 3],
+        equivalent: Equivalent,
+    }
+
+    impl WithLaw for TraceBetween {
+        type Output = Vec<f64>;
+        fn apply<L: NormalLaw>(self, law: L) -> Vec<f64> {
+            Trace {
+                approaches: self.approaches,
+            }
+            .apply(law.between(self.equivalent))
+        }
+    }
+
+    #[test]
+    fn every_law_taken_between_two_elements_is_its_law_built_for_them() {
+        // The law of 10 mm elements taken between two of 25 mm is the law built at 25 mm, to
+        // round-off, on every branch (elastic, plastic, unloading) and against a plane.
+        let (small, large) = ((0.01, 0.0327), (0.025, 0.0327 * 15.625));
+        let approaches = [2e-6, 2e-5, 1e-5];
+        for (built, from) in laws_of(large.0, large.1)
+            .into_iter()
+            .zip(laws_of(small.0, small.1))
+        {
+            let expected = built.select(Trace { approaches });
+            let equivalent = Equivalent {
+                radius: large.0,
+                mass: large.1,
+            };
+            let taken = from.select(TraceBetween {
+                approaches,
+                equivalent,
+            });
+            for (a, b) in expected.iter().zip(&taken) {
+                assert!(
+                    (a - b).abs() <= 1e-13 * a.abs().max(1e-30),
+                    "{built:?}: {a} {b}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_equivalent_pair_keeps_the_effective_radius_and_the_reduced_mass() {
+        use crate::contact::law::Body;
+        let (i, j) = (
+            Body {
+                radius: 0.01,
+                mass: 2.0,
+            },
+            Body {
+                radius: 0.03,
+                mass: 6.0,
+            },
+        );
+        let e = Equivalent::of_pair(i, j);
+        // R* = 0.01·0.03/0.04 = 0.0075 m, m* = 2·6/8 = 1.5 kg: the equal pair has r = 2R*.
+        assert!((e.radius - 0.015).abs() < 1e-17 && (e.mass - 3.0).abs() < 1e-15);
+    }
+}

@@ -522,4 +522,31 @@ mod tests {
             "{message}"
         );
     }
+
+    #[test]
+    fn the_drawn_radii_follow_their_distribution() {
+        let mut rng = Pcg64::seed_from_u64(3);
+        let uniform = draw_radii(
+            RadiusDistribution::Uniform([0.008, 0.012]),
+            20_000,
+            &mut rng,
+        );
+        assert!(uniform.iter().all(|r| (0.008..0.012).contains(r)));
+        let mean = uniform.iter().sum::<f64>() / 20_000.0;
+        // The mean's standard error is 0.004/√12/√20000 = 8·10⁻⁶ m.
+        assert!((mean - 0.01).abs() < 4e-5, "{mean}");
+        let (median, sigma) = (0.01, 0.2);
+        let lognormal = draw_radii(
+            RadiusDistribution::Lognormal { median, sigma },
+            20_000,
+            &mut rng,
+        );
+        let logs: Vec<f64> = lognormal.iter().map(|r| (r / median).ln()).collect();
+        let mean_log = logs.iter().sum::<f64>() / 20_000.0;
+        let sd_log = (logs.iter().map(|l| (l - mean_log).powi(2)).sum::<f64>() / 19_999.0).sqrt();
+        // Standard errors: σ/√n = 1.4·10⁻³ for the mean, σ/√(2n) = 10⁻³ for the deviation.
+        assert!(mean_log.abs() < 6e-3, "{mean_log}");
+        assert!((sd_log - sigma).abs() < 5e-3, "{sd_log}");
+        assert!(draw_radii(RadiusDistribution::Mono, 10, &mut rng).is_empty());
+    }
 }

@@ -124,4 +124,41 @@ mod tests {
             flat()
         );
     }
+
+    #[test]
+    fn between_unequal_elements_each_flat_subtends_its_own_angle() {
+        // The pair's law is at r = 2R*; the chord a² = 2·(2R*)·δ_k is each element's flat, of
+        // angle sin²(φ_k/2) = a²/r_k²: wider on the smaller element.
+        let (small, large) = (0.01, 0.03);
+        let law = paper_law(1e9).between(2.0 * small * large / (small + large));
+        let depth = 1e-6;
+        let chord_squared = 2.0 * law.radius * depth;
+        for radius in [small, large] {
+            let half = 0.5 * flat_angle(&law, depth, radius);
+            let expected = chord_squared / (radius * radius);
+            assert!((half.sin().powi(2) / expected - 1.0).abs() < 1e-12);
+        }
+        // A turn between the two angles keeps the flat on the small element, not on the large.
+        let phi_small = flat_angle(&law, depth, small);
+        let phi_large = flat_angle(&law, depth, large);
+        assert!(phi_small > phi_large);
+        let flat = NormalState {
+            max_approach: 2.0 * depth,
+            residual_approach: depth,
+        };
+        let turn = 0.5 * (phi_small + phi_large);
+        let turned_i = SeparationPose {
+            angle_i: POSE.angle_i + turn,
+            ..POSE
+        };
+        assert_eq!(recall(&law, flat, POSE, turned_i, [small, large]), flat);
+        let turned_j = SeparationPose {
+            angle_j: POSE.angle_j + turn,
+            ..POSE
+        };
+        assert_eq!(
+            recall(&law, flat, POSE, turned_j, [small, large]),
+            NormalState::default()
+        );
+    }
 }
