@@ -20,7 +20,7 @@ use super::pairs::{Pair, PairStore};
 use super::parallel::{on_runs, Parallel};
 use super::phases::{lap, Phases};
 use super::planes::{PlaneContact, WALLS};
-use super::setup::{Boundaries, Inertia, PistonDrive, Placement, Settings, Stroke};
+use super::setup::{Boundaries, Contacts, Inertia, PistonDrive, Placement, Settings, Stroke};
 use super::skin::Skin;
 use super::state::{Drifted, Elements, Piston, Rotation};
 use super::team::Team;
@@ -75,6 +75,7 @@ impl Core {
         }
         let medium = Medium {
             smallest_radius: sizes.map(|sizes| sizes.radius_range().0),
+            unbalanced_force: 0.0,
             settings,
             piston: Piston {
                 y: boundaries.as_ref().map_or(0.0, |b| b.piston_y),
@@ -535,7 +536,51 @@ impl Core {
         if let Some(gravity) = self.gravity() {
             self.medium.elements.add_weight(self.inertia.mass, gravity);
         }
+        let damping = self.medium.settings.local_damping;
+        if damping > 0.0 {
+            self.medium.unbalanced_force = self.medium.elements.damp(damping);
+        }
         Ok(())
+    }
+
+    /// Gives the pairs and the planes' springs the states `contacts` lists (the rest stay
+    /// fresh): a listed pair takes its state at once, another when it is listed.
+    pub(crate) fn seed_contacts(&mut self, contacts: &Contacts) {
+        self.medium.pairs.seed(&contacts.pairs);
+        if !self.medium.wall_shear.is_empty() && !contacts.wall_shear.is_empty() {
+            self.medium.wall_shear.clone_from(&contacts.wall_shear);
+        }
+    }
+
+    /// The contacts as they are now, to start another run from ([`Core::seed_contacts`]): every
+    /// pair that carries something, marked as not pressing yet so that the run books its
+    /// first touches, and the planes' springs.
+    pub fn contact_states(&self) -> Contacts {
+        let pairs = self
+            .medium
+            .pairs
+            .pairs()
+            .iter()
+            .filter(|p| p.state.shear_force != 0.0 || p.state.history != [0.0; 2])
+            .map(|p| {
+                let state = PairState {
+                    touching: false,
+                    overlapping: false,
+                    ..p.state
+                };
+                (p.i, p.j, state)
+            })
+            .collect();
+        Contacts {
+            pairs,
+            wall_shear: self.medium.wall_shear.clone(),
+        }
+    }
+
+    /// `Σ_k |F_k|` (N) over the elements at the last force pass, before the local damping took
+    /// its part: what a settling phase watches fall (0 without local damping).
+    pub fn unbalanced_force(&self) -> f64 {
+        self.medium.unbalanced_force
     }
 
     /// The end of a velocity-Verlet step whose drift has been done: forces at the new positions

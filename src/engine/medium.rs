@@ -33,6 +33,8 @@ pub(crate) struct Medium {
     /// The smallest element's radius in a polydisperse medium, which the overlap limit is
     /// measured against.
     pub(super) smallest_radius: Option<f64>,
+    /// `Σ|F_k|` before the local damping, at the last force pass of a damped medium.
+    pub(super) unbalanced_force: f64,
 }
 
 impl Medium {

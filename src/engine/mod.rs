@@ -38,12 +38,26 @@ pub use self::core::Core;
 pub use self::fault::{short, Fault};
 pub use self::law::Law;
 pub use self::pairs::Pair;
-pub use self::setup::{Boundaries, Inertia, Load, PistonDrive, Placement, Settings, Sizes, Stroke};
+pub use self::setup::{
+    Boundaries, Contacts, Inertia, Load, PistonDrive, Placement, Settings, Sizes, Stroke,
+};
 
 /// An engine: moves the elements of a [`Core`] one step at a time.
 pub trait Engine {
     /// The shared state, for every observation.
     fn core(&self) -> &Core;
+    /// Starts the contacts from `contacts` (a settled packing's springs and histories) at the
+    /// elements' placements `placements`, and evaluates the forces again.
+    fn start_contacts(
+        &mut self,
+        contacts: &Contacts,
+        placements: &[Placement],
+    ) -> Result<(), Fault> {
+        self.core_mut().seed_contacts(contacts);
+        self.relaunch(placements)
+    }
+    /// The shared state, to seed.
+    fn core_mut(&mut self) -> &mut Core;
     /// Advances one step of velocity Verlet.
     fn step(&mut self) -> Result<(), Fault>;
     /// Puts every element at a new position with a new velocity and spin, keeping body angles

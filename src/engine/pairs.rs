@@ -224,6 +224,21 @@ impl PairStore {
         self.spare_poses = previous_poses;
     }
 
+    /// Gives the pairs `seeds` lists their states: a listed pair at once, another in the
+    /// dormant map, which it takes when it is listed.
+    pub fn seed(&mut self, seeds: &[(u32, u32, PairState)]) {
+        let mut seeds: BTreeMap<(u32, u32), PairState> =
+            seeds.iter().map(|&(i, j, state)| ((i, j), state)).collect();
+        for pair in &mut self.listed {
+            if let Some(state) = seeds.remove(&(pair.i, pair.j)) {
+                pair.state = state;
+            }
+        }
+        for (key, state) in seeds {
+            self.dormant.insert(key, (state, None));
+        }
+    }
+
     fn retire(&mut self, mut pair: Pair, pose: Pose, law: &Tangential, friction: &mut f64) {
         // A pair leaves the candidates only when apart; a spring it still carries (it separated
         // by more than the margin within one step) is released, its energy dissipated.

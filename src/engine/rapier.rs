@@ -536,6 +536,10 @@ impl Engine for Rapier {
         &self.core
     }
 
+    fn core_mut(&mut self) -> &mut Core {
+        &mut self.core
+    }
+
     fn step(&mut self) -> Result<(), Fault> {
         match self.pipeline {
             Pipeline::Skin => SkinStep::skin_step(self),

@@ -106,6 +106,10 @@ impl Engine for Reference {
         &self.core
     }
 
+    fn core_mut(&mut self) -> &mut Core {
+        &mut self.core
+    }
+
     fn step(&mut self) -> Result<(), Fault> {
         self.skin_step()
     }

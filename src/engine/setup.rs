@@ -19,6 +19,10 @@ pub struct Settings {
     pub loaded_force: f64,
     /// Threads of the force pass (at least 1); the result is the same for any number.
     pub threads: usize,
+    /// Cundall's local damping `α` in [0, 1): each element's force component is reduced by
+    /// `α·|F|` against its velocity, and its torque alike against its spin. 0 in every run; a
+    /// settling phase (`[settle]`) damps with it, and its ledger does not book the loss.
+    pub local_damping: f64,
 }
 
 /// Mass and moment of inertia of the scene's element (of every element, in a medium of one
@@ -84,6 +88,16 @@ impl Sizes {
             .map(|k| self.moment[k] / (self.radius[k] * self.radius[k]))
             .fold(f64::INFINITY, f64::min)
     }
+}
+
+/// The contacts a packing starts with, beside its placements: the springs and histories of a
+/// packing brought to rest (`[settle]`), so that it starts in the equilibrium it reached.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Contacts {
+    /// Each pair `(i, j)`, `i < j`, with what it carries.
+    pub pairs: Vec<(u32, u32, crate::contact::pair::PairState)>,
+    /// Each element's springs against the four planes, with wall friction (else empty).
+    pub wall_shear: Vec<[f64; 4]>,
 }
 
 /// The initial state of one element.

@@ -206,6 +206,22 @@ impl Elements {
         }
     }
 
+    /// Cundall's local damping `α`: every force component `F` becomes `F − α|F|·sign(v)` with
+    /// `v` the (half-step) velocity along it, and every torque alike with the spin; returns
+    /// `Σ|F_k|` (N) before it.
+    pub fn damp(&mut self, damping: f64) -> f64 {
+        let mut unbalanced = 0.0;
+        for k in 0..self.len() {
+            let (fx, fy) = (self.fx[k], self.fy[k]);
+            unbalanced += fx.hypot(fy);
+            self.fx[k] = fx - damping * fx.abs() * signum(self.vx[k]);
+            self.fy[k] = fy - damping * fy.abs() * signum(self.vy[k]);
+            let torque = self.torque[k];
+            self.torque[k] = torque - damping * torque.abs() * signum(self.spin[k]);
+        }
+        unbalanced
+    }
+
     /// `Σ½Iω²` (J), `moment` the scene's element's.
     pub fn rotational_energy(&self, moment: f64) -> f64 {
         if !self.sizes.is_empty() {
@@ -444,6 +460,17 @@ impl<'a> Run<'a> {
                     && self.spin[k].is_finite())
             })
             .map(|k| self.first + k)
+    }
+}
+
+/// The sign of `v`, 0 at rest: a body at rest is not pushed by its damping.
+fn signum(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
     }
 }
 

@@ -332,6 +332,10 @@ pub struct Summary {
     /// The sizes of a polydisperse packing; left out for a packing of one size.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub packing: Option<PackingSizes>,
+    /// What the settling phase came to (`[settle]`); left out without one, and in a resumed
+    /// run, whose packing the checkpoint gives settled.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle: Option<crate::scene::settle::Settled>,
 }
 
 /// The sizes of a polydisperse packing and how densely it starts.
@@ -794,6 +798,17 @@ pub fn run_from(
             format!("the initial state is unusable: {fault}"),
         )
     })?;
+    if let (Some(contacts), None) = (&resolved.settled_contacts, &from) {
+        engine
+            .start_contacts(contacts, &resolved.placements())
+            .map_err(|fault| {
+                InputError::new(
+                    resolved.origin.as_str(),
+                    "settle",
+                    format!("the settled packing is unusable: {fault}"),
+                )
+            })?;
+    }
     let top_layer = top_layer(&resolved.centres, law.radius());
     let start = engine.core().ledger();
     let gauge = Gauge {
@@ -927,6 +942,7 @@ pub fn run_from(
         } else {
             0.0
         },
+        settle: resolved.settled.clone(),
         packing: (!resolved.radii.is_empty()).then(|| {
             let radii = resolved.radii();
             PackingSizes {
@@ -957,6 +973,16 @@ pub fn run_from(
             scene.run.accuracy.name(),
             summary.max_energy_error
         ));
+    }
+    if let (Some(settled), Some(settle)) = (&resolved.settled, &scene.settle) {
+        if !settled.settled {
+            summary.warnings.push(format!(
+                "the packing did not settle within settle.time = {:e} s: its mean unbalanced \
+                 force was still {:.3e} of its weight (settle.tolerance = {:e}); a packing of \
+                 low friction compacts and flows for long before it rests (docs/model.md §17)",
+                settle.time, settled.unbalanced_ratio, settle.tolerance
+            ));
+        }
     }
     for observer in observers.iter_mut() {
         observer.finish(&context, &summary)?;

@@ -19,6 +19,7 @@ mod experiments;
 mod overrides;
 pub mod packing;
 mod resolve;
+pub mod settle;
 mod tables;
 mod validate;
 pub use validate::MAX_SEEDS;
@@ -37,7 +38,7 @@ pub use self::experiments::{experiment_dirs, experiments};
 use self::experiments::{experiment_path, one_line};
 pub use self::tables::{
     DerivedFrom, DriveKind, Material, Packing, PackingKind, PairSelection, Piston, Profile,
-    RadiusDistribution, Record, Run, Setting, Shape, SweepSpec, Top, VtkFormat, Walls,
+    RadiusDistribution, Record, Run, Setting, Settle, Shape, SweepSpec, Top, VtkFormat, Walls,
 };
 
 use crate::contact::laws::{Builtin, Elements};
@@ -58,6 +59,9 @@ pub struct Scene {
     /// the piston; none by default (the paper's experiment has none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gravity: Option<[f64; 2]>,
+    /// A settling phase under gravity before the load; none by default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle: Option<Settle>,
     /// The elements.
     #[serde(default)]
     pub material: Material,
@@ -93,6 +97,7 @@ impl Default for Scene {
             version: 1,
             description: String::new(),
             gravity: None,
+            settle: None,
             material: Material::default(),
             contact: Contact::default(),
             walls: Walls::default(),
@@ -298,6 +303,7 @@ impl Scene {
                 Setting::Value(n) => n as usize,
                 Setting::Auto => std::thread::available_parallelism().map_or(1, |n| n.get()),
             },
+            local_damping: 0.0,
         }
     }
 

@@ -14,8 +14,9 @@ use std::path::Path;
 use std::sync::Arc;
 
 use super::packing::{generate, top_of, Motion, Packed, Radii};
+use super::settle::{self, Settled};
 use super::{DriveKind, InputError, PairSelection, Profile, Scene, Setting, Shape};
-use crate::engine::{short, timestep, Choice, Inertia, Law, Placement, Settings, Sizes};
+use crate::engine::{short, timestep, Choice, Contacts, Inertia, Law, Placement, Settings, Sizes};
 
 /// The most steps a run may take: more is a scene whose time step is degenerate.
 pub const MAX_STEPS: f64 = 1e10;
@@ -103,6 +104,10 @@ pub struct Resolved {
     /// Each element's radius (m) in a polydisperse packing; empty: every element has
     /// `material.radius`.
     pub radii: Vec<f64>,
+    /// What the settling phase came to, when the scene has one and this resolution ran it.
+    pub settled: Option<Settled>,
+    /// The settled packing's contacts, which the run starts from.
+    pub settled_contacts: Option<Arc<Contacts>>,
     /// The scene's file, for messages.
     pub origin: String,
     /// Time step (s).
@@ -127,7 +132,7 @@ impl Resolved {
     pub fn new(scene: &Scene, scene_file: &Path) -> Result<Self, InputError> {
         scene.validate(&scene_file.display().to_string())?;
         let packed = generate(scene, scene_file)?;
-        Self::resolve(scene, scene_file, packed, None)
+        Self::resolve(scene, scene_file, packed, None, true)
     }
 
     /// [`Resolved::new`] with the packing's centres given, not generated or read: a resumed run
@@ -143,7 +148,7 @@ impl Resolved {
             motion: Vec::new(),
             radii,
         };
-        Self::resolve(scene, scene_file, packed, None)
+        Self::resolve(scene, scene_file, packed, None, false)
     }
 
     /// [`Resolved::in_memory`] under a law given in code, of any type implementing
@@ -154,14 +159,18 @@ impl Resolved {
         let origin = Path::new("(in memory)");
         scene.validate(&origin.display().to_string())?;
         let packed = generate(scene, origin)?;
-        Self::resolve(scene, origin, packed, Some(law))
+        Self::resolve(scene, origin, packed, Some(law), true)
     }
 
+    /// Resolves `scene` on the packing `packed`, under `custom_law` if one is given, and
+    /// settles the packing first (`[settle]`) when `settling`: not for centres a checkpoint
+    /// gives, which are settled already.
     fn resolve(
         scene: &Scene,
         scene_file: &Path,
         packed: Packed,
         custom_law: Option<Law>,
+        settling: bool,
     ) -> Result<Self, InputError> {
         let Packed {
             centres,
@@ -231,6 +240,18 @@ impl Resolved {
         let law = custom_law
             .clone()
             .unwrap_or_else(|| scene.contact_law_of(sizes.clone()));
+        let (centres, settled, settled_contacts) = match (&scene.settle, settling) {
+            (Some(settle), true) => {
+                let radii = Radii {
+                    radius: scene.material.radius,
+                    radii: &radii,
+                };
+                let (centres, contacts, report) =
+                    settle::settle(&scene, settle, &origin, &law, inertia, &centres, radii)?;
+                (centres, Some(report), Some(Arc::new(contacts)))
+            }
+            _ => (centres, None, None),
+        };
         let per_row = (scene.packing.width / (2.0 * law.radius()))
             .floor()
             .max(1.0);
@@ -349,6 +370,8 @@ impl Resolved {
             piston_mass,
             custom_law,
             radii,
+            settled,
+            settled_contacts,
         })
     }
 

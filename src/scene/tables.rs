@@ -340,6 +340,29 @@ pub enum Top {
     Flat,
 }
 
+/// `[settle]`: a settling phase under gravity before the load (docs/model.md §17).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Settle {
+    /// The most time the packing may take to settle (s).
+    pub time: f64,
+    /// Cundall's local damping `α` during the settle, in (0, 1).
+    pub damping: f64,
+    /// The packing has settled when the elements' mean unbalanced force is below this fraction
+    /// of their mean weight, in (0, 1).
+    pub tolerance: f64,
+}
+
+impl Default for Settle {
+    fn default() -> Self {
+        Settle {
+            time: 0.05,
+            damping: 0.7,
+            tolerance: 1e-3,
+        }
+    }
+}
+
 /// The elements' radii (`packing.radius_distribution`), drawn by the deposition from its seed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase", deny_unknown_fields)]

@@ -77,6 +77,9 @@ pub fn allowed(key: &str) -> Option<&'static str> {
         "version" => "1",
         "description" => "a string",
         "gravity" => "[g_x, g_y] in m/s², two finite numbers (e.g. [0, -9.81])",
+        "settle.time" => "a time > 0 in s (the settle's longest)",
+        "settle.damping" => "a number in (0, 1)",
+        "settle.tolerance" => "a number in (0, 1)",
         "material.youngs_modulus" | "material.density" | "material.radius" => "a finite number > 0",
         "material.poisson_ratio" => "a number in (-1, 0.5)",
         "material.shape" => "\"sphere\" or \"disc\"",
@@ -178,6 +181,29 @@ pub fn check(scene: &Scene) -> Check {
             return Err((
                 "gravity",
                 format!("must be two finite numbers [g_x, g_y] in m/s², found {g:?}"),
+            ));
+        }
+    }
+    if let Some(settle) = &scene.settle {
+        positive("settle.time", settle.time)?;
+        if !(settle.damping > 0.0 && settle.damping < 1.0) {
+            return Err((
+                "settle.damping",
+                format!("must lie in (0, 1), found {}", short(settle.damping)),
+            ));
+        }
+        if !(settle.tolerance > 0.0 && settle.tolerance < 1.0) {
+            return Err((
+                "settle.tolerance",
+                format!("must lie in (0, 1), found {}", short(settle.tolerance)),
+            ));
+        }
+        if scene.gravity.is_none_or(|[gx, gy]| gx == 0.0 && gy == 0.0) {
+            return Err((
+                "settle.time",
+                "a settle brings the packing to rest under its weight: it needs gravity, e.g. \
+                 gravity = [0, -9.81]"
+                    .into(),
             ));
         }
     }

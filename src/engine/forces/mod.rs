@@ -127,6 +127,7 @@ mod tests {
             max_approach_over_r: 0.5,
             loaded_force: 1e-3,
             threads: 1,
+            local_damping: 0.0,
         };
         let inertia = Inertia {
             mass: 1.0,
