@@ -125,6 +125,30 @@ fn a_run_extended_by_resume_equals_the_longer_run_on_every_engine_and_pipeline()
 }
 
 #[test]
+fn a_settled_polydisperse_run_resumes_to_the_bits_of_the_run_that_never_stopped() {
+    // The radii and what the settle came to travel in the checkpoint; the resume neither draws
+    // nor settles again.
+    let dir = tempfile::tempdir().unwrap();
+    let (long, short) = (dir.path().join("long"), dir.path().join("short"));
+    let settings = [
+        "packing.radius_distribution.uniform=[0.008,0.012]",
+        "gravity=[0,-9.81]",
+        "settle.time=0.3",
+        "contact.friction=0.5",
+        "walls.friction=0.5",
+        "run.t_end=1.5e-3",
+        "run.engine=\"reference\"",
+    ];
+    let summary = stopped_and_resumed(&settings, &long, &short);
+    assert!(summary.stop_reason.completed());
+    assert!(
+        summary.settle.as_ref().is_some_and(|s| s.settled),
+        "{summary:?}"
+    );
+    assert_same_outputs(&long, &short, &["timeseries.csv"], &[]);
+}
+
+#[test]
 fn every_law_resumes_to_the_bits_of_the_run_that_never_stopped() {
     // Each peer law's history (a dashpot's last force, a loading history) and the viscous
     // account travel in the checkpoint.

@@ -1,6 +1,6 @@
 //! The settling phase (`[settle]`, docs/model.md §17): a packing of enough friction comes to
-//! rest under its weight and stays at rest once the run starts; one that does not settle says
-//! so; a settle without gravity is refused.
+//! rest under its weight and stays at rest once the run starts, on either engine to the bit;
+//! one that does not settle says so; a settle without gravity is refused.
 
 mod common;
 
@@ -10,6 +10,11 @@ use dem2d::run::interrupt::Cancel;
 
 /// `small` under gravity, unloaded, with `settings`: the summary of a run of 2 ms.
 fn at_rest(settings: &[&str]) -> dem2d::run::Summary {
+    at_rest_in(settings, tempfile::tempdir().unwrap().path())
+}
+
+/// [`at_rest`], run into `dir`.
+fn at_rest_in(settings: &[&str], dir: &std::path::Path) -> dem2d::run::Summary {
     let mut keys = vec![
         "gravity=[0,-9.81]",
         "contact.friction=0.5",
@@ -19,10 +24,9 @@ fn at_rest(settings: &[&str]) -> dem2d::run::Summary {
         "run.engine=\"reference\"",
     ];
     keys.extend_from_slice(settings);
-    let dir = tempfile::tempdir().unwrap();
     run_folder(
         &resolved("small", &keys),
-        dir.path(),
+        dir,
         false,
         &mut [],
         &Cancel::new(),
@@ -80,5 +84,20 @@ fn a_settle_needs_gravity_and_its_ranges() {
             "settle.damping=1.5",
         ],
         &["settle.damping", "(0, 1)"],
+    );
+}
+
+#[test]
+fn both_engines_start_from_the_same_settled_packing_to_the_bit() {
+    // The settle runs on the reference engine; each engine then seeds its contacts from it.
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("reference"), dir.path().join("rapier"));
+    let settle = "settle.time=0.1";
+    at_rest_in(&[settle], &a);
+    at_rest_in(&[settle, "run.engine=\"rapier\""], &b);
+    let series = |dir: &std::path::Path| std::fs::read(dir.join("timeseries.csv")).unwrap();
+    assert!(
+        series(&a) == series(&b),
+        "timeseries.csv differs between the engines"
     );
 }

@@ -544,8 +544,11 @@ impl Core {
     }
 
     /// Gives the pairs and the planes' springs the states `contacts` lists (the rest stay
-    /// fresh): a listed pair takes its state at once, another when it is listed.
+    /// fresh): a listed pair takes its state at once, another when it is listed. What the
+    /// evaluation of fresh pairs before booked (touches, yields, dissipations) is forgotten:
+    /// the forces are evaluated again from the seeds ([`Engine::start_contacts`]).
     pub(crate) fn seed_contacts(&mut self, contacts: &Contacts) {
+        self.medium.accounts = Accounts::default();
         self.medium.pairs.seed(&contacts.pairs);
         if !self.medium.wall_shear.is_empty() && !contacts.wall_shear.is_empty() {
             self.medium.wall_shear.clone_from(&contacts.wall_shear);

@@ -120,7 +120,7 @@ pub(super) fn micromechanics(medium: &Medium, radius: f64) -> Option<Micromechan
 /// `V_p = 2π r³`: half of each pressing pair's `(x_i − x_j) ⊗ f_i` to each of its elements, and
 /// each plane contact's `d_w N ⊗ f` to its element. Between unequal elements each takes the
 /// part of the branch from its centre to the contact point, `(r_k − δ)/d` of it, over its own
-/// `2π r_k³`.
+/// `π r_k²·2r`, its area over the medium's thickness (`r` the law's radius).
 pub(super) fn element_stresses(medium: &Medium, radius: f64) -> Vec<Symmetric> {
     let e = &medium.elements;
     let mut virials = vec![Virial::default(); e.x.len()];
@@ -160,8 +160,9 @@ pub(super) fn element_stresses(medium: &Medium, radius: f64) -> Vec<Symmetric> {
         .iter()
         .enumerate()
         .map(|(k, v)| {
+            // A disc's own area over the medium's thickness 2r (of `radius`, the law's).
             let volume = e.body(k).map_or(volume, |body| {
-                2.0 * std::f64::consts::PI * body.radius.powi(3)
+                std::f64::consts::PI * body.radius * body.radius * 2.0 * radius
             });
             let [xx, xy, yx, yy] = v.0;
             [xx / volume, yy / volume, 0.5 * (xy + yx) / volume]

@@ -225,15 +225,24 @@ impl PairStore {
     }
 
     /// Gives the pairs `seeds` lists their states: a listed pair at once, another in the
-    /// dormant map, which it takes when it is listed.
+    /// dormant map, which it takes when it is listed. What the store booked of the pairs so
+    /// far (touches, loads, yields, the largest approach: an evaluation before the seeds, of
+    /// fresh pairs) is forgotten.
     pub fn seed(&mut self, seeds: &[(u32, u32, PairState)]) {
         let mut seeds: BTreeMap<(u32, u32), PairState> =
             seeds.iter().map(|&(i, j, state)| ((i, j), state)).collect();
         for pair in &mut self.listed {
+            pair.loaded = false;
+            pair.yielded = false;
             if let Some(state) = seeds.remove(&(pair.i, pair.j)) {
                 pair.state = state;
             }
         }
+        self.touched.clear();
+        self.loaded.clear();
+        self.yielded.clear();
+        self.first_yields.clear();
+        self.max_approach = 0.0;
         for (key, state) in seeds {
             self.dormant.insert(key, (state, None));
         }

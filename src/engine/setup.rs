@@ -81,13 +81,6 @@ impl Sizes {
             moment: self.moment[k],
         }
     }
-
-    /// The least `I/r²` (kg) of any element: what sets how fast a tangential spring turns it.
-    pub fn least_rolling_mass(&self) -> f64 {
-        (0..self.radius.len())
-            .map(|k| self.moment[k] / (self.radius[k] * self.radius[k]))
-            .fold(f64::INFINITY, f64::min)
-    }
 }
 
 /// The contacts a packing starts with, beside its placements: the springs and histories of a

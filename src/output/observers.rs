@@ -92,7 +92,9 @@ pub fn resume_folder(
     let from = checkpoints::read(&dir.join(checkpoints::FILE), &scene)?;
     let centres = from.run.initial_centres.clone();
     let radii = from.run.initial_radii.clone();
-    let resolved = Resolved::with_centres(&scene, &path, centres, radii)?;
+    let mut resolved = Resolved::with_centres(&scene, &path, centres, radii)?;
+    // The centres are settled already; what the settle came to is the checkpoint's.
+    resolved.settled.clone_from(&from.run.settled);
     in_folder(&resolved, dir, show_progress, &mut [], Some(from), cancel).map_err(|e| match e {
         // A file the checkpoint continues that is gone is the folder's fault, not the disk's.
         RunError::Output(e) if e.source.kind() == std::io::ErrorKind::NotFound => InputError::new(

@@ -69,6 +69,8 @@ pub struct RunState {
     pub initial_centres: Vec<[f64; 2]>,
     /// The elements' radii of a polydisperse packing (m); empty for one size.
     pub initial_radii: Vec<f64>,
+    /// What the settling phase came to, when the scene had one.
+    pub settled: Option<crate::scene::settle::Settled>,
 }
 
 /// The complete state of a run.

@@ -651,6 +651,7 @@ impl PistonRun<'_, '_, '_, '_> {
                     dt_automatic: self.step.1,
                     initial_centres: self.resolved.centres.clone(),
                     initial_radii: self.resolved.radii.clone(),
+                    settled: self.resolved.settled.clone(),
                 };
                 let mut saved = Vec::with_capacity(self.observers.len());
                 for observer in self.observers.iter_mut() {

@@ -241,6 +241,15 @@ impl Resolved {
             .clone()
             .unwrap_or_else(|| scene.contact_law_of(sizes.clone()));
         let (centres, settled, settled_contacts) = match (&scene.settle, settling) {
+            (Some(_), true) if !motion.is_empty() => {
+                return Err(InputError::new(
+                    origin,
+                    "settle",
+                    "a settle starts the packing at rest and ends it at rest: it cannot keep the \
+                     packing file's vx, vy, omega; drop those columns or the [settle] table"
+                        .to_string(),
+                ));
+            }
             (Some(settle), true) => {
                 let radii = Radii {
                     radius: scene.material.radius,
@@ -281,9 +290,17 @@ impl Resolved {
         };
         let impact = impact_energy(&scene, &heaviest, piston_mass, &motion);
         let load = scene.piston.f0 + timestep::impact_force(&law, impact) + weight;
+        // The piston's contacts: a row across the box, of the smallest elements of a
+        // polydisperse packing (more contacts share the load, each stiffer for its share).
+        let contacts = match &sizes {
+            Some(sizes) => (scene.packing.width / (2.0 * sizes.radius_range().0))
+                .floor()
+                .max(1.0),
+            None => per_row,
+        };
         let piston = timestep::Piston {
             mass: piston_mass,
-            contacts: per_row,
+            contacts,
         };
         let limit =
             timestep::stability_limit(&law, &inertia, load).min(piston.stability_limit(&law, load));

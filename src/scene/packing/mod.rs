@@ -126,8 +126,9 @@ pub fn generate(scene: &Scene, scene_file: &Path) -> Result<Packed, InputError> 
     let origin = scene_file.display().to_string();
     let origin = origin.as_str();
     let scene_dir = scene_file.parent().unwrap_or(Path::new("."));
-    if let Setting::Value(height) = p.height {
-        // No packing of equal discs is denser than the hexagonal one, π/(2√3).
+    if let (Setting::Value(height), RadiusDistribution::Mono) = (p.height, p.radius_distribution) {
+        // No packing of equal discs is denser than the hexagonal one, π/(2√3); discs of several
+        // radii may pack denser, and `fits` checks what they made.
         let densest = std::f64::consts::PI / (2.0 * 3f64.sqrt());
         let capacity = densest * p.width * height / (std::f64::consts::PI * radius * radius);
         if p.kind != PackingKind::File && p.count as f64 > capacity {
