@@ -8,11 +8,9 @@ mod common;
 
 use std::path::Path;
 
-use common::{resolved, succeed};
+use common::{completed, resolved, succeed};
 use dem2d::engine::Core;
-use dem2d::output::observers::run_folder;
 use dem2d::output::wave::Speeds;
-use dem2d::run::interrupt::Cancel;
 use dem2d::run::{run, Observer, OutputError, Summary};
 use dem2d::studies::statistics::slope;
 
@@ -36,15 +34,7 @@ impl Observer for SingleFile {
 
 /// `chain-impact` with `settings` run into `out`: its summary and `wave.json`'s speeds.
 fn chain(settings: &[&str], out: &Path) -> (Summary, Speeds, Vec<Vec<f64>>) {
-    let summary = run_folder(
-        &resolved("chain-impact", settings),
-        out,
-        false,
-        &mut [],
-        &Cancel::new(),
-    )
-    .unwrap();
-    assert!(summary.stop_reason.completed(), "{summary:?}");
+    let summary = completed("chain-impact", settings, out);
     let text = std::fs::read_to_string(out.join("wave.json")).unwrap();
     let columns = dem2d::output::record::read_columns(
         &out.join("wave.csv"),

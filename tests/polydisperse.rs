@@ -7,12 +7,10 @@ mod common;
 
 use std::sync::Arc;
 
-use common::{assert_bad_input, resolved};
+use common::{assert_bad_input, completed, summary_without};
 use dem2d::contact::laws::danylenko_mykulyak::HERTZ_TIME_FACTOR;
 use dem2d::engine::reference::Reference;
 use dem2d::engine::{Engine, Law, Placement, Sizes};
-use dem2d::output::observers::run_folder;
-use dem2d::run::interrupt::Cancel;
 use dem2d::scene::packing::{bulk_fraction, check, generate};
 use dem2d::scene::Scene;
 use dem2d::studies::statistics::slope;
@@ -99,31 +97,11 @@ fn a_head_on_collision_of_unequal_spheres_follows_hertz_with_the_effective_radiu
     assert!((a.mass * va + b.mass * vb).abs() < 1e-12 * total * speed);
 }
 
-/// `timeseries.csv` and `summary.json` (without what measures the machine) of `small` with
-/// `settings`, run into `out`.
+/// `timeseries.csv` and `summary.json` (without what measures the machine, and what names
+/// the engine) of `small` with `settings`, run into `out`.
 fn run(settings: &[&str], out: &std::path::Path) -> (Vec<u8>, serde_json::Value) {
-    let summary = run_folder(
-        &resolved("small", settings),
-        out,
-        false,
-        &mut [],
-        &Cancel::new(),
-    )
-    .unwrap();
-    assert!(summary.stop_reason.completed(), "{summary:?}");
-    let text = std::fs::read_to_string(out.join("summary.json")).unwrap();
-    let mut summary: serde_json::Value = serde_json::from_str(&text).unwrap();
-    for key in [
-        "wall_seconds",
-        "particle_steps_per_second",
-        "phase_seconds",
-        "rapier_step_seconds",
-        "engine",
-        "scene_hash",
-        "neighbour_rebuilds",
-    ] {
-        summary.as_object_mut().unwrap().remove(key);
-    }
+    completed("small", settings, out);
+    let summary = summary_without(out, &["engine", "scene_hash", "neighbour_rebuilds"]);
     (std::fs::read(out.join("timeseries.csv")).unwrap(), summary)
 }
 

@@ -4,9 +4,7 @@
 
 mod common;
 
-use common::{assert_bad_input, resolved};
-use dem2d::output::observers::run_folder;
-use dem2d::run::interrupt::Cancel;
+use common::{assert_bad_input, completed};
 
 /// `small` under gravity, unloaded, with `settings`: the summary of a run of 2 ms.
 fn at_rest(settings: &[&str]) -> dem2d::run::Summary {
@@ -24,14 +22,7 @@ fn at_rest_in(settings: &[&str], dir: &std::path::Path) -> dem2d::run::Summary {
         "run.engine=\"reference\"",
     ];
     keys.extend_from_slice(settings);
-    run_folder(
-        &resolved("small", &keys),
-        dir,
-        false,
-        &mut [],
-        &Cancel::new(),
-    )
-    .unwrap()
+    completed("small", &keys, dir)
 }
 
 #[test]

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::resolved;
+use common::{resolved, summary_without};
 
 use std::path::Path;
 
@@ -15,17 +15,7 @@ use dem2d::scene::Scene;
 
 /// `summary.json` without the fields that measure the machine.
 fn summary(dir: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
-    let mut summary: serde_json::Value = serde_json::from_str(&text).unwrap();
-    for key in [
-        "wall_seconds",
-        "particle_steps_per_second",
-        "phase_seconds",
-        "rapier_step_seconds",
-    ] {
-        summary.as_object_mut().unwrap().remove(key);
-    }
-    summary
+    summary_without(dir, &[])
 }
 
 #[test]

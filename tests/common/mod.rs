@@ -47,6 +47,40 @@ pub fn scene(settings: &[&str]) -> Scene {
     Scene::with_overrides(&settings).unwrap()
 }
 
+/// The experiment or scene file `name` with `settings`, run into the folder `out` to its end.
+pub fn completed(name: &str, settings: &[&str], out: &std::path::Path) -> dem2d::run::Summary {
+    let summary = dem2d::output::observers::run_folder(
+        &resolved(name, settings),
+        out,
+        false,
+        &mut [],
+        &dem2d::run::interrupt::Cancel::new(),
+    )
+    .unwrap();
+    assert!(summary.stop_reason.completed(), "{summary:?}");
+    summary
+}
+
+/// The keys of `summary.json` that measure the machine.
+pub const TIMING: [&str; 4] = [
+    "wall_seconds",
+    "particle_steps_per_second",
+    "phase_seconds",
+    "rapier_step_seconds",
+];
+
+/// The folder `dir`'s `summary.json` without the keys that measure the machine and without
+/// `skip`.
+pub fn summary_without(dir: &std::path::Path, skip: &[&str]) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    let mut summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let fields = summary.as_object_mut().unwrap();
+    for key in TIMING.iter().chain(skip) {
+        fields.remove(*key);
+    }
+    summary
+}
+
 /// The experiment or scene file `name` with `settings`, resolved.
 pub fn resolved(name: &str, settings: &[&str]) -> Resolved {
     let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
