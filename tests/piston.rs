@@ -1,7 +1,11 @@
 //! The piston experiment on the reference engine: energy balance, packings, pair history,
 //! the paper's scenes, determinism.
 
+mod common;
+
 use std::path::Path;
+
+use common::load;
 
 use dem2d::engine::reference::Reference;
 use dem2d::engine::{Engine, Placement};
@@ -11,11 +15,6 @@ use dem2d::run::{StopReason, Summary, ENERGY_CHECK_STEPS};
 use dem2d::scene::packing::{check, generate, Radii};
 use dem2d::scene::{Resolved, Scene};
 use dem2d::studies::statistics::slope;
-
-fn load(name: &str, settings: &[&str]) -> Scene {
-    let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
-    Scene::load(name, &settings).unwrap().0
-}
 
 fn run_in(scene: &Scene, out: &Path) -> Summary {
     let resolved = Resolved::new(scene, Path::new("experiments/scene.toml")).unwrap();

@@ -7,7 +7,7 @@ mod common;
 
 use std::sync::Arc;
 
-use common::{assert_bad_input, completed, summary_without};
+use common::{assert_bad_input, completed, load, summary_without};
 use dem2d::contact::laws::danylenko_mykulyak::HERTZ_TIME_FACTOR;
 use dem2d::engine::reference::Reference;
 use dem2d::engine::{Engine, Law, Placement, Sizes};
@@ -21,15 +21,14 @@ const POLY: &str = "packing.radius_distribution.uniform=[0.008,0.012]";
 #[test]
 fn a_head_on_collision_of_unequal_spheres_follows_hertz_with_the_effective_radius() {
     // The textbook constant is Hertz's F = (4/3)E*√R*·x^{3/2}; elastic and frictionless.
-    let settings: Vec<String> = [
-        "contact.hertz_constant=\"textbook\"",
-        "contact.p_pl=inf",
-        "contact.friction=0",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let (scene, _) = Scene::load("small", &settings).unwrap();
+    let scene = load(
+        "small",
+        &[
+            "contact.hertz_constant=\"textbook\"",
+            "contact.p_pl=inf",
+            "contact.friction=0",
+        ],
+    );
     let m = &scene.material;
     let radii = [0.01, 0.025];
     let [a, b] = radii.map(|r| scene.inertia_of(r));
@@ -166,12 +165,7 @@ fn the_polydisperse_energy_balance_is_of_second_order() {
 
 #[test]
 fn the_deposition_of_several_radii_is_inside_the_box_apart_and_without_crystals() {
-    let settings = [
-        POLY.to_string(),
-        "packing.count=3000".into(),
-        "packing.width=0.8".into(),
-    ];
-    let scene = Scene::with_overrides(&settings).unwrap();
+    let scene = common::scene(&[POLY, "packing.count=3000", "packing.width=0.8"]);
     let packed = generate(&scene, std::path::Path::new("test.toml")).unwrap();
     assert_eq!(packed.radii.len(), 3000);
     assert!(packed.radii.iter().all(|r| (0.008..=0.012).contains(r)));

@@ -73,9 +73,23 @@ impl Sizes {
 
     /// The element of least mass: its mass and moment.
     pub fn lightest(&self) -> Inertia {
-        let k = (0..self.mass.len())
-            .min_by(|&a, &b| self.mass[a].total_cmp(&self.mass[b]))
-            .expect("a polydisperse medium has elements");
+        self.inertia_of(self.most(|a, b| b.total_cmp(a)))
+    }
+
+    /// The element of greatest mass: its mass and moment.
+    pub fn heaviest(&self) -> Inertia {
+        self.inertia_of(self.most(f64::total_cmp))
+    }
+
+    /// The element whose mass is greatest by `order`.
+    fn most(&self, order: impl Fn(&f64, &f64) -> std::cmp::Ordering) -> usize {
+        (0..self.mass.len())
+            .max_by(|&a, &b| order(&self.mass[a], &self.mass[b]))
+            .expect("a polydisperse medium has elements")
+    }
+
+    /// Element k's mass and moment.
+    fn inertia_of(&self, k: usize) -> Inertia {
         Inertia {
             mass: self.mass[k],
             moment: self.moment[k],

@@ -327,31 +327,31 @@ impl<'a> Run<'a> {
     /// `v ← v + F/m·h`, and `ω ← ω + τ/I·h` when `turning`: a scene without tangential
     /// springs has no torque, and its spins do not change.
     pub fn kick(&mut self, inertia: &Inertia, h: f64, turning: bool) {
-        if !self.mass.is_empty() {
-            return self.kick_sized(h, turning);
+        let (mass, moment) = (self.mass, self.moment);
+        if !mass.is_empty() {
+            return self.kick_as(|k| 1.0 / mass[k], |k| 1.0 / moment[k], h, turning);
         }
         let (inv_mass, inv_moment) = (1.0 / inertia.mass, 1.0 / inertia.moment);
-        for k in 0..self.x.len() {
-            self.vx[k] += self.fx[k] * inv_mass * h;
-            self.vy[k] += self.fy[k] * inv_mass * h;
-        }
-        if turning {
-            for k in 0..self.x.len() {
-                self.spin[k] += self.torque[k] * inv_moment * h;
-            }
-        }
+        self.kick_as(|_| inv_mass, |_| inv_moment, h, turning)
     }
 
-    /// [`Run::kick`] of elements of many sizes.
-    fn kick_sized(&mut self, h: f64, turning: bool) {
+    /// [`Run::kick`] with element k's inverse mass `inv_mass(k)` and inverse moment
+    /// `inv_moment(k)`.
+    #[inline(always)]
+    fn kick_as(
+        &mut self,
+        inv_mass: impl Fn(usize) -> f64,
+        inv_moment: impl Fn(usize) -> f64,
+        h: f64,
+        turning: bool,
+    ) {
         for k in 0..self.x.len() {
-            let inv_mass = 1.0 / self.mass[k];
-            self.vx[k] += self.fx[k] * inv_mass * h;
-            self.vy[k] += self.fy[k] * inv_mass * h;
+            self.vx[k] += self.fx[k] * inv_mass(k) * h;
+            self.vy[k] += self.fy[k] * inv_mass(k) * h;
         }
         if turning {
             for k in 0..self.x.len() {
-                self.spin[k] += self.torque[k] * (1.0 / self.moment[k]) * h;
+                self.spin[k] += self.torque[k] * inv_moment(k) * h;
             }
         }
     }

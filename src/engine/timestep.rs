@@ -56,7 +56,7 @@ fn largest(law: &Law) -> Law {
     match law.sizes() {
         Some(sizes) => {
             let (_, radius) = sizes.radius_range();
-            let mass = sizes.mass.iter().copied().fold(0.0, f64::max);
+            let mass = sizes.heaviest().mass;
             law.between(Equivalent::of_wall(Body { radius, mass }))
         }
         None => law.clone(),

@@ -276,18 +276,7 @@ impl Resolved {
             .gravity
             .map_or(0.0, |[gx, gy]| (elements_mass + piston_mass) * gx.hypot(gy));
         // An impact of the heaviest element bounds that of any.
-        let heaviest = match &sizes {
-            Some(sizes) => (0..radii.len())
-                .map(|k| Inertia {
-                    mass: sizes.mass[k],
-                    moment: sizes.moment[k],
-                })
-                .fold(inertia, |most, i| Inertia {
-                    mass: most.mass.max(i.mass),
-                    moment: most.moment.max(i.moment),
-                }),
-            None => inertia,
-        };
+        let heaviest = sizes.as_ref().map_or(inertia, |sizes| sizes.heaviest());
         let impact = impact_energy(&scene, &heaviest, piston_mass, &motion);
         let load = scene.piston.f0 + timestep::impact_force(&law, impact) + weight;
         // The piston's contacts: a row across the box, of the smallest elements of a

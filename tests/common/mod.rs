@@ -81,6 +81,12 @@ pub fn summary_without(dir: &std::path::Path, skip: &[&str]) -> serde_json::Valu
     summary
 }
 
+/// The experiment or scene file `name` with `settings`.
+pub fn load(name: &str, settings: &[&str]) -> Scene {
+    let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
+    Scene::load(name, &settings).unwrap().0
+}
+
 /// The experiment or scene file `name` with `settings`, resolved.
 pub fn resolved(name: &str, settings: &[&str]) -> Resolved {
     let settings: Vec<String> = settings.iter().map(|s| s.to_string()).collect();
