@@ -3,15 +3,17 @@
 //! The pair pass takes the candidates in blocks: a block holds the pairs whose i lies in one run
 //! of [`BLOCK_ELEMENTS`] elements, so that a candidate that exerts no force (and adds only zeros)
 //! moves no other pair to another block, whoever found the candidates ([`super::forces`]). On one
-//! thread each block is evaluated and its forces added to the elements as it goes, pair by pair;
-//! then what the block booked (its sums of `E_pl` and `E_d`, its largest approach, the pairs that
-//! first touched, carried a load or yielded) is taken into the store. On several threads the
-//! blocks are evaluated at once, each writing its pairs' forces to [`Parallel::forces`]; the
-//! blocks' books are then taken in block order, and each element's force and torque is gathered
-//! from its own pairs in pair order ([`Adjacency`]). The one-thread pass adds a pair's force to
-//! `f_i` and subtracts it from `f_j` as it meets the pair, so each element receives the same
-//! terms in the same order, starting from the same zero: the sums agree to the last bit, and
-//! nothing depends on how many threads share the blocks.
+//! thread each block is evaluated and its forces added to the elements as it goes, pair by pair
+//! ([`Adder`]); then what the block booked (its sums of `E_pl` and `E_d`, its largest approach,
+//! the pairs that first touched, carried a load or yielded) is taken into the store. On several
+//! threads each member evaluates the blocks of the elements it owns ([`owned`]) and adds their
+//! forces as one thread does, but for the elements on a boundary (some pair of them evaluated by
+//! another member): those pairs write their forces to [`Parallel::forces`], and once the members
+//! are done each boundary element's force and torque is gathered from its pairs in pair order
+//! ([`Adjacency`]). The blocks' books are then taken in block order. Every element receives the
+//! same terms in the same order, starting from the same zero: the sums agree to the last bit,
+//! and nothing depends on how many threads share the blocks. A block none of whose pairs has an
+//! element on a boundary, most of them, goes through the one-thread pass's [`Adder`] alone.
 
 use std::sync::{Arc, Mutex};
 
@@ -81,32 +83,84 @@ pub struct Parallel {
     pub boundary: Vec<bool>,
     /// The boundary elements, in order.
     pub boundary_elements: Vec<u32>,
+    /// Whether each block of the candidates has a pair with an element on a boundary.
+    pub gathering: Vec<bool>,
     /// True when the candidates changed since the adjacency was built.
     pub stale: bool,
 }
 
-/// Where a member puts the force of a pair it evaluated: straight into the force columns of the
-/// elements it owns that are not on a boundary (their columns' slices, from `first`), and into
-/// [`Parallel::forces`] when either element is on a boundary.
+/// Adds a pair's force to its elements as the one-thread pass does, as it meets the pair: `+F`
+/// to i and `−F` to j, and (with friction) the torques, to force columns that begin at element
+/// `first`. The one-thread pass adds with one from element 0; a member adds with one for each
+/// block none of whose pairs has an element on a boundary.
+pub struct Adder<'a> {
+    first: usize,
+    fx: &'a mut [f64],
+    fy: &'a mut [f64],
+    torque: &'a mut [f64],
+}
+
+impl<'a> Adder<'a> {
+    /// An adder to the columns of elements `first..first + fx.len()`; `fy` and `torque` are cut
+    /// to the length of `fx`, so that one bounds check on an index covers the three.
+    #[inline(always)]
+    pub fn new(first: usize, fx: &'a mut [f64], fy: &'a mut [f64], torque: &'a mut [f64]) -> Self {
+        let n = fx.len();
+        Adder {
+            first,
+            fx,
+            fy: &mut fy[..n],
+            torque: &mut torque[..n],
+        }
+    }
+
+    /// Pair (i, j) exerts `force`: `+F` on i, `−F` on j, the torque on both with `friction`.
+    #[inline(always)]
+    pub fn add(&mut self, i: usize, j: usize, force: PairForce, friction: bool) {
+        self.add_to_i(i, force, friction);
+        self.add_to_j(j, force, friction);
+    }
+
+    #[inline(always)]
+    fn add_to_i(&mut self, i: usize, force: PairForce, friction: bool) {
+        let i = i - self.first;
+        self.fx[i] += force[0];
+        self.fy[i] += force[1];
+        if friction {
+            self.torque[i] += force[2];
+        }
+    }
+
+    #[inline(always)]
+    fn add_to_j(&mut self, j: usize, force: PairForce, friction: bool) {
+        let j = j - self.first;
+        self.fx[j] -= force[0];
+        self.fy[j] -= force[1];
+        if friction {
+            self.torque[j] += force[3];
+        }
+    }
+}
+
+/// Where a member puts the forces of a block's pairs. A block none of whose pairs has an
+/// element on a boundary (the most) goes to an [`Adder`] on the columns of the elements the
+/// member owns. In another block a pair's force goes to the adder for those of its elements not
+/// on a boundary, and to the pair's slot in [`Parallel::forces`] when either is on one.
 pub struct Sink<'a> {
-    /// The member's slots of [`Parallel::forces`].
+    /// The member's slots of [`Parallel::forces`], from the block's first pair.
     pub forces: &'a mut [PairForce],
     /// [`Parallel::boundary`], for every element.
     pub boundary: &'a [bool],
-    /// The first element the member owns.
-    pub first: usize,
+    /// Whether some pair of the block has an element on a boundary.
+    pub gathers: bool,
     /// The force columns of the elements the member owns.
-    pub fx: &'a mut [f64],
-    /// See `fx`.
-    pub fy: &'a mut [f64],
-    /// See `fx`.
-    pub torque: &'a mut [f64],
+    pub adder: Adder<'a>,
 }
 
 impl Sink<'_> {
-    /// Pair `k` (its i and j) exerts `force`: `+F` on i, `−F` on j, the torque on both (with
-    /// `friction`), as the one-thread pass adds them, but for a boundary element, whose force is
-    /// gathered afterwards from the pair's slot.
+    /// Pair `k` of the block (its i and j) exerts `force`, in a block that
+    /// [gathers](Sink::gathers): added as the one-thread pass adds it, but for a boundary
+    /// element, whose force is gathered afterwards from the pair's slot.
     #[inline(always)]
     pub fn exert(&mut self, k: usize, i: usize, j: usize, force: PairForce, friction: bool) {
         let (on_i, on_j) = (self.boundary[i], self.boundary[j]);
@@ -114,20 +168,10 @@ impl Sink<'_> {
             self.forces[k] = force;
         }
         if !on_i {
-            let i = i - self.first;
-            self.fx[i] += force[0];
-            self.fy[i] += force[1];
-            if friction {
-                self.torque[i] += force[2];
-            }
+            self.adder.add_to_i(i, force, friction);
         }
         if !on_j {
-            let j = j - self.first;
-            self.fx[j] -= force[0];
-            self.fy[j] -= force[1];
-            if friction {
-                self.torque[j] += force[3];
-            }
+            self.adder.add_to_j(j, force, friction);
         }
     }
 }
@@ -190,14 +234,16 @@ impl Parallel {
             adjacency: Adjacency::default(),
             boundary: Vec::new(),
             boundary_elements: Vec::new(),
+            gathering: Vec::new(),
             stale: true,
         }
     }
 
-    /// Takes new candidates `pairs` (sorted by (i, j)) of `elements` elements: the adjacency,
-    /// the boundary elements (a pair is evaluated by the member owning its i; its j is on a
-    /// boundary when another member owns it), and every pair's slot cleared.
-    pub fn rebuild(&mut self, pairs: &[Pair], elements: usize) {
+    /// Takes new candidates `pairs` (sorted by (i, j), in blocks of lengths `blocks`) of
+    /// `elements` elements: the adjacency, the boundary elements (a pair is evaluated by the
+    /// member owning its i; its j is on a boundary when another member owns it), the blocks that
+    /// have a pair with an element on a boundary, and every pair's slot cleared.
+    pub fn rebuild(&mut self, pairs: &[Pair], blocks: &[usize], elements: usize) {
         self.adjacency.rebuild(pairs, elements);
         let runs = runs_of(&self.team, elements);
         let owner = |e: usize| runs.partition_point(|r| r.end <= e);
@@ -212,6 +258,14 @@ impl Parallel {
         self.boundary_elements.clear();
         self.boundary_elements
             .extend((0..elements as u32).filter(|&e| self.boundary[e as usize]));
+        let on_boundary = |p: &Pair| self.boundary[p.i as usize] || self.boundary[p.j as usize];
+        let mut start = 0;
+        self.gathering.clear();
+        for &length in blocks {
+            self.gathering
+                .push(pairs[start..start + length].iter().any(on_boundary));
+            start += length;
+        }
         self.forces.clear();
         self.forces.resize(pairs.len(), [0.0; 4]);
         self.stale = false;
@@ -242,7 +296,7 @@ impl Parallel {
 
     /// Runs `block` on every block of `pairs` (`lengths` from [`super::pairs::block_lengths`]),
     /// each member on the blocks of the elements it owns: the block's pairs, a [`Sink`] for their
-    /// forces (its slots from the block's first pair) and the block's [`Tally`] (in
+    /// forces (its slots from the block's first pair, whether it gathers) and the block's [`Tally`] (in
     /// [`Parallel::tallies`], member by member, block by block). Each member first clears the
     /// forces of the elements it owns (the torques with `turning`), as the one-thread pass does.
     pub(super) fn blocks(
@@ -280,7 +334,7 @@ impl Parallel {
         let columns = [fx, fy, torque].map(|column| shares(column, runs.iter().map(|r| r.len())));
         let tallies: Vec<Mutex<&mut Vec<Tally>>> =
             self.tallies.iter_mut().map(Mutex::new).collect();
-        let boundary = &self.boundary;
+        let (boundary, gathering) = (&self.boundary, &self.gathering);
         self.team.run(&|k| {
             let mut pairs = pairs[k].lock().expect("a member's own pairs");
             let mut poses = poses[k].lock().expect("a member's own poses");
@@ -295,19 +349,21 @@ impl Parallel {
             if turning {
                 torque.fill(0.0);
             }
-            let lengths = &lengths[blocks_of_members[k].clone()];
+            let members_blocks = blocks_of_members[k].clone();
+            let gathering = &gathering[members_blocks.clone()];
+            let lengths = &lengths[members_blocks];
             tallies.resize_with(lengths.len(), Tally::default);
             let mut start = 0;
-            for (&length, tally) in lengths.iter().zip(tallies.iter_mut()) {
+            for ((&length, &gathers), tally) in
+                lengths.iter().zip(gathering).zip(tallies.iter_mut())
+            {
                 let range = start..start + length;
                 tally.clear();
                 let mut sink = Sink {
                     forces: &mut forces[range.clone()],
                     boundary,
-                    first: runs[k].start,
-                    fx: &mut fx,
-                    fy: &mut fy,
-                    torque: &mut torque,
+                    gathers,
+                    adder: Adder::new(runs[k].start, &mut fx, &mut fy, &mut torque),
                 };
                 block(
                     &mut pairs[range.clone()],

@@ -9,7 +9,7 @@ use super::super::fault::Fault;
 use super::super::ledger::Accounts;
 use super::super::medium::Medium;
 use super::super::pairs::{Listed, Pair, PairStore};
-use super::super::parallel::{PairForce, Parallel};
+use super::super::parallel::{Adder, PairForce, Parallel};
 use super::super::state::Elements;
 use super::super::tally::{Event, Stop, Tally};
 use super::packed::{PackedRun, RUN};
@@ -469,6 +469,7 @@ pub(super) fn serial_pairs<M: ContactModel>(
         dt,
         limits,
     };
+    let mut adder = Adder::new(0, fx, fy, torque);
     let mut tally = Tally::default();
     let mut stop = None;
     let mut start = 0;
@@ -484,15 +485,8 @@ pub(super) fn serial_pairs<M: ContactModel>(
             // threads.
             evaluate_block(pass, block, poses, &mut tally, |_, _, _, _| {});
         } else {
-            evaluate_block(pass, block, poses, &mut tally, |_, i, j, f| {
-                fx[i] += f[0];
-                fy[i] += f[1];
-                fx[j] -= f[0];
-                fy[j] -= f[1];
-                if M::FRICTION {
-                    torque[i] += f[2];
-                    torque[j] += f[3];
-                }
+            evaluate_block(pass, block, poses, &mut tally, |_, i, j, force| {
+                adder.add(i, j, force, M::FRICTION);
             });
             stop = book(
                 &mut medium.accounts,
@@ -520,7 +514,7 @@ pub(super) fn parallel_pairs<M: ContactModel>(
     dt: Option<f64>,
 ) -> Result<(), Fault> {
     if parallel.stale {
-        parallel.rebuild(&listed.pairs, medium.elements.len());
+        parallel.rebuild(&listed.pairs, &listed.blocks, medium.elements.len());
     }
     let limits = limits(medium, model.radius());
     let (columns, (fx, fy, torque)) = split(&mut medium.elements);
@@ -536,9 +530,15 @@ pub(super) fn parallel_pairs<M: ContactModel>(
         (&mut *fx, &mut *fy, &mut *torque),
         turning,
         |block, poses, sink, tally| {
-            evaluate_block(pass, block, poses, tally, |k, i, j, force| {
-                sink.exert(k, i, j, force, M::FRICTION);
-            });
+            if sink.gathers {
+                evaluate_block(pass, block, poses, tally, |k, i, j, force| {
+                    sink.exert(k, i, j, force, M::FRICTION);
+                });
+            } else {
+                evaluate_block(pass, block, poses, tally, |_, i, j, force| {
+                    sink.adder.add(i, j, force, M::FRICTION);
+                });
+            }
         },
     );
     for tally in parallel.tallies.iter().flatten() {
