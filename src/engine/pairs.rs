@@ -182,11 +182,14 @@ impl PairStore {
         let previous = std::mem::take(&mut self.listed);
         let previous_poses = std::mem::take(&mut self.poses);
         let mut listed = std::mem::take(&mut self.spare);
+        // Room for an eighth more: a list that grows by a few pairs does not move (1.3 ms for
+        // the 23 000 pairs of `dem2d bench`, most of it the new memory's first touch).
+        let room = candidates.len() + candidates.len() / 8;
         listed.clear();
-        listed.reserve(candidates.len());
+        listed.reserve(room);
         let mut poses = std::mem::take(&mut self.spare_poses);
         poses.clear();
-        poses.reserve(candidates.len());
+        poses.reserve(room);
         // A merge of two sorted lists by index: most candidates were listed before, and are
         // copied once.
         let mut next = 0;

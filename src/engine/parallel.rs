@@ -30,41 +30,60 @@ const PER_THREAD: usize = 1024;
 /// and `τ_j` (which is `τ_i` between equal elements).
 pub type PairForce = [f64; 4];
 
-/// Every element's pairs, in pair order: entry `2p` when the element is pair p's i, `2p + 1`
-/// when it is its j.
+/// The pairs of some elements (the boundary elements), in pair order: entry `2p` when the
+/// element is pair p's i, `2p + 1` when it is its j.
 #[derive(Clone, Debug, Default)]
 pub struct Adjacency {
+    /// Each element's place among those listed, [`Adjacency::UNLISTED`] if it is not.
+    places: Vec<u32>,
     offsets: Vec<u32>,
     entries: Vec<u32>,
 }
 
 impl Adjacency {
-    /// The pairs of `elements` elements in the candidate list `pairs` (sorted by (i, j)).
-    pub fn rebuild(&mut self, pairs: &[Pair], elements: usize) {
-        self.offsets.clear();
-        self.offsets.resize(elements + 1, 0);
-        for p in pairs {
-            self.offsets[p.i as usize + 1] += 1;
-            self.offsets[p.j as usize + 1] += 1;
+    /// The place of an element that is not listed.
+    const UNLISTED: u32 = u32::MAX;
+
+    /// The pairs in the candidate list `pairs` (sorted by (i, j)) of `listed`, some of the
+    /// `elements` elements, in order.
+    pub fn rebuild(&mut self, pairs: &[Pair], listed: &[u32], elements: usize) {
+        self.places.clear();
+        self.places.resize(elements, Self::UNLISTED);
+        for (place, &e) in listed.iter().enumerate() {
+            self.places[e as usize] = place as u32;
         }
-        for k in 0..elements {
+        let places = &self.places;
+        let sides = |p: &Pair| {
+            [(p.i, 0), (p.j, 1)]
+                .map(|(e, side)| (places[e as usize], side))
+                .into_iter()
+                .filter(|&(place, _)| place != Self::UNLISTED)
+        };
+        self.offsets.clear();
+        self.offsets.resize(listed.len() + 1, 0);
+        for p in pairs {
+            for (place, _) in sides(p) {
+                self.offsets[place as usize + 1] += 1;
+            }
+        }
+        for k in 0..listed.len() {
             self.offsets[k + 1] += self.offsets[k];
         }
-        let mut next: Vec<u32> = self.offsets[..elements].to_vec();
+        let mut next: Vec<u32> = self.offsets[..listed.len()].to_vec();
         self.entries.clear();
-        self.entries.resize(2 * pairs.len(), 0);
+        self.entries.resize(self.offsets[listed.len()] as usize, 0);
         for (index, p) in pairs.iter().enumerate() {
-            for (element, side) in [(p.i, 0), (p.j, 1)] {
-                let slot = &mut next[element as usize];
+            for (place, side) in sides(p) {
+                let slot = &mut next[place as usize];
                 self.entries[*slot as usize] = 2 * index as u32 + side;
                 *slot += 1;
             }
         }
     }
 
-    /// The entries of element k.
-    pub fn of(&self, k: usize) -> &[u32] {
-        &self.entries[self.offsets[k] as usize..self.offsets[k + 1] as usize]
+    /// The entries of the listed element at `place`.
+    pub fn of(&self, place: usize) -> &[u32] {
+        &self.entries[self.offsets[place] as usize..self.offsets[place + 1] as usize]
     }
 }
 
@@ -76,7 +95,7 @@ pub struct Parallel {
     pub forces: Vec<PairForce>,
     /// What each block booked, member by member.
     pub tallies: Vec<Vec<Tally>>,
-    /// Each element's pairs.
+    /// The boundary elements' pairs.
     pub adjacency: Adjacency,
     /// Whether each element is on a boundary: some pair of it is evaluated by a member that
     /// does not own it ([`Parallel::rebuild`]).
@@ -191,6 +210,25 @@ fn runs_of(team: &Team, elements: usize) -> Vec<std::ops::Range<usize>> {
     (0..size).map(|k| owned(size, elements, k)).collect()
 }
 
+/// `job` on the range of elements each member owns (of `elements`), on `team`'s threads; what
+/// each returned, in member order.
+pub fn on_ranges<R: Send>(
+    team: &Team,
+    elements: usize,
+    job: impl Fn(std::ops::Range<usize>) -> R + Sync,
+) -> Vec<R> {
+    let ranges = runs_of(team, elements);
+    let results: Vec<Mutex<Option<R>>> = ranges.iter().map(|_| Mutex::new(None)).collect();
+    team.run(&|k| {
+        let result = job(ranges[k].clone());
+        *results[k].lock().expect("a member's own result") = Some(result);
+    });
+    results
+        .into_iter()
+        .map(|r| r.into_inner().expect("a result").expect("every member ran"))
+        .collect()
+}
+
 /// `job` on each member's run of `elements`, on `team`'s threads; what each returned, in member
 /// order.
 pub fn on_runs<R: Send>(
@@ -244,20 +282,25 @@ impl Parallel {
     /// member owning its i; its j is on a boundary when another member owns it), the blocks that
     /// have a pair with an element on a boundary, and every pair's slot cleared.
     pub fn rebuild(&mut self, pairs: &[Pair], blocks: &[usize], elements: usize) {
-        self.adjacency.rebuild(pairs, elements);
-        let runs = runs_of(&self.team, elements);
-        let owner = |e: usize| runs.partition_point(|r| r.end <= e);
         self.boundary.clear();
         self.boundary.resize(elements, false);
-        for p in pairs {
-            let (i, j) = (p.i as usize, p.j as usize);
-            if owner(i) != owner(j) {
-                self.boundary[j] = true;
+        // A member's pairs are a run of the list; a j past the member's elements (never before
+        // them: j > i) is another member's.
+        let mut first = 0;
+        for run in runs_of(&self.team, elements) {
+            let end = first + pairs[first..].partition_point(|p| (p.i as usize) < run.end);
+            for p in &pairs[first..end] {
+                if p.j as usize >= run.end {
+                    self.boundary[p.j as usize] = true;
+                }
             }
+            first = end;
         }
         self.boundary_elements.clear();
         self.boundary_elements
             .extend((0..elements as u32).filter(|&e| self.boundary[e as usize]));
+        self.adjacency
+            .rebuild(pairs, &self.boundary_elements, elements);
         let on_boundary = |p: &Pair| self.boundary[p.i as usize] || self.boundary[p.j as usize];
         let mut start = 0;
         self.gathering.clear();
@@ -382,12 +425,12 @@ impl Parallel {
     /// pair that exerts nothing at the next pass leaves its slot zero.
     pub fn gather(&mut self, fx: &mut [f64], fy: &mut [f64], torque: &mut [f64], friction: bool) {
         let (adjacency, forces) = (&self.adjacency, &mut self.forces);
-        for &e in &self.boundary_elements {
+        for (place, &e) in self.boundary_elements.iter().enumerate() {
             let e = e as usize;
             // Without friction no pair turns the element: its torque stays as it was.
             let (mut sx, mut sy) = (0.0, 0.0);
             let mut st = if friction { 0.0 } else { torque[e] };
-            for &entry in adjacency.of(e) {
+            for &entry in adjacency.of(place) {
                 let [x, y, t_i, t_j] = forces[(entry / 2) as usize];
                 let t = if entry % 2 == 0 {
                     sx += x;
@@ -406,8 +449,8 @@ impl Parallel {
             fy[e] = sy;
             torque[e] = st;
         }
-        for &e in &self.boundary_elements {
-            for &entry in adjacency.of(e as usize) {
+        for place in 0..self.boundary_elements.len() {
+            for &entry in adjacency.of(place) {
                 forces[(entry / 2) as usize] = [0.0; 4];
             }
         }
@@ -433,13 +476,16 @@ mod tests {
     }
 
     #[test]
-    fn each_element_lists_its_pairs_in_pair_order() {
+    fn each_listed_element_has_its_pairs_in_pair_order() {
         let pairs = [pair(0, 1), pair(0, 3), pair(1, 2), pair(2, 3)];
         let mut adjacency = Adjacency::default();
-        adjacency.rebuild(&pairs, 4);
+        adjacency.rebuild(&pairs, &[0, 1, 2, 3], 4);
         assert_eq!(adjacency.of(0), &[0, 2]);
         assert_eq!(adjacency.of(1), &[1, 4]);
         assert_eq!(adjacency.of(2), &[5, 6]);
         assert_eq!(adjacency.of(3), &[3, 7]);
+        adjacency.rebuild(&pairs, &[1, 3], 4);
+        assert_eq!(adjacency.of(0), &[1, 4]);
+        assert_eq!(adjacency.of(1), &[3, 7]);
     }
 }

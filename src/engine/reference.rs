@@ -16,12 +16,13 @@ use serde::{Deserialize, Serialize};
 use super::core::Core;
 use super::fault::Fault;
 use super::law::Law;
+use super::parallel::on_ranges;
 use super::planes::WALLS;
 use super::setup::{Boundaries, Inertia, Placement, Settings};
 use super::skin::Skin;
 use super::verlet::SkinStep;
 use super::{Engine, EngineState, OwnState};
-use crate::cells::close_pairs;
+use crate::cells::CellList;
 
 /// What the reference engine keeps beside the core: the skin, the element–plane pairs and the
 /// count of builds.
@@ -72,7 +73,13 @@ impl Reference {
     fn rebuild(&mut self) {
         let core = &mut self.core;
         let e = core.elements();
-        let mut candidates = close_pairs(&e.x, &e.y, core.pair_cutoff());
+        let cells = CellList::new(&e.x, &e.y, core.pair_cutoff());
+        let mut candidates = match core.team_for_elements() {
+            // Each member searches for the pairs of the elements it owns; in member order, the
+            // list is the one a single search finds.
+            Some(team) => on_ranges(&team, e.len(), |elements| cells.pairs_of(elements)).concat(),
+            None => cells.pairs_of(0..e.len()),
+        };
         let margin = core.settings().margin;
         if e.body(0).is_some() {
             candidates.retain(|&(i, j)| core.within_pair_reach(i as usize, j as usize, margin));
