@@ -322,7 +322,7 @@ fn a_checkpoint_of_another_scene_or_version_or_a_damaged_one_is_refused() {
     let format_at = 1 + "dem2d checkpoint".len();
     other_version[format_at] += 1;
     std::fs::write(&checkpoint, &other_version).unwrap();
-    assert_bad_input(&["resume", first_text], &["checkpoint.bin", "format 4"]);
+    assert_bad_input(&["resume", first_text], &["checkpoint.bin", "format 5"]);
     std::fs::remove_file(&checkpoint).unwrap();
     assert_bad_input(&["resume", first_text], &["checkpoint.bin"]);
     // A file the checkpoint continues, gone: the folder's fault (it was "cannot write", exit 1).

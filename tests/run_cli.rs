@@ -208,6 +208,37 @@ fn bench_reports_the_rate_and_every_phase_of_both_engines() {
 }
 
 #[test]
+fn bench_divides_a_step_into_the_threads_shared_jobs_and_the_serial_rest() {
+    for threads in ["1", "2"] {
+        let out = dem2d(&[
+            "bench",
+            "--engine",
+            "reference",
+            "--count",
+            "3000",
+            "--steps",
+            "20",
+            "--threads",
+            threads,
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let [step, shared, serial] = ["seconds_per_step", "shared_per_step", "serial_per_step"]
+            .map(|key| report[key].as_f64().unwrap());
+        assert!((shared + serial - step).abs() <= 1e-12 * step, "{report}");
+        if threads == "1" {
+            assert_eq!(shared, 0.0);
+        } else {
+            assert!(shared > 0.0 && serial > 0.0, "{report}");
+        }
+    }
+}
+
+#[test]
 fn a_written_packing_reruns_the_generated_one_to_the_last_bit() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("small.csv");

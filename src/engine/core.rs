@@ -117,7 +117,7 @@ impl Core {
             accounts: self.medium.accounts,
             wall_shear: self.medium.wall_shear.clone(),
             plane_contacts: self.medium.plane_contacts.clone(),
-            phases: self.medium.phases,
+            phases: self.phases(),
         }
     }
 
@@ -153,6 +153,7 @@ impl Core {
         self.medium.wall_shear = state.wall_shear;
         self.medium.plane_contacts = state.plane_contacts;
         self.medium.phases = state.phases;
+        self.clear_team_clock();
         self.spinning = self.medium.elements.spins();
         self.candidates_changed();
         Ok(())
@@ -438,7 +439,11 @@ impl Core {
 
     /// Seconds spent in each phase of the steps so far.
     pub fn phases(&self) -> Phases {
-        self.medium.phases
+        let mut phases = self.medium.phases;
+        if let Some(parallel) = &self.medium.parallel {
+            phases.shared += parallel.team.seconds_in_jobs();
+        }
+        phases
     }
 
     /// `v ← v + F/m·h` for every element and the piston, at `time`; a prescribed piston takes
@@ -774,6 +779,14 @@ impl Core {
     /// Forgets the time spent so far (that of setting the run up).
     pub(crate) fn clear_phases(&mut self) {
         self.medium.phases = Phases::default();
+        self.clear_team_clock();
+    }
+
+    /// Starts the threads' clock of shared jobs again: [`Core::phases`] adds it to those booked.
+    fn clear_team_clock(&self) {
+        if let Some(parallel) = &self.medium.parallel {
+            parallel.team.clear_clock();
+        }
     }
 }
 

@@ -22,10 +22,14 @@ pub struct Phases {
     /// The checks of Rapier's every-step pipeline: finite state, its margin and rotation
     /// limits.
     pub checks: f64,
+    /// Of the time above, the jobs the threads shared (`run.threads` above 1): from a job's
+    /// start to its last thread's end. Not a phase of its own; the rest of the wall time ran
+    /// on one thread (docs/design.md §8).
+    pub shared: f64,
 }
 
 impl Phases {
-    /// The sum of the phases.
+    /// The sum of the phases ([`Phases::shared`] is a part of them).
     pub fn total(&self) -> f64 {
         self.candidates + self.pairs + self.walls + self.integration + self.checks
     }

@@ -55,6 +55,9 @@ pub struct Team {
     helpers: Vec<JoinHandle<()>>,
     /// Held through a job: two callers on two threads take turns instead of sharing the slot.
     turn: Mutex<()>,
+    /// Nanoseconds of wall time in jobs since the clock was last cleared: from a job's
+    /// publication to its last member's end.
+    clock: AtomicU64,
 }
 
 impl Team {
@@ -72,6 +75,7 @@ impl Team {
             shared,
             helpers: Vec::with_capacity(size.saturating_sub(1)),
             turn: Mutex::new(()),
+            clock: AtomicU64::new(0),
         };
         for member in 1..size.max(1) {
             let shared = Arc::clone(&team.shared);
@@ -92,6 +96,16 @@ impl Team {
         self.helpers.len() + 1
     }
 
+    /// Seconds of wall time in jobs since the clock was last cleared (0 for a team of one).
+    pub fn seconds_in_jobs(&self) -> f64 {
+        self.clock.load(Ordering::Relaxed) as f64 * 1e-9
+    }
+
+    /// Starts [`Team::seconds_in_jobs`] again from 0.
+    pub fn clear_clock(&self) {
+        self.clock.store(0, Ordering::Relaxed);
+    }
+
     /// Runs `job(k)` for every member k, member 0 on the calling thread; returns when all are
     /// done. A panic in any share is raised here.
     pub fn run(&self, job: &(dyn Fn(usize) + Sync)) {
@@ -103,6 +117,7 @@ impl Team {
             .turn
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let started = Instant::now();
         let shared = &self.shared;
         // SAFETY: the 'static is a lie the helpers never see through: `Waiter` below keeps this
         // function from returning or unwinding before every helper has finished the job.
@@ -137,6 +152,8 @@ impl Team {
         let waiter = Waiter(shared, self.helpers.len());
         job(0);
         drop(waiter);
+        let elapsed = u64::try_from(started.elapsed().as_nanos()).unwrap_or(u64::MAX);
+        self.clock.fetch_add(elapsed, Ordering::Relaxed);
         if shared.panicked.swap(false, Ordering::Relaxed) {
             panic!("a thread of the force pass panicked");
         }
@@ -217,6 +234,9 @@ mod tests {
                 .map(|round| (0..size).map(|k| round + k).sum())
                 .collect();
             assert_eq!(totals, expected, "size {size}");
+            assert_eq!(team.seconds_in_jobs() > 0.0, size > 1, "size {size}");
+            team.clear_clock();
+            assert_eq!(team.seconds_in_jobs(), 0.0);
         }
     }
 

@@ -35,7 +35,7 @@ use crate::engine::EngineState;
 use crate::scene::{InputError, Scene};
 
 /// The format of the checkpoint's body; raised whenever what it holds changes.
-pub const FORMAT: u32 = 4;
+pub const FORMAT: u32 = 5;
 /// The first field of every checkpoint.
 const MAGIC: &str = "dem2d checkpoint";
 /// Bytes of the checksum that ends the file.

@@ -5,7 +5,8 @@
 //! it) at dt = 5·10⁻⁷ s, the scene of `bench/lammps/`. `count` elements fill a box whose width
 //! grows as √count (2 m at 10 500) so that the massif stays square, under the paper's load per
 //! width. The run records no rows but the first and last and writes nothing; the report gives
-//! particle-steps per second and the seconds of each phase ([`crate::engine::phases`]).
+//! particle-steps per second, the seconds of each phase ([`crate::engine::phases`]), and how a
+//! step divides into the jobs the threads share and the part that runs on one.
 
 use serde::Serialize;
 
@@ -61,6 +62,11 @@ pub struct BenchReport {
     pub seconds_per_step: f64,
     /// Candidate pairs, pairs (the law and the sums), walls, integration, checks.
     pub phases: std::collections::BTreeMap<&'static str, Phase>,
+    /// Seconds a step in the jobs the threads share ([`Phases::shared`]; 0 on one thread).
+    pub shared_per_step: f64,
+    /// The rest of a step's wall time, on the calling thread alone: Amdahl's serial part
+    /// (all of it on one thread).
+    pub serial_per_step: f64,
     /// How the run ended.
     pub stop_reason: StopReason,
 }
@@ -137,6 +143,8 @@ pub fn bench(bench: &Bench) -> Result<BenchReport, RunError> {
         particle_steps_per_second: summary.particle_steps_per_second,
         seconds_per_step: summary.wall_seconds / steps,
         phases,
+        shared_per_step: p.shared / steps,
+        serial_per_step: (summary.wall_seconds - p.shared) / steps,
         stop_reason: summary.stop_reason,
     })
 }
