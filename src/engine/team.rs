@@ -1,5 +1,6 @@
 //! A team of threads that runs one job at a time, the calling thread taking part: what the
-//! threaded step needs three times a step (the kicks and drift, the pairs, the second kick), at a cost of a few hundred nanoseconds instead of the
+//! threaded step needs three times a step (the kicks and drift, the pairs, the second kick, and
+//! the cell search of a rebuild), at a cost of a few hundred nanoseconds instead of the
 //! tens of microseconds a thread pool's sleep and wake-up cost on a virtual machine.
 //!
 //! [`Team::run`] publishes the job, runs member 0's share on the calling thread and waits until
@@ -9,6 +10,8 @@
 //! and through a serial phase (a rebuild, a row, the files) it burns no core. Jobs borrow the caller's data: `run` does not return,
 //! nor unwind, before every helper is done with the job, which is what makes lending the
 //! borrowed closure to the helpers sound (the `unsafe` below); callers on two threads take turns.
+//! The team keeps the wall time of its jobs ([`Team::seconds_in_jobs`]): the part of a step the
+//! threads share, which `dem2d bench` reports beside the serial rest.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
