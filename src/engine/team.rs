@@ -7,15 +7,18 @@
 //! every helper has run its share. A helper waits for the next job spinning (1024 turns), then
 //! yielding its core until `SPIN` (50 µs) has passed without one, then asleep until woken: the
 //! gaps between the jobs of a step are shorter, so while a run steps a helper answers at once,
-//! and through a serial phase (a rebuild, a row, the files) it burns no core. Jobs borrow the caller's data: `run` does not return,
-//! nor unwind, before every helper is done with the job, which is what makes lending the
-//! borrowed closure to the helpers sound (the `unsafe` below); callers on two threads take turns.
+//! and through a serial phase (a rebuild, a row, the files) it burns no core. When the teams
+//! alive have more members than the machine has cores (a sweep's runs side by side, each on
+//! several threads), no member spins: a helper sleeps at once, a waiting caller yields. Jobs
+//! borrow the caller's data: `run` does not return, nor unwind, before every helper is done
+//! with the job, which is what makes lending the borrowed closure to the helpers sound (the
+//! `unsafe` below); callers on two threads take turns.
 //! The team keeps the wall time of its jobs ([`Team::seconds_in_jobs`]): the part of a step the
 //! threads share, which `dem2d bench` reports beside the serial rest.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
@@ -25,6 +28,19 @@ use std::time::{Duration, Instant};
 const SPIN: Duration = Duration::from_micros(50);
 /// How long a sleeping helper sleeps before it looks again, unless woken.
 const NAP: Duration = Duration::from_millis(50);
+
+/// Members of the teams alive in the process, callers included.
+static MEMBERS: AtomicUsize = AtomicUsize::new(0);
+
+/// Whether the teams alive have more members than the machine has cores (runs of a sweep
+/// side by side, each on several threads; more threads than cores). A thread that spins then
+/// holds a core another member needs: a helper waiting for a job sleeps at once, and a caller
+/// waiting for its helpers yields its core at once.
+fn crowded() -> bool {
+    static CORES: OnceLock<usize> = OnceLock::new();
+    let cores = *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    MEMBERS.load(Ordering::Relaxed) > cores
+}
 
 /// A job: member k's share is `job(k)`.
 type Job = dyn Fn(usize) + Sync;
@@ -80,6 +96,7 @@ impl Team {
             turn: Mutex::new(()),
             clock: AtomicU64::new(0),
         };
+        MEMBERS.fetch_add(size.max(1), Ordering::Relaxed);
         for member in 1..size.max(1) {
             let shared = Arc::clone(&team.shared);
             let started = std::thread::Builder::new()
@@ -141,9 +158,10 @@ impl Team {
         impl Drop for Waiter<'_> {
             fn drop(&mut self) {
                 // Spins, then yields: with more threads than cores a helper may wait for this one.
+                let limit = if crowded() { 0 } else { 1 << 12 };
                 let mut spins = 0u32;
                 while self.0.done.load(Ordering::Acquire) < self.1 {
-                    if spins < 1 << 12 {
+                    if spins < limit {
                         spins += 1;
                         std::hint::spin_loop();
                     } else {
@@ -173,6 +191,7 @@ impl Drop for Team {
         for helper in self.helpers.drain(..) {
             let _ = helper.join();
         }
+        MEMBERS.fetch_sub(self.size(), Ordering::Relaxed);
     }
 }
 
@@ -181,12 +200,12 @@ fn help(shared: &Shared, member: usize) {
     let mut seen = 0;
     loop {
         let idle = Instant::now();
-        let mut spins = 0u32;
+        let (mut spins, patient) = (0u32, !crowded());
         while shared.epoch.load(Ordering::Acquire) == seen {
-            if spins < 1 << 10 {
+            if patient && spins < 1 << 10 {
                 spins += 1;
                 std::hint::spin_loop();
-            } else if idle.elapsed() < SPIN {
+            } else if patient && idle.elapsed() < SPIN {
                 std::thread::yield_now();
             } else {
                 shared.sleeping.fetch_add(1, Ordering::SeqCst);
@@ -241,6 +260,20 @@ mod tests {
             team.clear_clock();
             assert_eq!(team.seconds_in_jobs(), 0.0);
         }
+    }
+
+    #[test]
+    fn a_team_of_more_members_than_cores_is_crowded() {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let team = Team::new(cores + 1);
+        assert!(crowded());
+        let ran = AtomicUsize::new(0);
+        for _ in 0..100 {
+            team.run(&|_| {
+                ran.fetch_add(1, Ordering::Relaxed);
+            });
+        }
+        assert_eq!(ran.load(Ordering::Relaxed), 100 * (cores + 1));
     }
 
     #[test]
