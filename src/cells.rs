@@ -159,7 +159,7 @@ mod tests {
         assert_eq!(close_pairs(&x, &y, cutoff), brute);
         // Runs of elements searched apart, one after another, list the same pairs.
         let cells = CellList::new(&x, &y, cutoff);
-        let pieces: Vec<(u32, u32)> = [0..1, 1..250, 250..251, 251..700]
+        let pieces: Vec<(u32, u32)> = [0..1, 1..250, 250..250, 250..251, 251..700]
             .into_iter()
             .flat_map(|run| cells.pairs_of(run))
             .collect();

@@ -8,9 +8,9 @@
 //! the pairs that first touched, carried a load or yielded) is taken into the store. On several
 //! threads each member evaluates the blocks of the elements it owns ([`owned`]) and adds their
 //! forces as one thread does, but for the elements on a boundary (some pair of them evaluated by
-//! another member): those pairs write their forces to [`Parallel::forces`], and once the members
-//! are done each boundary element's force and torque is gathered from its pairs in pair order
-//! ([`Adjacency`]). The blocks' books are then taken in block order. Every element receives the
+//! another member): those pairs write their forces to [`Parallel::forces`]. Once the members are
+//! done the blocks' books are taken in block order, and each boundary element's force and torque
+//! is gathered from its pairs in pair order ([`Adjacency`]). Every element receives the
 //! same terms in the same order, starting from the same zero: the sums agree to the last bit,
 //! and nothing depends on how many threads share the blocks. A block none of whose pairs has an
 //! element on a boundary, most of them, goes through the one-thread pass's [`Adder`] alone.
@@ -110,8 +110,8 @@ pub struct Parallel {
 
 /// Adds a pair's force to its elements as the one-thread pass does, as it meets the pair: `+F`
 /// to i and `−F` to j, and (with friction) the torques, to force columns that begin at element
-/// `first`. The one-thread pass adds with one from element 0; a member adds with one for each
-/// block none of whose pairs has an element on a boundary.
+/// `first`. The one-thread pass adds with one from element 0; a member adds with one to the
+/// elements it owns that are not on a boundary.
 pub struct Adder<'a> {
     first: usize,
     fx: &'a mut [f64],
@@ -196,7 +196,7 @@ impl Sink<'_> {
 }
 
 /// The elements the `k`-th of `size` members owns: nearly equal numbers of whole blocks, in
-/// order. The member moves them, checks them, evaluates the pairs whose i they hold and gathers
+/// order. The member moves them, checks them, evaluates the pairs whose i they hold and adds
 /// their forces, so that their columns stay in its core's cache.
 fn owned(size: usize, elements: usize, k: usize) -> std::ops::Range<usize> {
     let blocks = elements.div_ceil(BLOCK_ELEMENTS);
@@ -210,6 +210,19 @@ fn runs_of(team: &Team, elements: usize) -> Vec<std::ops::Range<usize>> {
     (0..size).map(|k| owned(size, elements, k)).collect()
 }
 
+/// `job(k)` for every member k of `team`, on its threads; what each returned, in member order.
+fn each_member<R: Send>(team: &Team, job: impl Fn(usize) -> R + Sync) -> Vec<R> {
+    let results: Vec<Mutex<Option<R>>> = (0..team.size()).map(|_| Mutex::new(None)).collect();
+    team.run(&|k| {
+        let result = job(k);
+        *results[k].lock().expect("a member's own result") = Some(result);
+    });
+    results
+        .into_iter()
+        .map(|r| r.into_inner().expect("a result").expect("every member ran"))
+        .collect()
+}
+
 /// `job` on the range of elements each member owns (of `elements`), on `team`'s threads; what
 /// each returned, in member order.
 pub fn on_ranges<R: Send>(
@@ -218,15 +231,7 @@ pub fn on_ranges<R: Send>(
     job: impl Fn(std::ops::Range<usize>) -> R + Sync,
 ) -> Vec<R> {
     let ranges = runs_of(team, elements);
-    let results: Vec<Mutex<Option<R>>> = ranges.iter().map(|_| Mutex::new(None)).collect();
-    team.run(&|k| {
-        let result = job(ranges[k].clone());
-        *results[k].lock().expect("a member's own result") = Some(result);
-    });
-    results
-        .into_iter()
-        .map(|r| r.into_inner().expect("a result").expect("every member ran"))
-        .collect()
+    each_member(team, |k| job(ranges[k].clone()))
 }
 
 /// `job` on each member's run of `elements`, on `team`'s threads; what each returned, in member
@@ -238,15 +243,9 @@ pub fn on_runs<R: Send>(
 ) -> Vec<R> {
     let ranges = runs_of(team, elements.len());
     let runs: Vec<Mutex<Run>> = elements.runs(&ranges).into_iter().map(Mutex::new).collect();
-    let results: Vec<Mutex<Option<R>>> = ranges.iter().map(|_| Mutex::new(None)).collect();
-    team.run(&|k| {
-        let result = job(&mut runs[k].lock().expect("a member's own run"));
-        *results[k].lock().expect("a member's own result") = Some(result);
-    });
-    results
-        .into_iter()
-        .map(|r| r.into_inner().expect("a result").expect("every member ran"))
-        .collect()
+    each_member(team, |k| {
+        job(&mut runs[k].lock().expect("a member's own run"))
+    })
 }
 
 /// `slice` cut into consecutive parts of the given lengths, one per member, each behind a lock
@@ -338,10 +337,11 @@ impl Parallel {
     }
 
     /// Runs `block` on every block of `pairs` (`lengths` from [`super::pairs::block_lengths`]),
-    /// each member on the blocks of the elements it owns: the block's pairs, a [`Sink`] for their
-    /// forces (its slots from the block's first pair, whether it gathers) and the block's [`Tally`] (in
-    /// [`Parallel::tallies`], member by member, block by block). Each member first clears the
-    /// forces of the elements it owns (the torques with `turning`), as the one-thread pass does.
+    /// each member on the blocks of the elements it owns: the block's pairs, a [`Sink`] for
+    /// their forces (its slots from the block's first pair, whether it gathers) and the block's
+    /// [`Tally`] (in [`Parallel::tallies`], member by member, block by block). Each member first
+    /// clears the forces of the elements it owns (the torques with `turning`), as the one-thread
+    /// pass does.
     pub(super) fn blocks(
         &mut self,
         listed: &mut Listed,

@@ -24,7 +24,8 @@ pub struct Phases {
     pub checks: f64,
     /// Of the time above, the jobs the threads shared (`run.threads` above 1): from a job's
     /// start to its last thread's end. Not a phase of its own; the rest of the wall time ran
-    /// on one thread (docs/design.md §8).
+    /// on one thread (docs/design.md §8). Absent (0) from the summaries of earlier versions.
+    #[serde(default)]
     pub shared: f64,
 }
 
@@ -40,4 +41,18 @@ pub(crate) fn lap(phase: &mut f64, started: &mut Instant) {
     let now = Instant::now();
     *phase += (now - *started).as_secs_f64();
     *started = now;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_summary_of_an_earlier_version_reads_without_the_shared_jobs() {
+        let earlier =
+            r#"{"candidates":1.0,"pairs":2.0,"walls":0.5,"integration":0.25,"checks":0.0}"#;
+        let phases: Phases = serde_json::from_str(earlier).unwrap();
+        assert_eq!(phases.shared, 0.0);
+        assert_eq!(phases.total(), 3.75);
+    }
 }

@@ -1,6 +1,6 @@
 //! A team of threads that runs one job at a time, the calling thread taking part: what the
-//! threaded step needs three times a step (the kicks and drift, the pairs, the second kick, and
-//! the cell search of a rebuild), at a cost of a few hundred nanoseconds instead of the
+//! threaded step needs three times a step (the kicks and drift, the pairs, the second kick), and
+//! once a rebuild for the cell search, at a cost of a few hundred nanoseconds instead of the
 //! tens of microseconds a thread pool's sleep and wake-up cost on a virtual machine.
 //!
 //! [`Team::run`] publishes the job, runs member 0's share on the calling thread and waits until
@@ -29,8 +29,25 @@ const SPIN: Duration = Duration::from_micros(50);
 /// How long a sleeping helper sleeps before it looks again, unless woken.
 const NAP: Duration = Duration::from_millis(50);
 
-/// Members of the teams alive in the process, callers included.
+/// Members of the teams alive in the process, callers included: one [`Seat`] each.
 static MEMBERS: AtomicUsize = AtomicUsize::new(0);
+
+/// A member's place in [`MEMBERS`], given back when the seat is dropped: a team counts exactly
+/// the members it has, whether or not all of its helpers started.
+struct Seat;
+
+impl Seat {
+    fn take() -> Self {
+        MEMBERS.fetch_add(1, Ordering::Relaxed);
+        Seat
+    }
+}
+
+impl Drop for Seat {
+    fn drop(&mut self) {
+        MEMBERS.fetch_sub(1, Ordering::Relaxed);
+    }
+}
 
 /// Whether the teams alive have more members than the machine has cores (runs of a sweep
 /// side by side, each on several threads; more threads than cores). A thread that spins then
@@ -77,6 +94,8 @@ pub struct Team {
     /// Nanoseconds of wall time in jobs since the clock was last cleared: from a job's
     /// publication to its last member's end.
     clock: AtomicU64,
+    /// The caller's seat and each helper's, given back once the helpers are joined.
+    seats: Vec<Seat>,
 }
 
 impl Team {
@@ -95,15 +114,18 @@ impl Team {
             helpers: Vec::with_capacity(size.saturating_sub(1)),
             turn: Mutex::new(()),
             clock: AtomicU64::new(0),
+            seats: vec![Seat::take()],
         };
-        MEMBERS.fetch_add(size.max(1), Ordering::Relaxed);
         for member in 1..size.max(1) {
             let shared = Arc::clone(&team.shared);
             let started = std::thread::Builder::new()
                 .name(format!("dem2d-team-{member}"))
                 .spawn(move || help(&shared, member));
             match started {
-                Ok(helper) => team.helpers.push(helper),
+                Ok(helper) => {
+                    team.helpers.push(helper);
+                    team.seats.push(Seat::take());
+                }
                 // Dropping the team stops and joins the helpers already started.
                 Err(e) => panic!("cannot start thread {member} of {size} of the force pass: {e}"),
             }
@@ -191,7 +213,6 @@ impl Drop for Team {
         for helper in self.helpers.drain(..) {
             let _ = helper.join();
         }
-        MEMBERS.fetch_sub(self.size(), Ordering::Relaxed);
     }
 }
 
