@@ -3,16 +3,21 @@
 //! once a rebuild for the cell search, at a cost of a few hundred nanoseconds instead of the
 //! tens of microseconds a thread pool's sleep and wake-up cost on a virtual machine.
 //!
-//! [`Team::run`] publishes the job, runs member 0's share on the calling thread and waits until
-//! every helper has run its share. A helper waits for the next job spinning (1024 turns), then
-//! yielding its core until `SPIN` (50 µs) has passed without one, then asleep until woken: the
-//! gaps between the jobs of a step are shorter, so while a run steps a helper answers at once,
-//! and through a serial phase (a rebuild, a row, the files) it burns no core. When the teams
-//! alive have more members than the machine has cores (a sweep's runs side by side, each on
-//! several threads), no member spins: a helper sleeps at once, a waiting caller yields. Jobs
-//! borrow the caller's data: `run` does not return, nor unwind, before every helper is done
-//! with the job, which is what makes lending the borrowed closure to the helpers sound (the
-//! `unsafe` below); callers on two threads take turns.
+//! [`Team::run`] publishes the job, and every member, the caller first among them, claims its
+//! shares one by one until none is left; the caller then waits until every share claimed is
+//! done. Share k is `job(k)` whichever thread runs it, so the result does not depend on who ran
+//! what; a helper slow to answer (woken from sleep, or its core taken by the host for a while)
+//! costs the step its share's time, run by the caller, instead of its lateness. A helper waits
+//! for the next job spinning (1024 turns), then yielding its core until `SPIN` (50 µs) has
+//! passed without one, then asleep until woken: the gaps between the jobs of a step are
+//! shorter, so while a run steps a helper answers at once, and through a serial phase (a
+//! rebuild, a row, the files) it burns no core. When the teams alive have more members than the
+//! machine has cores (a sweep's runs side by side, each on several threads), no member spins: a
+//! helper sleeps at once, a waiting caller yields. Jobs borrow the caller's data: `run` does not
+//! return, nor unwind, before the job is closed to claims and every share a helper claimed is
+//! done, and a helper reads the job only once it holds a share: that is what makes lending the
+//! borrowed closure to the helpers sound (the `unsafe` below); callers on two threads take
+//! turns.
 //! The team keeps the wall time of its jobs ([`Team::seconds_in_jobs`]): the part of a step the
 //! threads share, which `dem2d bench` reports beside the serial rest.
 
@@ -59,8 +64,11 @@ fn crowded() -> bool {
     MEMBERS.load(Ordering::Relaxed) > cores
 }
 
-/// A job: member k's share is `job(k)`.
+/// A job: share k is `job(k)`, one per member.
 type Job = dyn Fn(usize) + Sync;
+
+/// How many bits of [`Shared::claims`] count the shares claimed; the rest hold the epoch.
+const SHARE_BITS: u32 = 16;
 
 /// The job as the helpers see it, its lifetime erased; valid while its epoch is current.
 #[derive(Clone, Copy)]
@@ -75,8 +83,11 @@ struct Shared {
     epoch: AtomicU64,
     /// The current job.
     job: Mutex<Option<Lent>>,
-    /// Helpers done with the current job.
-    done: AtomicUsize,
+    /// The epoch of the current job (the high bits) and the shares of it claimed so far (the
+    /// low [`SHARE_BITS`]): one word, so that a share is only ever claimed in its own job.
+    claims: AtomicU64,
+    /// Shares of the current job that helpers have finished.
+    finished: AtomicUsize,
     /// A helper's share panicked.
     panicked: AtomicBool,
     /// Helpers asleep, to be woken.
@@ -101,10 +112,15 @@ pub struct Team {
 impl Team {
     /// A team of `size` members (at least 1): the caller and `size − 1` helper threads.
     pub fn new(size: usize) -> Self {
+        assert!(
+            size < 1 << SHARE_BITS,
+            "a team of {size} threads is too large"
+        );
         let shared = Arc::new(Shared {
             epoch: AtomicU64::new(0),
             job: Mutex::new(None),
-            done: AtomicUsize::new(0),
+            claims: AtomicU64::new(0),
+            finished: AtomicUsize::new(0),
             panicked: AtomicBool::new(false),
             sleeping: AtomicUsize::new(0),
             stop: AtomicBool::new(false),
@@ -120,7 +136,7 @@ impl Team {
             let shared = Arc::clone(&team.shared);
             let started = std::thread::Builder::new()
                 .name(format!("dem2d-team-{member}"))
-                .spawn(move || help(&shared, member));
+                .spawn(move || help(&shared, size));
             match started {
                 Ok(helper) => {
                     team.helpers.push(helper);
@@ -148,8 +164,9 @@ impl Team {
         self.clock.store(0, Ordering::Relaxed);
     }
 
-    /// Runs `job(k)` for every member k, member 0 on the calling thread; returns when all are
-    /// done. A panic in any share is raised here.
+    /// Runs `job(k)` for every member k, each share claimed by whichever member is free first
+    /// (the caller claims before it waits); returns when all are done. A panic in any share is
+    /// raised here.
     pub fn run(&self, job: &(dyn Fn(usize) + Sync)) {
         if self.helpers.is_empty() {
             job(0);
@@ -160,29 +177,42 @@ impl Team {
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner());
         let started = Instant::now();
-        let shared = &self.shared;
+        let (shared, size) = (&self.shared, self.size());
         // SAFETY: the 'static is a lie the helpers never see through: `Waiter` below keeps this
-        // function from returning or unwinding before every helper has finished the job.
+        // function from returning or unwinding before every share claimed has finished.
         let lent: *const Job = unsafe { std::mem::transmute::<&(dyn Fn(usize) + Sync), &Job>(job) };
         *shared.job.lock().expect("the job slot") = Some(Lent(lent));
         // A panic of an earlier job, raised by then or lost with the caller's own unwinding.
         shared.panicked.store(false, Ordering::Relaxed);
-        shared.done.store(0, Ordering::Relaxed);
+        shared.finished.store(0, Ordering::Relaxed);
+        let epoch = shared.epoch.load(Ordering::Relaxed) + 1;
+        shared.claims.store(epoch << SHARE_BITS, Ordering::SeqCst);
         // SeqCst here and in `help`: a helper going to sleep either sees this job or is seen
         // asleep and woken.
-        shared.epoch.fetch_add(1, Ordering::SeqCst);
+        shared.epoch.store(epoch, Ordering::SeqCst);
         if shared.sleeping.load(Ordering::SeqCst) > 0 {
             for helper in &self.helpers {
                 helper.thread().unpark();
             }
         }
-        struct Waiter<'a>(&'a Shared, usize);
+        /// Closes the job to claims and waits for the shares the helpers claimed, also when
+        /// the caller's own share unwinds.
+        struct Waiter<'a> {
+            shared: &'a Shared,
+            epoch: u64,
+            size: usize,
+            mine: usize,
+        }
         impl Drop for Waiter<'_> {
             fn drop(&mut self) {
+                let closed = (self.epoch << SHARE_BITS) | self.size as u64;
+                let claimed = (self.shared.claims.swap(closed, Ordering::AcqRel) & share_mask())
+                    .min(self.size as u64) as usize;
+                let theirs = claimed - self.mine;
                 // Spins, then yields: with more threads than cores a helper may wait for this one.
                 let limit = if crowded() { 0 } else { 1 << 12 };
                 let mut spins = 0u32;
-                while self.0.done.load(Ordering::Acquire) < self.1 {
+                while self.shared.finished.load(Ordering::Acquire) < theirs {
                     if spins < limit {
                         spins += 1;
                         std::hint::spin_loop();
@@ -192,13 +222,47 @@ impl Team {
                 }
             }
         }
-        let waiter = Waiter(shared, self.helpers.len());
-        job(0);
+        let mut waiter = Waiter {
+            shared,
+            epoch,
+            size,
+            mine: 0,
+        };
+        while let Some(k) = claim(shared, epoch, size) {
+            waiter.mine += 1;
+            job(k);
+        }
         drop(waiter);
         let elapsed = u64::try_from(started.elapsed().as_nanos()).unwrap_or(u64::MAX);
         self.clock.fetch_add(elapsed, Ordering::Relaxed);
         if shared.panicked.swap(false, Ordering::Relaxed) {
             panic!("a thread of the force pass panicked");
+        }
+    }
+}
+
+/// The low [`SHARE_BITS`] of [`Shared::claims`].
+fn share_mask() -> u64 {
+    (1 << SHARE_BITS) - 1
+}
+
+/// The next unclaimed share of the job of `epoch` (of `size`), now claimed; `None` when every
+/// share is claimed or the job is no longer `epoch`'s.
+fn claim(shared: &Shared, epoch: u64, size: usize) -> Option<usize> {
+    let mut claims = shared.claims.load(Ordering::Acquire);
+    loop {
+        let claimed = (claims & share_mask()) as usize;
+        if claims >> SHARE_BITS != epoch || claimed >= size {
+            return None;
+        }
+        match shared.claims.compare_exchange_weak(
+            claims,
+            claims + 1,
+            Ordering::AcqRel,
+            Ordering::Acquire,
+        ) {
+            Ok(_) => return Some(claimed),
+            Err(now) => claims = now,
         }
     }
 }
@@ -216,8 +280,8 @@ impl Drop for Team {
     }
 }
 
-/// A helper's life: wait for a job, run its share, say so.
-fn help(shared: &Shared, member: usize) {
+/// A helper's life: wait for a job, claim its shares while there are some, run them, say so.
+fn help(shared: &Shared, size: usize) {
     let mut seen = 0;
     loop {
         let idle = Instant::now();
@@ -240,15 +304,19 @@ fn help(shared: &Shared, member: usize) {
         if shared.stop.load(Ordering::Acquire) {
             return;
         }
-        let Some(Lent(job)) = *shared.job.lock().expect("the job slot") else {
-            continue;
-        };
-        // SAFETY: `Team::run` published this job for this epoch and waits for `done`.
-        let job = unsafe { &*job };
-        if catch_unwind(AssertUnwindSafe(|| job(member))).is_err() {
-            shared.panicked.store(true, Ordering::Relaxed);
+        while let Some(k) = claim(shared, seen, size) {
+            // A claimed share holds the job: `Team::run` waits for it before it publishes
+            // another, so the slot is still this epoch's.
+            let Some(Lent(job)) = *shared.job.lock().expect("the job slot") else {
+                unreachable!("a job is published before its shares can be claimed");
+            };
+            // SAFETY: `Team::run` published this job for this epoch and waits for `finished`.
+            let job = unsafe { &*job };
+            if catch_unwind(AssertUnwindSafe(|| job(k))).is_err() {
+                shared.panicked.store(true, Ordering::Relaxed);
+            }
+            shared.finished.fetch_add(1, Ordering::Release);
         }
-        shared.done.fetch_add(1, Ordering::Release);
     }
 }
 
@@ -280,6 +348,27 @@ mod tests {
             assert_eq!(team.seconds_in_jobs() > 0.0, size > 1, "size {size}");
             team.clear_clock();
             assert_eq!(team.seconds_in_jobs(), 0.0);
+        }
+    }
+
+    #[test]
+    fn each_share_runs_once_whoever_claims_it() {
+        let team = Team::new(3);
+        for round in 0..200u64 {
+            // Every tenth round the helpers have been idle past SPIN and sleep when the job
+            // comes: the caller may claim their shares before they wake.
+            if round.is_multiple_of(10) {
+                std::thread::sleep(SPIN * 4);
+            }
+            let runs: Vec<AtomicUsize> = (0..3).map(|_| AtomicUsize::new(0)).collect();
+            team.run(&|k| {
+                runs[k].fetch_add(1, Ordering::Relaxed);
+                if (round + k as u64).is_multiple_of(7) {
+                    std::thread::sleep(Duration::from_micros(100));
+                }
+            });
+            let counts: Vec<usize> = runs.iter().map(|r| r.load(Ordering::Relaxed)).collect();
+            assert_eq!(counts, [1, 1, 1], "round {round}");
         }
     }
 
