@@ -244,16 +244,32 @@ def test_the_gil_is_released_while_the_run_steps():
     assert during > 10_000, during
 
 
+def interrupt_once_written(paths):
+    """A thread that sends this process SIGINT 0.5 s after every path exists (at most 30 s on):
+    a run's files appear when it starts stepping, so the signal finds it running however fast
+    the machine is."""
+
+    def interrupt():
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and not all(p.exists() for p in paths):
+            time.sleep(0.01)
+        time.sleep(0.5)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    thread = threading.Thread(target=interrupt)
+    thread.start()
+    return thread
+
+
 def test_ctrl_c_stops_the_run_cleanly_and_raises_keyboard_interrupt(tmp_path):
     scene = dem2d.Scene.named("paper-steel")
     scene["run.engine"] = "reference"
     out = tmp_path / "interrupted"
-    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
+    interrupter = interrupt_once_written([out / "timeseries.csv"])
     started = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
         dem2d.run(scene, out=out)
-    timer.join()
+    interrupter.join()
     assert time.monotonic() - started < 30
     summary = json.loads((out / "summary.json").read_text())
     assert summary["stop_reason"] == "interrupted"
@@ -263,15 +279,19 @@ def test_ctrl_c_stops_the_run_cleanly_and_raises_keyboard_interrupt(tmp_path):
 
 
 def test_ctrl_c_stops_a_sweep_and_its_runs(tmp_path):
-    scene = short(t_end="3e-2")
-    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
+    # Runs of many seconds each, interrupted once the first two have started: a fixed delay
+    # raced them (on a fast machine the first run had completed after 0.48 s of a 0.5 s timer).
+    scene = short(t_end="1")
+    out = tmp_path / "s"
+    first = ("p_pl=inf-seed1", "p_pl=1e9-seed1")
+    interrupter = interrupt_once_written([out / run / "timeseries.csv" for run in first])
+    started = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
-        dem2d.sweep(scene, "contact.p_pl", ["inf", "1e9", "2e9"], jobs=2, out=tmp_path / "s")
-    timer.join()
+        dem2d.sweep(scene, "contact.p_pl", ["inf", "1e9", "2e9"], jobs=2, out=out)
+    interrupter.join()
+    assert time.monotonic() - started < 30
     reasons = [
-        json.loads((tmp_path / "s" / run / "summary.json").read_text())["stop_reason"]
-        for run in ("p_pl=inf-seed1", "p_pl=1e9-seed1")
+        json.loads((out / run / "summary.json").read_text())["stop_reason"] for run in first
     ]
     assert reasons == ["interrupted", "interrupted"]
     # The interpreter's own handler is left as it was: a second Ctrl-C is Python's to catch.
