@@ -3,19 +3,21 @@
 //! once a rebuild for the cell search, at a cost of a few hundred nanoseconds instead of the
 //! tens of microseconds a thread pool's sleep and wake-up cost on a virtual machine.
 //!
-//! [`Team::run`] publishes the job, and every member, the caller first among them, claims its
-//! shares one by one until none is left; the caller then waits until every share claimed is
-//! done. Share k is `job(k)` whichever thread runs it, so the result does not depend on who ran
-//! what; a helper slow to answer (woken from sleep, or its core taken by the host for a while)
-//! costs the step its share's time, run by the caller, instead of its lateness. A helper waits
+//! [`Team::run`] publishes the job; each member claims its own share first (member k share k,
+//! the caller's claimed before the job is published, so that the columns a member works on stay
+//! in its core's cache from job to job), then any share still unclaimed, until none is left; the caller then waits until every share a helper
+//! claimed is done. Share k is `job(k)` whichever thread runs it, so the result does not depend
+//! on who ran what; a helper slow to answer (woken from sleep, or its core taken by the host for
+//! a while) costs the step its share's time, run by the caller, instead of its lateness. A
+//! helper waits
 //! for the next job spinning (1024 turns), then yielding its core until `SPIN` (50 µs) has
 //! passed without one, then asleep until woken: the gaps between the jobs of a step are
 //! shorter, so while a run steps a helper answers at once, and through a serial phase (a
 //! rebuild, a row, the files) it burns no core. When the teams alive have more members than the
 //! machine has cores (a sweep's runs side by side, each on several threads), no member spins: a
 //! helper sleeps at once, a waiting caller yields. Jobs borrow the caller's data: `run` does not
-//! return, nor unwind, before the job is closed to claims and every share a helper claimed is
-//! done, and a helper reads the job only once it holds a share: that is what makes lending the
+//! return, nor unwind, before every share is claimed and every share a helper claimed is done,
+//! and a helper reads the job only once it holds a share: that is what makes lending the
 //! borrowed closure to the helpers sound (the `unsafe` below); callers on two threads take
 //! turns.
 //! The team keeps the wall time of its jobs ([`Team::seconds_in_jobs`]): the part of a step the
@@ -67,10 +69,8 @@ fn crowded() -> bool {
 /// A job: share k is `job(k)`, one per member.
 type Job = dyn Fn(usize) + Sync;
 
-/// How many bits of [`Shared::claims`] count the shares claimed; the rest hold the epoch.
-const SHARE_BITS: u32 = 16;
-
-/// The job as the helpers see it, its lifetime erased; valid while its epoch is current.
+/// The job as the helpers see it, its lifetime erased; valid while a share of it is claimed
+/// and not yet finished.
 #[derive(Clone, Copy)]
 struct Lent(*const Job);
 
@@ -83,9 +83,10 @@ struct Shared {
     epoch: AtomicU64,
     /// The current job.
     job: Mutex<Option<Lent>>,
-    /// The epoch of the current job (the high bits) and the shares of it claimed so far (the
-    /// low [`SHARE_BITS`]): one word, so that a share is only ever claimed in its own job.
-    claims: AtomicU64,
+    /// For each share, the epoch of the last job in which it was claimed: share k of the job of
+    /// epoch e is free while its entry is below e, and its claimer's once raised to e. Epochs
+    /// only grow, so a helper that comes late with an earlier epoch claims nothing.
+    claims: Vec<Claim>,
     /// Shares of the current job that helpers have finished.
     finished: AtomicUsize,
     /// A helper's share panicked.
@@ -94,6 +95,55 @@ struct Shared {
     sleeping: AtomicUsize,
     /// The team is being dropped.
     stop: AtomicBool,
+}
+
+/// The epoch in which a share was last claimed, on a cache line of its own: the members claim
+/// their own shares side by side.
+#[repr(align(64))]
+struct Claim(AtomicU64);
+
+/// The shares of the job of one epoch, in the order one member tries them: its own first, then
+/// the next ones round, each tried once.
+struct Claims<'a> {
+    shared: &'a Shared,
+    epoch: u64,
+    own: usize,
+    tried: usize,
+}
+
+impl<'a> Claims<'a> {
+    fn new(shared: &'a Shared, epoch: u64, own: usize) -> Self {
+        Claims {
+            shared,
+            epoch,
+            own,
+            tried: 0,
+        }
+    }
+}
+
+impl Iterator for Claims<'_> {
+    type Item = usize;
+
+    /// The next share in this member's order that nobody has claimed, now claimed by it; `None`
+    /// once every share has been tried (when the caller's run out, every share is claimed).
+    fn next(&mut self) -> Option<usize> {
+        let size = self.shared.claims.len();
+        while self.tried < size {
+            let k = (self.own + self.tried) % size;
+            self.tried += 1;
+            let claim = &self.shared.claims[k].0;
+            let last = claim.load(Ordering::Acquire);
+            if last < self.epoch
+                && claim
+                    .compare_exchange(last, self.epoch, Ordering::AcqRel, Ordering::Acquire)
+                    .is_ok()
+            {
+                return Some(k);
+            }
+        }
+        None
+    }
 }
 
 /// The calling thread and `size − 1` helpers.
@@ -112,14 +162,10 @@ pub struct Team {
 impl Team {
     /// A team of `size` members (at least 1): the caller and `size − 1` helper threads.
     pub fn new(size: usize) -> Self {
-        assert!(
-            size < 1 << SHARE_BITS,
-            "a team of {size} threads is too large"
-        );
         let shared = Arc::new(Shared {
             epoch: AtomicU64::new(0),
             job: Mutex::new(None),
-            claims: AtomicU64::new(0),
+            claims: (0..size.max(1)).map(|_| Claim(AtomicU64::new(0))).collect(),
             finished: AtomicUsize::new(0),
             panicked: AtomicBool::new(false),
             sleeping: AtomicUsize::new(0),
@@ -136,7 +182,7 @@ impl Team {
             let shared = Arc::clone(&team.shared);
             let started = std::thread::Builder::new()
                 .name(format!("dem2d-team-{member}"))
-                .spawn(move || help(&shared, size));
+                .spawn(move || help(&shared, member));
             match started {
                 Ok(helper) => {
                     team.helpers.push(helper);
@@ -164,8 +210,8 @@ impl Team {
         self.clock.store(0, Ordering::Relaxed);
     }
 
-    /// Runs `job(k)` for every member k, each share claimed by whichever member is free first
-    /// (the caller claims before it waits); returns when all are done. A panic in any share is
+    /// Runs `job(k)` for every member k, each member claiming its own share first, then any left
+    /// (the caller runs share 0, then claims before it waits); returns when all are done. A panic in any share is
     /// raised here.
     pub fn run(&self, job: &(dyn Fn(usize) + Sync)) {
         if self.helpers.is_empty() {
@@ -178,6 +224,7 @@ impl Team {
             .unwrap_or_else(|poisoned| poisoned.into_inner());
         let started = Instant::now();
         let (shared, size) = (&self.shared, self.size());
+        debug_assert_eq!(shared.claims.len(), size);
         // SAFETY: the 'static is a lie the helpers never see through: `Waiter` below keeps this
         // function from returning or unwinding before every share claimed has finished.
         let lent: *const Job = unsafe { std::mem::transmute::<&(dyn Fn(usize) + Sync), &Job>(job) };
@@ -186,7 +233,8 @@ impl Team {
         shared.panicked.store(false, Ordering::Relaxed);
         shared.finished.store(0, Ordering::Relaxed);
         let epoch = shared.epoch.load(Ordering::Relaxed) + 1;
-        shared.claims.store(epoch << SHARE_BITS, Ordering::SeqCst);
+        // The caller's own share, claimed before any helper can see the job.
+        shared.claims[0].0.store(epoch, Ordering::Relaxed);
         // SeqCst here and in `help`: a helper going to sleep either sees this job or is seen
         // asleep and woken.
         shared.epoch.store(epoch, Ordering::SeqCst);
@@ -195,24 +243,22 @@ impl Team {
                 helper.thread().unpark();
             }
         }
-        /// Closes the job to claims and waits for the shares the helpers claimed, also when
-        /// the caller's own share unwinds.
+        /// Claims what is left of the job (run, or, when the caller's share unwinds, left
+        /// undone) and waits for the shares the helpers claimed.
         struct Waiter<'a> {
-            shared: &'a Shared,
-            epoch: u64,
+            claims: Claims<'a>,
             size: usize,
             mine: usize,
         }
         impl Drop for Waiter<'_> {
             fn drop(&mut self) {
-                let closed = (self.epoch << SHARE_BITS) | self.size as u64;
-                let claimed = (self.shared.claims.swap(closed, Ordering::AcqRel) & share_mask())
-                    .min(self.size as u64) as usize;
-                let theirs = claimed - self.mine;
+                self.mine += self.claims.by_ref().count();
+                let theirs = self.size - self.mine;
+                let shared = self.claims.shared;
                 // Spins, then yields: with more threads than cores a helper may wait for this one.
                 let limit = if crowded() { 0 } else { 1 << 12 };
                 let mut spins = 0u32;
-                while self.shared.finished.load(Ordering::Acquire) < theirs {
+                while shared.finished.load(Ordering::Acquire) < theirs {
                     if spins < limit {
                         spins += 1;
                         std::hint::spin_loop();
@@ -223,12 +269,12 @@ impl Team {
             }
         }
         let mut waiter = Waiter {
-            shared,
-            epoch,
+            claims: Claims::new(shared, epoch, 0),
             size,
-            mine: 0,
+            mine: 1,
         };
-        while let Some(k) = claim(shared, epoch, size) {
+        job(0);
+        for k in waiter.claims.by_ref() {
             waiter.mine += 1;
             job(k);
         }
@@ -237,32 +283,6 @@ impl Team {
         self.clock.fetch_add(elapsed, Ordering::Relaxed);
         if shared.panicked.swap(false, Ordering::Relaxed) {
             panic!("a thread of the force pass panicked");
-        }
-    }
-}
-
-/// The low [`SHARE_BITS`] of [`Shared::claims`].
-fn share_mask() -> u64 {
-    (1 << SHARE_BITS) - 1
-}
-
-/// The next unclaimed share of the job of `epoch` (of `size`), now claimed; `None` when every
-/// share is claimed or the job is no longer `epoch`'s.
-fn claim(shared: &Shared, epoch: u64, size: usize) -> Option<usize> {
-    let mut claims = shared.claims.load(Ordering::Acquire);
-    loop {
-        let claimed = (claims & share_mask()) as usize;
-        if claims >> SHARE_BITS != epoch || claimed >= size {
-            return None;
-        }
-        match shared.claims.compare_exchange_weak(
-            claims,
-            claims + 1,
-            Ordering::AcqRel,
-            Ordering::Acquire,
-        ) {
-            Ok(_) => return Some(claimed),
-            Err(now) => claims = now,
         }
     }
 }
@@ -280,8 +300,9 @@ impl Drop for Team {
     }
 }
 
-/// A helper's life: wait for a job, claim its shares while there are some, run them, say so.
-fn help(shared: &Shared, size: usize) {
+/// Member `member`'s life: wait for a job, claim its own share and then any left, run them,
+/// say so.
+fn help(shared: &Shared, member: usize) {
     let mut seen = 0;
     loop {
         let idle = Instant::now();
@@ -304,7 +325,7 @@ fn help(shared: &Shared, size: usize) {
         if shared.stop.load(Ordering::Acquire) {
             return;
         }
-        while let Some(k) = claim(shared, seen, size) {
+        for k in Claims::new(shared, seen, member) {
             // A claimed share holds the job: `Team::run` waits for it before it publishes
             // another, so the slot is still this epoch's.
             let Some(Lent(job)) = *shared.job.lock().expect("the job slot") else {
@@ -325,7 +346,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_member_runs_its_share_of_every_job() {
+    fn every_share_of_every_job_runs_once_for_any_team_size() {
         for size in [1, 2, 3] {
             let team = Team::new(size);
             let mut totals = Vec::new();
@@ -361,14 +382,23 @@ mod tests {
                 std::thread::sleep(SPIN * 4);
             }
             let runs: Vec<AtomicUsize> = (0..3).map(|_| AtomicUsize::new(0)).collect();
+            let first_share_ran_on = Mutex::new(None);
             team.run(&|k| {
                 runs[k].fetch_add(1, Ordering::Relaxed);
+                if k == 0 {
+                    *first_share_ran_on.lock().unwrap() = Some(std::thread::current().id());
+                }
                 if (round + k as u64).is_multiple_of(7) {
                     std::thread::sleep(Duration::from_micros(100));
                 }
             });
             let counts: Vec<usize> = runs.iter().map(|r| r.load(Ordering::Relaxed)).collect();
             assert_eq!(counts, [1, 1, 1], "round {round}");
+            // The caller's own share is never a helper's.
+            assert_eq!(
+                first_share_ran_on.into_inner().unwrap(),
+                Some(std::thread::current().id())
+            );
         }
     }
 
