@@ -198,7 +198,7 @@ impl Sink<'_> {
 /// The elements the `k`-th of `size` members owns: nearly equal numbers of whole blocks, in
 /// order. The member moves them, checks them, evaluates the pairs whose i they hold and adds
 /// their forces, so that their columns stay in its core's cache (unless it is late to a job and
-/// the caller runs its share: [`super::team`]).
+/// a member done with its own share runs it: [`super::team`]).
 fn owned(size: usize, elements: usize, k: usize) -> std::ops::Range<usize> {
     let blocks = elements.div_ceil(BLOCK_ELEMENTS);
     let cut = |k: usize| (blocks * k / size * BLOCK_ELEMENTS).min(elements);

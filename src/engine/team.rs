@@ -3,16 +3,16 @@
 //! once a rebuild for the cell search, at a cost of a few hundred nanoseconds instead of the
 //! tens of microseconds a thread pool's sleep and wake-up cost on a virtual machine.
 //!
-//! [`Team::run`] publishes the job; each member claims its own share first (member k share k,
-//! the caller's claimed before the job is published, so that the columns a member works on stay
-//! in its core's cache from job to job), then any share still unclaimed, until none is left; the caller then waits until every share a helper
-//! claimed is done. Share k is `job(k)` whichever thread runs it, so the result does not depend
-//! on who ran what; a helper slow to answer (woken from sleep, or its core taken by the host for
-//! a while) costs the step its share's time, run by the caller, instead of its lateness. A
-//! helper waits
-//! for the next job spinning (1024 turns), then yielding its core until `SPIN` (50 µs) has
-//! passed without one, then asleep until woken: the gaps between the jobs of a step are
-//! shorter, so while a run steps a helper answers at once, and through a serial phase (a
+//! [`Team::run`] publishes the job; each member claims its own share first (member k share k;
+//! the caller's is claimed before the job is published), so that the columns a member works on
+//! stay in its core's cache from job to job, then any share still unclaimed, until none is left;
+//! the caller then waits until every share a helper claimed is done. Share k is `job(k)`
+//! whichever thread runs it, so the result does not depend on who ran what; a helper slow to
+//! answer (woken from sleep, or its core taken by the host for a while) costs the step its
+//! share's time, run by the caller or by another member that is free, instead of its lateness.
+//! A helper waits for the next job spinning (1024 turns), then yielding its core until `SPIN`
+//! (50 µs) has passed without one, then asleep until woken: the gaps between the jobs of a step
+//! are shorter, so while a run steps a helper answers at once, and through a serial phase (a
 //! rebuild, a row, the files) it burns no core. When the teams alive have more members than the
 //! machine has cores (a sweep's runs side by side, each on several threads), no member spins: a
 //! helper sleeps at once, a waiting caller yields. Jobs borrow the caller's data: `run` does not
@@ -84,8 +84,9 @@ struct Shared {
     /// The current job.
     job: Mutex<Option<Lent>>,
     /// For each share, the epoch of the last job in which it was claimed: share k of the job of
-    /// epoch e is free while its entry is below e, and its claimer's once raised to e. Epochs
-    /// only grow, so a helper that comes late with an earlier epoch claims nothing.
+    /// epoch e is free while its entry is below e, and its claimer's once raised to e. Every
+    /// entry reaches e before `run` returns or unwinds (its `Waiter` claims what is left), and
+    /// epochs only grow, so a helper that comes late with an earlier epoch claims nothing.
     claims: Vec<Claim>,
     /// Shares of the current job that helpers have finished.
     finished: AtomicUsize,
@@ -210,9 +211,9 @@ impl Team {
         self.clock.store(0, Ordering::Relaxed);
     }
 
-    /// Runs `job(k)` for every member k, each member claiming its own share first, then any left
-    /// (the caller runs share 0, then claims before it waits); returns when all are done. A panic in any share is
-    /// raised here.
+    /// Runs `job(k)` for every member k, each member claiming its own share first, then any
+    /// left (the caller runs share 0, then claims what is left before it waits); returns when
+    /// all are done. A panic in any share is raised here.
     pub fn run(&self, job: &(dyn Fn(usize) + Sync)) {
         if self.helpers.is_empty() {
             job(0);
@@ -225,8 +226,9 @@ impl Team {
         let started = Instant::now();
         let (shared, size) = (&self.shared, self.size());
         debug_assert_eq!(shared.claims.len(), size);
-        // SAFETY: the 'static is a lie the helpers never see through: `Waiter` below keeps this
-        // function from returning or unwinding before every share claimed has finished.
+        // SAFETY: the 'static is a lie the helpers never see through: `Waiter` below, made before
+        // the job is published, keeps this function from returning or unwinding before every
+        // share is claimed and every share a helper claimed has finished.
         let lent: *const Job = unsafe { std::mem::transmute::<&(dyn Fn(usize) + Sync), &Job>(job) };
         *shared.job.lock().expect("the job slot") = Some(Lent(lent));
         // A panic of an earlier job, raised by then or lost with the caller's own unwinding.
@@ -235,14 +237,6 @@ impl Team {
         let epoch = shared.epoch.load(Ordering::Relaxed) + 1;
         // The caller's own share, claimed before any helper can see the job.
         shared.claims[0].0.store(epoch, Ordering::Relaxed);
-        // SeqCst here and in `help`: a helper going to sleep either sees this job or is seen
-        // asleep and woken.
-        shared.epoch.store(epoch, Ordering::SeqCst);
-        if shared.sleeping.load(Ordering::SeqCst) > 0 {
-            for helper in &self.helpers {
-                helper.thread().unpark();
-            }
-        }
         /// Claims what is left of the job (run, or, when the caller's share unwinds, left
         /// undone) and waits for the shares the helpers claimed.
         struct Waiter<'a> {
@@ -273,6 +267,14 @@ impl Team {
             size,
             mine: 1,
         };
+        // SeqCst here and in `help`: a helper going to sleep either sees this job or is seen
+        // asleep and woken.
+        shared.epoch.store(epoch, Ordering::SeqCst);
+        if shared.sleeping.load(Ordering::SeqCst) > 0 {
+            for helper in &self.helpers {
+                helper.thread().unpark();
+            }
+        }
         job(0);
         for k in waiter.claims.by_ref() {
             waiter.mine += 1;
