@@ -224,8 +224,8 @@ impl Team {
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner());
         let started = Instant::now();
-        let (shared, size) = (&self.shared, self.size());
-        debug_assert_eq!(shared.claims.len(), size);
+        let shared = &self.shared;
+        debug_assert_eq!(shared.claims.len(), self.size());
         // SAFETY: the 'static is a lie the helpers never see through: `Waiter` below, made before
         // the job is published, keeps this function from returning or unwinding before every
         // share is claimed and every share a helper claimed has finished.
@@ -241,14 +241,13 @@ impl Team {
         /// undone) and waits for the shares the helpers claimed.
         struct Waiter<'a> {
             claims: Claims<'a>,
-            size: usize,
             mine: usize,
         }
         impl Drop for Waiter<'_> {
             fn drop(&mut self) {
                 self.mine += self.claims.by_ref().count();
-                let theirs = self.size - self.mine;
                 let shared = self.claims.shared;
+                let theirs = shared.claims.len() - self.mine;
                 // Spins, then yields: with more threads than cores a helper may wait for this one.
                 let limit = if crowded() { 0 } else { 1 << 12 };
                 let mut spins = 0u32;
@@ -264,7 +263,6 @@ impl Team {
         }
         let mut waiter = Waiter {
             claims: Claims::new(shared, epoch, 0),
-            size,
             mine: 1,
         };
         // SeqCst here and in `help`: a helper going to sleep either sees this job or is seen
